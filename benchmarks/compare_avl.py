@@ -1,11 +1,12 @@
 """Benchmark: tailless's vortex lattice beside AVL 3.40 itself (through optvl, in the 'test'
 extra), on the AVL file of ``tests/validation/wings.py``: the swept, tapered wing with 5 deg
 of dihedral at alpha 4 deg, M 0, at three lattice sizes. Printed: vortices, CL and the
-stability derivatives by both codes (ours with ``trailing_legs=False``, as AVL 3.40 loads no
-legs), and the time for one run with its derivatives: AVL's ``x`` (set-up, its own LU and the
-derivative right-hand sides) and our ``tl.derivatives`` (lattice, assembly, LU, the exact flow
-sensitivities, and the Mach derivative, which AVL does not give: two more lattices at M +- 0.01).
-Both best of three, 2 cores.
+stability derivatives by both codes, without the forces on the trailing legs (AVL 3.40's
+default; ours with ``trailing_legs=False``) and with them (AVL's ``T`` option; our default),
+and the time for one run with its derivatives, without the legs' forces: AVL's ``x`` (set-up,
+its own LU and the derivative right-hand sides) and our ``tl.derivatives`` (lattice, assembly,
+LU, the exact flow sensitivities, and the Mach derivative, which AVL does not give: two more
+lattices at M +- 0.01). Both best of three, 2 cores.
 Run: ``python benchmarks/compare_avl.py``.
 """
 
@@ -23,22 +24,23 @@ from tests.validation.wings import AVL_DERIVATIVES, avl_swept, run_avl  # noqa: 
 from timing import best_of  # noqa: E402
 
 SIZES = ((8, 12), (16, 24), (24, 48))                  # chordwise, half-span vortices
-DERIVATIVES = {k: AVL_DERIVATIVES[k] for k in ("CL_alpha", "Cm_alpha", "Cl_beta", "Cn_beta", "Cl_p",
-                                            "Cn_p", "CL_q", "Cm_q", "Cl_r", "Cn_r")}
+DERIVATIVES = {k: AVL_DERIVATIVES[k] for k in ("CL_alpha", "Cm_alpha", "Cl_beta", "Cn_beta",
+                                               "CY_p", "Cl_p", "Cn_p", "CL_q", "Cm_q", "Cl_r",
+                                               "Cn_r")}
 
 
-def avl_figures(path: Path):
-    solver = run_avl(path, 4.0, 0.0)
+def avl_figures(path: Path, trailing_legs: bool = False):
+    solver = run_avl(path, 4.0, 0.0, trailing_legs)
     derivs = solver.get_stab_derivs()
     return {"CL": float(solver.get_total_forces()["CL"]),
             **{k: float(derivs[v]) for k, v in DERIVATIVES.items()}}
 
 
-def run_ours(path: Path):
+def run_ours(path: Path, trailing_legs: bool = False):
     ac = tl.Aircraft.from_file(path)
     der = tl.derivatives(ac, tl.FlightCondition(mach=0.02, alpha=math.radians(4.0),
                                                 altitude=0.0),
-                         "vlm", controls=(), trailing_legs=False)
+                         "vlm", controls=(), trailing_legs=trailing_legs)
     return {"CL": der.base["CL"], **{k: der[k] for k in DERIVATIVES}}
 
 
@@ -56,11 +58,15 @@ def main():
         path.write_text(avl_swept(n_chord, n_span))
         t_avl, avl = best_of(lambda: avl_figures(path))
         t_ours, ours = best_of(lambda: run_ours(path))
+        ours_legs, avl_legs = run_ours(path, True), avl_figures(path, True)
         print(f"\n{2 * n_chord * n_span} vortices: AVL {t_avl:.3f} s, tailless {t_ours:.3f} s "
               "(one run with its derivatives)")
-        print(f"{'':<10} {'tailless':>10} {'AVL':>10} {'diff':>9}")
+        print(f"{'':<10} {'tailless':>10} {'AVL':>10} {'diff':>9}   with the legs' forces:"
+              f" {'tailless':>10} {'AVL':>10} {'diff':>9}")
         for k in ("CL",) + tuple(DERIVATIVES):
-            print(f"{k:<10} {ours[k]:>10.5f} {avl[k]:>10.5f} {ours[k] - avl[k]:>+9.5f}")
+            print(f"{k:<10} {ours[k]:>10.5f} {avl[k]:>10.5f} {ours[k] - avl[k]:>+9.5f}"
+                  f"{'':>25} {ours_legs[k]:>10.5f} {avl_legs[k]:>10.5f}"
+                  f" {ours_legs[k] - avl_legs[k]:>+9.5f}")
 
 
 if __name__ == "__main__":

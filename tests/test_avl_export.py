@@ -61,8 +61,8 @@ def test_mirrored_controls_round_trip(tmp_path):
 
 
 def test_avl_agrees_on_the_exported_ice101(tmp_path):
-    # AVL 3.40 (optvl) on our export against our lattice without trailing-leg forces (AVL 3.40
-    # has none); measured: CL 0.13352 / 0.13338, CL_alpha 2.0249 / 2.0224, Cl_beta -0.04170 /
+    # AVL 3.40 (optvl) on our export against our lattice without trailing-leg forces (AVL 3.40's
+    # default); measured: CL 0.13352 / 0.13338, CL_alpha 2.0249 / 2.0224, Cl_beta -0.04170 /
     # -0.04176, Cl_p -0.14044 / -0.14039, Cl_r 0.03048 / 0.03045, Cm_q -0.5373 / -0.5407
     pytest.importorskip("optvl", reason="optvl (AVL) is in the 'test' extra")
     ice = tl.ice101()
@@ -89,3 +89,24 @@ def test_avl_agrees_on_the_exported_ice101(tmp_path):
             theirs_d = avl_controls[f"{key}/d{control}"] * per_rad
             assert ours[f"{coef}_{control}"] == pytest.approx(theirs_d, rel=rel, abs=2e-5), \
                 (control, coef)
+
+
+def test_avl_with_trailing_leg_forces_agrees_on_the_exported_ice101(tmp_path):
+    # AVL's T option on (forces on the trailing legs' parts on the surface) against our default;
+    # measured, ours / AVL: Cl_beta -0.05930 / -0.05919, Cn_beta 0.00390 / 0.00389, CY_p
+    # 0.09487 / 0.09424, Cn_p -0.02734 / -0.02728, Cl_r 0.04227 / 0.04221 (without the legs'
+    # forces Cl_beta -0.0418, CY_p 0.1106, Cn_p -0.0207). The controls' side force and yawing
+    # moment part with the legs (elevon CY 0.0032 / -0.0056, Cn 0.0012 / 0.0045 per rad; 0.0057
+    # / 0.0053 and 0.0013 / 0.0014 without): AVL tilts the normals of a deflected control and
+    # keeps its legs in the undeflected plane, ours lie on the deflected surface (our linear
+    # derivative equals the finite difference of deflected lattices), so they are not compared.
+    pytest.importorskip("optvl", reason="optvl (AVL) is in the 'test' extra")
+    ice = tl.ice101()
+    path, _ = export_and_read(ice, tmp_path)
+    derivs = run_avl(path, 3.76, 0.3, trailing_legs=True).get_stab_derivs()
+    ours = tl.derivatives(ice, COND, "vlm", controls=())
+    for name, key in (("Cl_beta", "dCl'/dbeta"), ("CY_p", "dCY/dp'"), ("Cl_p", "dCl'/dp'"),
+                      ("Cl_r", "dCl'/dr'"), ("CY_r", "dCY/dr'")):
+        assert ours[name] == pytest.approx(derivs[key], rel=0.01), name
+    for name, key in (("Cn_beta", "dCn'/dbeta"), ("Cn_p", "dCn'/dp'"), ("Cn_r", "dCn'/dr'")):
+        assert ours[name] == pytest.approx(derivs[key], abs=2e-4), name

@@ -74,7 +74,7 @@ def test_derivatives_and_modes_commands():
 
 
 def test_trailing_legs_toggle():
-    # AVL's T toggle: without the legs' forces the lattice's Cl_beta is the bound vortices'
+    # AVL's T option: without the legs' forces the lattice's Cl_beta is the bound vortices'
     args = ["derivatives", "--alpha", "4", "--panels", "300", "--json"]
     outputs = (runner.invoke(app, args + flag).output for flag in ([], ["--no-trailing-legs"]))
     with_legs, without = (json.loads(out[out.index("{"):]) for out in outputs)

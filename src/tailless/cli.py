@@ -65,8 +65,9 @@ NSpanOption = Annotated[Optional[int], typer.Option(help="Panels per half span "
                                                          "(default: the aircraft's).")]
 TrailingLegsOption = Annotated[bool, typer.Option(
     "--trailing-legs/--no-trailing-legs",
-    help="VLM: forces on the trailing legs' parts on the surface (AVL's T toggle); "
-         "--no-trailing-legs loads the bound vortices alone, as AeroSandbox and AVL 3.40.")]
+    help="VLM: forces on the trailing legs' parts on the surface (AVL's T option); "
+         "--no-trailing-legs loads the bound vortices alone, as AeroSandbox and AVL 3.40 "
+         "by default.")]
 
 
 def load(spec: str) -> Aircraft:

@@ -3,12 +3,12 @@
 Reference: AVL 3.40 (M. Drela and H. Youngren, Athena Vortex Lattice), run through optvl 2.5
 (its Python interface to a compiled, modified AVL; https://github.com/joanibal/OptVL).
 Both codes read the same AVL input file (ours through its AVL import), at the same lattice
-(chordwise and spanwise counts and spacings) and Mach number; derivatives in stability axes,
-rates p' q' r' (AVL's p b / 2V, q c / 2V, r b / 2V). AVL 3.40 puts no force on its trailing
-legs, so ours run with ``trailing_legs=False``. AVL keeps its lattice flat and turns twist into
-tilted normals; ours lies on the twisted surface, which adds the sideslip terms of the warped
-surface (its normals' y components) that AVL leaves out, so sideslip derivatives are compared
-on untwisted wings only.
+(chordwise and spanwise counts and spacings) and Mach number; derivatives in stability axes, rates
+p' q' r' (AVL's p b / 2V, q c / 2V, r b / 2V). AVL 3.40 by default puts no force on its trailing
+legs, so ours run with ``trailing_legs=False``; with AVL's ``T`` option on (its LTRFORCE flag) both
+load the legs' parts on the surface. AVL keeps its lattice flat and turns twist into tilted normals;
+ours lies on the twisted surface, which adds the sideslip terms of the warped surface (its normals'
+y components) that AVL leaves out, so sideslip derivatives are compared on untwisted wings only.
 """
 
 import math
@@ -22,17 +22,18 @@ from tests.validation.wings import (AVL_DERIVATIVES, avl_rectangle, avl_swept,
 pytest.importorskip("optvl", reason="optvl (AVL) is in the 'test' extra")
 
 
-def both(tmp_path, text, alpha_deg, mach):
-    """(AVL's CL and derivatives, ours) for one AVL file at alpha, Mach."""
+def both(tmp_path, text, alpha_deg, mach, trailing_legs=False):
+    """(AVL's CL and derivatives, ours) for one AVL file at alpha, Mach, with or without the
+    forces on the trailing legs in both."""
     path = tmp_path / "wing.avl"
     path.write_text(text)
-    avl = run_avl(path, alpha_deg, mach)
+    avl = run_avl(path, alpha_deg, mach, trailing_legs)
     theirs = {"CL": float(avl.get_total_forces()["CL"])}
     theirs.update({k: float(avl.get_stab_derivs()[v]) for k, v in AVL_DERIVATIVES.items()})
     ours = tl.derivatives(tl.Aircraft.from_file(path),
                           tl.FlightCondition(mach=max(mach, 0.02), alpha=math.radians(alpha_deg),
                                              altitude=0.0), "vlm", controls=(),
-                          trailing_legs=False)
+                          trailing_legs=trailing_legs)
     return theirs, {"CL": ours.base["CL"], **{k: ours[k] for k in AVL_DERIVATIVES}}
 
 
@@ -56,6 +57,22 @@ def test_swept_tapered_dihedral_wing_against_avl(tmp_path):
         assert ours[name] == pytest.approx(theirs[name], rel=5e-3, abs=1e-4), name
     for name in ("Cn_beta", "Cn_p", "Cn_r", "CY_p"):
         assert ours[name] == pytest.approx(theirs[name], abs=1e-3), name
+    assert ours["Cm_q"] == pytest.approx(theirs["Cm_q"], rel=0.01)
+
+
+@pytest.mark.parametrize("text", [avl_rectangle(), avl_swept()])
+def test_trailing_leg_forces_against_avl(tmp_path, text):
+    # AVL's T option on, ours by default: the legs' loads in sideslip and in roll and yaw.
+    # Measured (ours / AVL), rectangle: Cl_beta -0.04827 / -0.04826, CY_p 0.09653 / 0.09653,
+    # Cn_p -0.01878 / -0.01877, Cl_r 0.06420 / 0.06419 (without the legs' forces -0, 0, -0.0108,
+    # 0.0563); swept, tapered, dihedral: Cl_beta -0.11361 / -0.11359 (without -0.0845), CY_p
+    # 0.00387 / 0.00385, Cn_p -0.02766 / -0.02764, Cl_r 0.10159 / 0.10157. Flat wings, where
+    # AVL's legs along x lie where ours follow the lattice.
+    theirs, ours = both(tmp_path, text, 4.0, 0.0, trailing_legs=True)
+    for name in ("CL", "CL_alpha", "CY_beta", "Cl_beta", "Cl_p", "Cl_r", "CY_r", "CY_p"):
+        assert ours[name] == pytest.approx(theirs[name], rel=2e-3, abs=2e-5), name
+    for name in ("Cn_beta", "Cn_p", "Cn_r"):
+        assert ours[name] == pytest.approx(theirs[name], rel=2e-3, abs=5e-5), name
     assert ours["Cm_q"] == pytest.approx(theirs["Cm_q"], rel=0.01)
 
 

@@ -157,6 +157,7 @@ def test_sideslip_loads_the_trailing_legs(sweep, tolerance):
     # discretization of the thick wing (4 %; its rolling moment is integrated pressure).
     # Measured, AR 4 at 4 deg: straight -0.0483 (lattice) / -0.0441 (panels), swept 45 deg
     # -0.0879 / -0.0878; the lattice without the legs' forces 0 and -0.0484
+    # (AVL itself with its T option: tests/validation/test_avl_reference.py)
     cond = tl.FlightCondition(speed=10.0, alpha=math.radians(4.0), altitude=0.0)
     flat = swept_wing(sweep)
     vlm = tl.derivatives(flat, cond, "vlm", controls=())["Cl_beta"]

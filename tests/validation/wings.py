@@ -80,11 +80,14 @@ def avl_swept(n_chord: int = 12, n_span: int = 20, tip_z: float = 0.175,
                     n_chord, n_span)
 
 
-def run_avl(path, alpha_deg: float, mach: float):
+def run_avl(path, alpha_deg: float, mach: float, trailing_legs: bool = False):
     """AVL 3.40 (optvl's OVLSolver) run on the AVL file ``path`` at alpha [deg] and Mach: the
-    solver, its forces and derivatives ready to read."""
+    solver, its forces and derivatives ready to read. ``trailing_legs``: AVL's ``T`` option
+    (its LTRFORCE flag; off by default in AVL 3.40, on in 3.36), forces on the trailing legs'
+    parts on the surface."""
     import optvl
     solver = optvl.OVLSolver(geo_file=str(path))
+    solver.set_avl_fort_arr("PLOT_L", "LTRFORCE", trailing_legs)
     solver.set_variable("alpha", alpha_deg)
     solver.set_parameter("Mach", mach)
     solver.execute_run()

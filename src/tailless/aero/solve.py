@@ -73,9 +73,9 @@ def solve(aircraft: Aircraft, condition: FlightCondition | Sequence[FlightCondit
     viscous: False; True to add the estimated zero-alpha drag correction (paper Eqs. 20-24,
     :mod:`.viscous`); or a number, the dCD0 to use. vortex_lift: the Polhamus suction analogy
     (VLM). wake_length: panel-method wake length [reference spans]; wake: its direction,
-    ``"freestream"`` or ``"x"`` (module docstring). trailing_legs: the VLM's forces on its
-    trailing legs' parts on the surface (AVL's ``T`` toggle, :mod:`.vlm`); False loads the bound
-    vortices alone, as AeroSandbox and AVL 3.40 do. ``progress(done, total, step)`` is called
+    ``"freestream"`` or ``"x"`` (module docstring). trailing_legs: the VLM's forces on its trailing
+    legs' parts on the surface (AVL's ``T`` option, :mod:`.vlm`); False loads the bound vortices
+    alone, as AeroSandbox and AVL 3.40 by default do. ``progress(done, total, step)`` is called
     before each group of conditions that shares a system, and once at the end.
     """
     single = isinstance(condition, FlightCondition)

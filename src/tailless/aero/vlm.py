@@ -10,17 +10,17 @@ normals instead; legs laid straight along x from the bound vortex pass off a twi
 beside control points as close as the strips are narrow (a rectangle, AR 4, with a uniform
 -2 deg twist then had a 2.7 % larger CL_alpha than untwisted; now its CL at alpha equals the
 untwisted wing's at alpha - 2 deg within 2e-4).
-Compressibility: :mod:`.compressibility`. Forces: Kutta-Joukowski on the bound vortices with
-the local relative wind (freestream plus body rates about the moment reference point) plus the
-induced velocity, and on the legs' parts on the surface (bound to it, from the bound vortex
-back to the trailing edge; each chordwise edge carries the difference of the circulation bound
-ahead of it in the strips on its two sides) with the relative wind alone, as AVL's
-trailing-leg forces (its ``T`` toggle, on by default in AVL 3.36; AVL lays those legs along x;
-AVL 3.40 has none). In sideslip those legs carry the load of the spanwise flow across the span
-loading: without them a flat straight wing has no Cl_beta (AR-4 rectangle at 4 deg: 0 without,
--0.048 with them; panel method, 4 % section: -0.044 / -0.043 at 24 / 40 panels a side), and a
-45-deg swept one -0.048 instead of -0.088 (panel method -0.088 / -0.085). Tested against AVL
-itself in ``tests/validation/test_avl_reference.py``.
+Compressibility: :mod:`.compressibility`. Forces: Kutta-Joukowski on the bound vortices with the
+local relative wind (freestream plus body rates about the moment reference point) plus the induced
+velocity, and on the legs' parts on the surface (bound to it, from the bound vortex back to the
+trailing edge; each chordwise edge carries the difference of the circulation bound ahead of it in
+the strips on its two sides) with the relative wind alone, as AVL's trailing-leg forces (its ``T``
+option, LTRFORCE: on by default in AVL 3.36, off in 3.40; AVL lays those legs along x, in its flat
+lattice). In sideslip those legs carry the load of the spanwise flow across the span loading:
+without them a flat straight wing has no Cl_beta (AR-4 rectangle at 4 deg: 0 without, -0.048 with
+them; panel method, 4 % section: -0.044 / -0.043 at 24 / 40 panels a side), and a 45-deg swept one
+-0.048 instead of -0.088 (panel method -0.088 / -0.085). Tested against AVL itself, with and without
+those forces, in ``tests/validation/test_avl_reference.py``.
 Induced drag: Trefftz plane (:mod:`.trefftz`). The influence matrix does not depend on the
 flow angles or rates, so one LU factorization serves every condition at a Mach number.
 
@@ -63,7 +63,8 @@ class VortexLatticeSolver:
                  vortex_lift: bool = False, profile_drag=None, trailing_legs: bool = True):
         """profile_drag: (CD0, arm [m] from the reference point in body axes) added to every
         result; default the aircraft's cdp at the reference point. trailing_legs: False leaves
-        out the forces on the legs' parts on the surface (as AeroSandbox and AVL 3.40)."""
+        out the forces on the legs' parts on the surface (as AeroSandbox, and AVL 3.40 by
+        default)."""
         t0 = time.perf_counter()
         if aircraft.z_symmetry != 0:
             raise TaillessError("the vortex lattice does not model AVL's z image plane "
