@@ -169,6 +169,34 @@ def test_sideslip_loads_the_trailing_legs(sweep, tolerance):
         assert abs(without["Cl_beta"]) < 1e-12 and abs(without["Cn_beta"]) < 1e-12
 
 
+def test_roll_side_force_off_the_tip_caps_is_the_lattices_suction():
+    # Rolling at alpha, a wing's side force and much of its yawing moment are in-plane forces:
+    # the leading-edge suction (turned spanwise by the sweep) and the force at the tips. Off
+    # its flat tip caps the panel method's pressures give the first, as the lattice's bound
+    # vortices do (reference: the lattice without its legs' forces, AVL 3.40's default, itself
+    # tested against AVL). Measured, 45-deg swept wing, AR 4, 4 % section, 24 x 24, body
+    # axes: CY_p 0.1047 / 0.1126, Cn_p -0.0367 / -0.0405 (panels off the caps / lattice);
+    # 0.1039 / -0.0369 at 24 x 48 and 0.1031 / -0.0366 at 24 x 96 uniform. The caps' share is
+    # not converged (CY_p 0.221 / 0.195 at 24 / 48 cosine strips, 0.784 / 0.254 at 24 / 96
+    # uniform; benchmarks/RESULTS.md), nor is the lattice's legs' stand-in for it (+0.079).
+    cond = tl.FlightCondition(speed=10.0, alpha=math.radians(4.0), altitude=0.0)
+    wing = swept_wing(45.0, "0004", n_chord=24, n_span=24)
+    b, area = wing.reference.span, wing.reference.area
+    p_hat = 0.01
+    level, rolling = tl.solve(wing, [cond, cond.replace(p=p_hat * 2 * cond.V / b)], "panel")
+    mesh = level.mesh
+    force = -((rolling.surface["cp"] - level.surface["cp"]) * mesh.areas)[:, None] \
+        * mesh.normals / area / p_hat                          # geometry axes, per p hat
+    arm = mesh.centroids - np.asarray(wing.reference.point)
+    off_caps = np.abs(mesh.normals[:, 1]) < 0.9
+    cy_p = force[off_caps, 1].sum()                            # y is the same in body axes
+    cn_p = -np.cross(arm, force)[off_caps, 2].sum() / b        # body z = -geometry z
+    lattice = tl.derivatives(swept_wing(45.0), cond, "vlm", controls=(),
+                             trailing_legs=False).body
+    assert cy_p == pytest.approx(lattice["CY_p"], rel=0.12)
+    assert cn_p == pytest.approx(lattice["Cn_p"], rel=0.12)
+
+
 def test_bertin_swept_wing_vlm():
     wing = tl.LiftingSurface(name="w", mirrored=True, n_chord=1, n_span=4, chord_spacing=0.0,
                              span_spacing=0.0,
