@@ -62,8 +62,9 @@ def test_mirrored_controls_round_trip(tmp_path):
 
 def test_avl_agrees_on_the_exported_ice101(tmp_path):
     # AVL 3.40 (optvl) on our export against our lattice without trailing-leg forces (AVL 3.40's
-    # default); measured: CL 0.13352 / 0.13338, CL_alpha 2.0249 / 2.0224, Cl_beta -0.04170 /
-    # -0.04176, Cl_p -0.14044 / -0.14039, Cl_r 0.03048 / 0.03045, Cm_q -0.5373 / -0.5407
+    # default); measured: CL 0.13353 / 0.13338, CL_alpha 2.0251 / 2.0224, Cl_beta -0.04160 /
+    # -0.04176, Cl_p -0.14045 / -0.14039, Cl_r 0.03047 / 0.03045, Cm_q -0.5397 / -0.5407 (-0.5373
+    # before the lattice took AVL's chordwise rule)
     pytest.importorskip("optvl", reason="optvl (AVL) is in the 'test' extra")
     ice = tl.ice101()
     path, _ = export_and_read(ice, tmp_path)
@@ -77,14 +78,14 @@ def test_avl_agrees_on_the_exported_ice101(tmp_path):
         assert ours[name] == pytest.approx(derivs[key], rel=5e-3), name
     for name, key in (("Cn_beta", "dCn'/dbeta"), ("Cn_p", "dCn'/dp'"), ("Cm_alpha", "dCm/dalpha")):
         assert ours[name] == pytest.approx(derivs[key], abs=1e-3), name
-    assert ours["Cm_q"] == pytest.approx(derivs["dCm/dq'"], rel=0.01)
-    # control derivatives (AVL's per degree): measured, ours / AVL, elevon CL 0.3601 / 0.3582,
-    # Cl -0.05211 / -0.05194; all-moving tip CL 0.04503 / 0.04473; leading-edge flap CL
-    # -0.00248 / -0.00253. With blend zones on the fixed side of each edge ours were 11, 18
+    assert ours["Cm_q"] == pytest.approx(derivs["dCm/dq'"], rel=0.005)
+    # control derivatives (AVL's per degree): measured, ours / AVL, elevon CL 0.3599 / 0.3582,
+    # Cl -0.05207 / -0.05194; all-moving tip CL 0.04502 / 0.04473; leading-edge flap CL
+    # -0.00254 / -0.00253. With blend zones on the fixed side of each edge ours were 11, 18
     # and 12 % higher (geometry/stations.py)
     per_rad = 180.0 / math.pi
     avl_controls = avl.get_control_stab_derivs()
-    for control, rel in (("elevon_right", 0.01), ("amt_right", 0.015), ("dlef_right", 0.04)):
+    for control, rel in (("elevon_right", 0.01), ("amt_right", 0.015), ("dlef_right", 0.03)):
         for coef, key in (("CL", "dCL"), ("Cm", "dCm"), ("Cl", "dCl'")):
             theirs_d = avl_controls[f"{key}/d{control}"] * per_rad
             assert ours[f"{coef}_{control}"] == pytest.approx(theirs_d, rel=rel, abs=2e-5), \
@@ -93,10 +94,10 @@ def test_avl_agrees_on_the_exported_ice101(tmp_path):
 
 def test_avl_with_trailing_leg_forces_agrees_on_the_exported_ice101(tmp_path):
     # AVL's T option on (forces on the trailing legs' parts on the surface) against our default;
-    # measured, ours / AVL: Cl_beta -0.05930 / -0.05919, Cn_beta 0.00390 / 0.00389, CY_p
-    # 0.09487 / 0.09424, Cn_p -0.02734 / -0.02728, Cl_r 0.04227 / 0.04221 (without the legs'
-    # forces Cl_beta -0.0418, CY_p 0.1106, Cn_p -0.0207). The controls' side force and yawing
-    # moment part with the legs (elevon CY 0.0032 / -0.0056, Cn 0.0012 / 0.0045 per rad; 0.0057
+    # measured, ours / AVL: Cl_beta -0.05931 / -0.05919, Cn_beta 0.00390 / 0.00389, CY_p
+    # 0.09516 / 0.09424, Cn_p -0.02729 / -0.02728, Cl_r 0.04225 / 0.04221 (without the legs'
+    # forces Cl_beta -0.0416, CY_p 0.1106, Cn_p -0.0206). The controls' side force and yawing
+    # moment part with the legs (elevon CY 0.0031 / -0.0056, Cn 0.0012 / 0.0045 per rad; 0.0057
     # / 0.0053 and 0.0013 / 0.0014 without): AVL tilts the normals of a deflected control and
     # keeps its legs in the undeflected plane, ours lie on the deflected surface (our linear
     # derivative equals the finite difference of deflected lattices), so they are not compared.

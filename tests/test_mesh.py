@@ -9,7 +9,7 @@ import pytest
 import tailless as tl
 from tailless.errors import MeshError
 from tailless.geometry.mesh import SurfaceMesh
-from tailless.geometry.spacing import spaced
+from tailless.geometry.spacing import lattice_chord_points, spaced
 
 
 def observed_order(h, err):
@@ -162,6 +162,38 @@ def test_spacing_parameter():
         spaced(4, 4.0)
     with pytest.raises(tl.InputError, match="panel count: got 0"):
         spaced(0)
+
+
+@pytest.mark.parametrize("n", [2, 4, 8])
+def test_lattice_chord_rule_is_exact_for_a_flat_plate(n):
+    # 2-D thin-airfoil theory (Katz & Plotkin sec. 5.2): a flat plate at incidence has
+    # cl = 2 pi alpha and no moment about c/4; one pitching about c/4 (normalwash q (x - c/4))
+    # has cl = pi q c / V and cm = -pi/8 q c / V. Discrete vortices at AVL's chordwise points
+    # with their control points give all four exactly, at any n >= 2 (measured to 1e-12; the
+    # quarter and three-quarter points of cosine panels give cm -0.2945 at n = 2)
+    nodes, vortex, control = lattice_chord_points(n, 1.0)
+    assert nodes[0] == 0.0 and nodes[-1] == 1.0 and np.all(np.diff(nodes) > 0)
+    assert np.all((nodes[:-1] < vortex) & (vortex < control) & (control < nodes[1:]))
+    influence = 1.0 / (2 * np.pi * (control[:, None] - vortex[None, :]))
+    for normalwash, cl, cm in ((np.ones(n), 2 * np.pi, 0.0),
+                               (control - 0.25, np.pi, -np.pi / 8)):
+        gamma = np.linalg.solve(influence, normalwash)
+        assert 2 * gamma.sum() == pytest.approx(cl, rel=1e-12)
+        assert -2 * (gamma * (vortex - 0.25)).sum() == pytest.approx(cm, abs=1e-12)
+
+
+def test_lattice_chord_rule_equal_and_sine_spacing():
+    # equal spacing: the classic quarter / three-quarter rule; sine bunches at the leading edge
+    nodes, vortex, control = lattice_chord_points(4, 0.0)
+    assert np.allclose(nodes, [0, 0.25, 0.5, 0.75, 1])
+    assert np.allclose(vortex, nodes[:-1] + 0.0625) and np.allclose(control, nodes[:-1] + 0.1875)
+    for parameter in (2.0, -2.0, 0.5, 2.5):
+        nodes, vortex, control = lattice_chord_points(6, parameter)
+        assert np.all((nodes[:-1] < vortex) & (vortex < control) & (control < nodes[1:]))
+    step = np.diff(lattice_chord_points(6, 2.0)[0])
+    assert step[0] < step[-1]
+    with pytest.raises(tl.InputError, match="spacing parameter: got 4"):
+        lattice_chord_points(4, 4.0)
 
 
 def test_cosine_clustering_at_edges_and_tips():

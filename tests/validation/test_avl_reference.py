@@ -39,41 +39,41 @@ def both(tmp_path, text, alpha_deg, mach, trailing_legs=False):
 
 @pytest.mark.parametrize("mach", [0.0, 0.5])
 def test_rectangle_against_avl(tmp_path, mach):
-    # measured at M 0: CL 0.25162 / 0.25161, CL_alpha 3.5883 / 3.5880, Cl_p -0.33373 / -0.33374,
-    # Cl_r 0.05626 / 0.05626, Cm_q -0.6649 / -0.6690 (ours / AVL); ours at M 0.02
+    # measured at M 0: CL 0.25163 / 0.25161, CL_alpha 3.5885 / 3.5880, Cl_p -0.33376 / -0.33374,
+    # Cl_r 0.05626 / 0.05626, Cm_q -0.66911 / -0.66900 (ours / AVL; -0.6649 before the lattice
+    # took AVL's chordwise rule); ours at M 0.02. At M 0.5 Cm_q -0.75526 / -0.75526
     text = avl_rectangle()
     theirs, ours = both(tmp_path, text, 4.0, mach)
-    for name in ("CL", "CL_alpha", "Cl_p", "Cn_p", "CL_q", "Cl_r", "Cn_r"):
+    for name in ("CL", "CL_alpha", "Cm_alpha", "Cl_p", "Cn_p", "CL_q", "Cm_q", "Cl_r", "Cn_r"):
         assert ours[name] == pytest.approx(theirs[name], rel=2e-3, abs=1e-5), name
-    # AVL spaces the chordwise vortices by its own rule: Cm_q within 1 %
-    assert ours["Cm_q"] == pytest.approx(theirs["Cm_q"], rel=0.01)
 
 
 def test_swept_tapered_dihedral_wing_against_avl(tmp_path):
-    # measured: CL 0.27995 / 0.27992, Cl_beta -0.08446 / -0.08446 (ours / AVL)
+    # measured: CL 0.27995 / 0.27992, Cl_beta -0.08447 / -0.08446, Cm_q -3.21970 / -3.21928,
+    # Cn_p -0.01424 / -0.01424 (ours / AVL)
     text = avl_swept()
     theirs, ours = both(tmp_path, text, 4.0, 0.0)
-    for name in ("CL", "CL_alpha", "Cm_alpha", "CY_beta", "Cl_beta", "Cl_p", "Cl_r", "CY_r"):
-        assert ours[name] == pytest.approx(theirs[name], rel=5e-3, abs=1e-4), name
+    for name in ("CL", "CL_alpha", "Cm_alpha", "CY_beta", "Cl_beta", "Cl_p", "Cl_r", "CY_r",
+                 "CL_q", "Cm_q"):
+        assert ours[name] == pytest.approx(theirs[name], rel=2e-3, abs=2e-5), name
     for name in ("Cn_beta", "Cn_p", "Cn_r", "CY_p"):
-        assert ours[name] == pytest.approx(theirs[name], abs=1e-3), name
-    assert ours["Cm_q"] == pytest.approx(theirs["Cm_q"], rel=0.01)
+        assert ours[name] == pytest.approx(theirs[name], rel=2e-3, abs=5e-5), name
 
 
 @pytest.mark.parametrize("text", [avl_rectangle(), avl_swept()])
 def test_trailing_leg_forces_against_avl(tmp_path, text):
     # AVL's T option on, ours by default: the legs' loads in sideslip and in roll and yaw.
-    # Measured (ours / AVL), rectangle: Cl_beta -0.04827 / -0.04826, CY_p 0.09653 / 0.09653,
-    # Cn_p -0.01878 / -0.01877, Cl_r 0.06420 / 0.06419 (without the legs' forces -0, 0, -0.0108,
-    # 0.0563); swept, tapered, dihedral: Cl_beta -0.11361 / -0.11359 (without -0.0845), CY_p
-    # 0.00387 / 0.00385, Cn_p -0.02766 / -0.02764, Cl_r 0.10159 / 0.10157. Flat wings, where
+    # Measured (ours / AVL), rectangle: Cl_beta -0.04827 / -0.04826, CY_p 0.09654 / 0.09653,
+    # Cn_p -0.01878 / -0.01877, Cl_r 0.06419 / 0.06419 (without the legs' forces -0, 0, -0.0108,
+    # 0.0563); swept, tapered, dihedral: Cl_beta -0.11360 / -0.11359 (without -0.0845), CY_p
+    # 0.00385 / 0.00385, Cn_p -0.02764 / -0.02764, Cl_r 0.10158 / 0.10157. Flat wings, where
     # AVL's legs along x lie where ours follow the lattice.
     theirs, ours = both(tmp_path, text, 4.0, 0.0, trailing_legs=True)
     for name in ("CL", "CL_alpha", "CY_beta", "Cl_beta", "Cl_p", "Cl_r", "CY_r", "CY_p"):
         assert ours[name] == pytest.approx(theirs[name], rel=2e-3, abs=2e-5), name
     for name in ("Cn_beta", "Cn_p", "Cn_r"):
         assert ours[name] == pytest.approx(theirs[name], rel=2e-3, abs=5e-5), name
-    assert ours["Cm_q"] == pytest.approx(theirs["Cm_q"], rel=0.01)
+    assert ours["Cm_q"] == pytest.approx(theirs["Cm_q"], rel=2e-3)
 
 
 @pytest.mark.parametrize("text", [
@@ -81,7 +81,7 @@ def test_trailing_leg_forces_against_avl(tmp_path, text):
     avl_swept(tip_z=0.0, tip_twist=-2.0)])
 def test_washed_out_wings_against_avl(tmp_path, text):
     # a 2-deg washout, the chord line ruled between sections as AVL lofts it; measured CL
-    # 0.19691 / 0.19691 (rectangle) and 0.23788 / 0.23786 (swept, tapered) (ours / AVL)
+    # 0.19693 / 0.19691 (rectangle) and 0.23789 / 0.23786 (swept, tapered) (ours / AVL)
     theirs, ours = both(tmp_path, text, 4.0, 0.0)
     for name in ("CL", "CL_alpha", "Cl_p"):
         assert ours[name] == pytest.approx(theirs[name], rel=2e-3), name

@@ -57,7 +57,7 @@ def _lift_slope(aspect_ratio, n_span, n_chord):
 
 
 def test_circular_wing_vlm_against_kinner():
-    # measured 1.8251 (16 x 8 per half), 1.7959 (48 x 24), 1.7921 (64 x 32): converging on 1.790
+    # measured 1.8253 (16 x 8 per half), 1.7959 (48 x 24), 1.7922 (64 x 32): converging on 1.790
     assert _lift_slope(4 / math.pi, 48, 24) == pytest.approx(1.790, rel=0.005)
 
 
@@ -89,7 +89,7 @@ def test_rolling_elliptic_wing_tends_to_lifting_line():
     # twist -p^ cos(theta) excites one Fourier term, A2 = -mu0 p^ / (2 (2 mu0 + 1)) with
     # mu0 = 2 / A, and Cl = (pi A / 4) A2, so Cl_p = -pi A / (4 (A + 4)). The lifting surface
     # damps less, the more so at low A; measured VLM / lifting line at 48 x 12: 0.885 (A 6.37),
-    # 0.975 (20), 0.993 (40)
+    # 0.975 (20), 0.992 (40)
     def roll_damping(aspect_ratio):
         wing = elliptic_wing(aspect_ratio, n_span=48, n_chord=12)
         p_hat = 0.01
@@ -105,7 +105,7 @@ def test_full_span_flap_effectiveness_against_thin_airfoil_theory():
     # a full-span flap only shifts the zero-lift angle (lifting line), so on a wing
     # dCL/ddelta / dCL/dalpha is the section's flap effectiveness, by thin-airfoil theory
     # tau = 1 - (theta_h - sin theta_h) / pi with cos theta_h = 1 - 2 x_h (Glauert, 1926):
-    # 0.6090 for a hinge at 75 % chord. Measured, AR 20: VLM 0.5848 / 0.5985 / 0.6058 (12 / 24
+    # 0.6090 for a hinge at 75 % chord. Measured, AR 20: VLM 0.5846 / 0.5989 / 0.6064 (12 / 24
     # / 48 chordwise), panel (4 % section) 0.5697 / 0.5925 (12 / 24)
     hinge = 0.75
     theta = math.acos(1 - 2 * hinge)
@@ -131,7 +131,7 @@ def test_pitching_wing_tends_to_thin_airfoil_theory():
     # 2 q^ (x - c/4) / c: by thin-airfoil theory (Fourier terms A0 = q^/2, A1 = q^, A2 = 0) the
     # sections carry the lift of alpha = q^ at the three-quarter chord, CL_q = CL_alpha, and a
     # moment about the quarter chord Cm_q = -pi/4 that the wake does not change. Measured, flat
-    # rectangular wings, 24 chordwise: Cm_q -0.758 / -0.770 / -0.777 and CL_q / CL_alpha
+    # rectangular wings, 24 chordwise: Cm_q -0.760 / -0.773 / -0.779 and CL_q / CL_alpha
     # 1.0058 / 1.0028 / 1.0014 at A = 20 / 40 / 80
     def rates(aspect_ratio):
         wing = rectangular_wing(semispan=aspect_ratio / 2, airfoil=None, n_chord=24, n_span=40)
@@ -222,8 +222,8 @@ def _cl_alpha(ac, fidelity="vlm"):
 
 def test_delta_wing_attached_flow_lift_slope():
     # slender-wing theory (R. T. Jones): CL_alpha -> pi A / 2 as A -> 0. The lattice's ratio
-    # falls about linearly with A (measured 0.9904 / 0.9846 / 0.9734 at A = 0.025 / 0.05 /
-    # 0.1, 12 x 16); its straight-line extrapolation to A = 0 is 0.9963
+    # falls about linearly with A (measured 0.9916 / 0.9857 / 0.9744 at A = 0.025 / 0.05 /
+    # 0.1, 12 x 16); its straight-line extrapolation to A = 0 is 0.9975
     aspect_ratios = (0.025, 0.05, 0.1, 0.5, 1.0, 2.0)
     ratios = [_cl_alpha(delta_wing(a)) / (math.pi * a / 2) for a in aspect_ratios]
     assert 2 * ratios[0] - ratios[1] == pytest.approx(1.0, abs=0.01)

@@ -1,10 +1,14 @@
 """Vortex-lattice method (horseshoe vortices on the camber surface, as AVL).
 
-Each lattice panel carries a horseshoe: the bound vortex on the panel's quarter-chord line,
-trailing legs from its ends along the lattice's chordwise node lines to the trailing edge and
-from there to infinity along +x (geometry axes), and a control point at the three-quarter
-chord where the flow is tangent to the panel, at the strip's centre (AVL's spanwise rule,
-:class:`~tailless.geometry.stations.SurfaceStations`). Legs that follow the surface keep
+Each lattice panel carries a horseshoe: the bound vortex across the panel, trailing legs from
+its ends along the lattice's chordwise node lines to the trailing edge and from there to
+infinity along +x (geometry axes), and a control point behind it where the flow is tangent to
+the panel, at the strip's centre (AVL's spanwise rule, :class:`~tailless.geometry.stations.
+SurfaceStations`). Along the chord, nodes, vortices and control points lie by AVL's rule
+(:func:`~tailless.geometry.spacing.lattice_chord_points`; the quarter and three-quarter points
+of each panel for equal spacing); with the geometric quarter and three-quarter points of
+cosine-spaced panels a rectangle's Cm_q (AR 4, 4 chordwise panels) was 9 % low (-0.6064
+against AVL's -0.6685; now -0.6686), 2.5 % at 8. Legs that follow the surface keep
 twisted, cambered and deflected lattices right: AVL keeps its lattice flat and tilts the
 normals instead; legs laid straight along x from the bound vortex pass off a twisted surface,
 beside control points as close as the strips are narrow (a rectangle, AR 4, with a uniform
@@ -80,8 +84,9 @@ class VortexLatticeSolver:
         self._centre = lattice.strip_centres[:, None]
         self.trailing_legs = trailing_legs
         self._legs = surface_legs(lattice, rows, is_te, at_a, at_b, trailing_legs)
-        self.control = ((1.0 - self._centre) * (c[:, 0] + 0.75 * (c[:, 3] - c[:, 0]))
-                        + self._centre * (c[:, 1] + 0.75 * (c[:, 2] - c[:, 1])))
+        at = lattice.control_fractions[:, None]
+        self.control = ((1.0 - self._centre) * (c[:, 0] + at * (c[:, 3] - c[:, 0]))
+                        + self._centre * (c[:, 1] + at * (c[:, 2] - c[:, 1])))
         normal = np.cross(c[:, 3] - c[:, 1], c[:, 2] - c[:, 0])
         self.normal = normal / np.linalg.norm(normal, axis=1, keepdims=True)
         self.area = 0.5 * np.linalg.norm(normal, axis=1)
@@ -239,14 +244,15 @@ class VortexLatticeSolver:
 
 def vortex_rows(lattice: Lattice):
     """The lattice's chordwise lines as the horseshoes' legs run them: (rows (K, 3) [m], each
-    node row from leading to trailing edge with the quarter point of every panel edge between
-    its nodes, surface after surface; is_te (K,), each row's last point; at_a, at_b (P,), the
-    row points where each panel's bound vortex begins and ends, on rows j and j + 1)."""
+    node row from leading to trailing edge with the bound vortex's point on every panel edge
+    between its nodes, surface after surface; is_te (K,), each row's last point; at_a, at_b
+    (P,), the row points where each panel's bound vortex begins and ends, on rows j and
+    j + 1)."""
     rows, is_te, at_a, at_b, offset = [], [], [], [], 0
     for surf in lattice.surfaces:
         g = surf.grid
         n_rows, n_chord = g.shape[0], g.shape[1] - 1
-        quarter = g[:, :-1] + 0.25 * (g[:, 1:] - g[:, :-1])
+        quarter = g[:, :-1] + surf.vortex_fraction[None, :, None] * (g[:, 1:] - g[:, :-1])
         line = np.empty((n_rows, 2 * n_chord + 1, 3))
         line[:, 0::2], line[:, 1::2] = g, quarter
         rows.append(line.reshape(-1, 3))

@@ -184,11 +184,14 @@ class LatticeSurface:
     for mirrored wings, root to tip otherwise) and i from leading to trailing edge;
     strip_centre (M - 1,): where across each strip its control point and bound-vortex midpoint
     lie (0 at node row j, 1 at j + 1; AVL's rule, :class:`~tailless.geometry.stations.
-    SurfaceStations`)."""
+    SurfaceStations`); vortex_fraction, control_fraction (N,): where along each chordwise panel
+    (0 at node i, 1 at i + 1) its bound vortex and control point lie (AVL's chordwise rule)."""
 
     name: str
     grid: np.ndarray
     strip_centre: np.ndarray
+    vortex_fraction: np.ndarray
+    control_fraction: np.ndarray
 
     @property
     def shape(self) -> tuple[int, int]:
@@ -216,6 +219,11 @@ class Lattice:
             c = np.stack([g[:-1, :-1], g[1:, :-1], g[1:, 1:], g[:-1, 1:]], axis=2)
             blocks.append(c.reshape(-1, 4, 3))
         return np.concatenate(blocks)
+
+    @cached_property
+    def control_fractions(self) -> np.ndarray:
+        """(P,) each panel's control-point fraction along its chord, panels as :attr:`corners`."""
+        return np.concatenate([np.tile(s.control_fraction, s.shape[0]) for s in self.surfaces])
 
     @cached_property
     def strip_centres(self) -> np.ndarray:

@@ -34,18 +34,20 @@ class _Piece:
     name: str
     grids: dict  # side -> (M, N + 1, 3)
     strip_centre: np.ndarray  # (M - 1,) as SurfaceStations.strip_centre, in the piece's order
+    chord_fractions: tuple    # (vortex, control) (N,) as SurfaceStations
 
 
 def _pieces(aircraft: Aircraft, surface: LiftingSurface, sides: tuple[Side, ...],
             n_chord: int | None, n_span: int | None, halves: Mapping) -> list[_Piece]:
     """The contiguous pieces of one surface, each as grids (M, N + 1, 3) per side."""
-    st = sample_surface(surface, aircraft.controls, n_chord, n_span)
+    st = sample_surface(surface, aircraft.controls, n_chord, n_span, lattice=sides == ("camber",))
+    chord = (st.vortex_fraction, st.control_fraction)
     undeflected = {s: st.grid(s) for s in sides}
     right = {s: deflect_grid(st, undeflected[s], s, aircraft.controls, halves["right"])
              for s in sides}
     centre = st.strip_centre
     if not surface.mirrored:
-        return [_Piece(surface.name, right, centre)]
+        return [_Piece(surface.name, right, centre, chord)]
     plane = surface.mirror_plane_y
     left = {}
     for s in sides:
@@ -57,10 +59,11 @@ def _pieces(aircraft: Aircraft, surface: LiftingSurface, sides: tuple[Side, ...]
         for s in sides:
             root = 0.5 * (left[s][0] + right[s][0])
             joined[s] = np.concatenate([left[s][:0:-1], root[None], right[s][1:]])
-        return [_Piece(surface.name, joined, np.concatenate([1.0 - centre[::-1], centre]))]
+        return [_Piece(surface.name, joined, np.concatenate([1.0 - centre[::-1], centre]),
+                       chord)]
     return [_Piece(f"{surface.name}_left", {s: g[::-1] for s, g in left.items()},
-                   1.0 - centre[::-1]),
-            _Piece(f"{surface.name}_right", right, centre)]
+                   1.0 - centre[::-1], chord),
+            _Piece(f"{surface.name}_right", right, centre, chord)]
 
 
 def panel_mesh(aircraft: Aircraft, n_chord: int | None = None, n_span: int | None = None,
@@ -99,7 +102,8 @@ def vortex_lattice(aircraft: Aircraft, n_chord: int | None = None, n_span: int |
     out = []
     for surface in aircraft.surfaces:
         for piece in _pieces(aircraft, surface, ("camber",), n_chord, n_span, halves):
-            out.append(LatticeSurface(piece.name, piece.grids["camber"], piece.strip_centre))
+            out.append(LatticeSurface(piece.name, piece.grids["camber"], piece.strip_centre,
+                                      *piece.chord_fractions))
     return Lattice(tuple(out))
 
 

@@ -35,7 +35,7 @@ import numpy as np
 
 from ..errors import MeshError
 from .aircraft import ControlSurface, LiftingSurface
-from .spacing import spaced
+from .spacing import lattice_chord_points, spaced
 
 Side = Literal["camber", "upper", "lower"]
 _X = np.array([1.0, 0.0, 0.0])
@@ -106,7 +106,11 @@ class SurfaceStations:
     where across each strip (0 at its first station, 1 at its next) the vortex lattice puts its
     control point and bound-vortex midpoint: AVL's rule, the odd points of the same spacing with
     twice the panels (0.5 for equal spacing; the angular mid-point for cosine spacing, which
-    makes the lattice converge fast along the span).
+    makes the lattice converge fast along the span); vortex_fraction, control_fraction: (N,)
+    where in each chordwise panel (0 at its leading node, 1 at its trailing one) the vortex
+    lattice puts its bound vortex and control point (AVL's chordwise rule,
+    :func:`~tailless.geometry.spacing.lattice_chord_points`, for a lattice; 0.25 and 0.75 for
+    a panel mesh, which has no use for them). Hinge lines move nodes, not these fractions.
     """
 
     surface: LiftingSurface
@@ -120,6 +124,8 @@ class SurfaceStations:
     section: np.ndarray
     weight: np.ndarray
     strip_centre: np.ndarray
+    vortex_fraction: np.ndarray
+    control_fraction: np.ndarray
 
     @property
     def n_stations(self) -> int:
@@ -176,9 +182,11 @@ class SurfaceStations:
 
 
 def sample_surface(surface: LiftingSurface, controls: tuple[ControlSurface, ...],
-                   n_chord: int | None = None, n_span: int | None = None) -> SurfaceStations:
+                   n_chord: int | None = None, n_span: int | None = None,
+                   lattice: bool = False) -> SurfaceStations:
     """Sample ``surface`` (see module docstring). ``n_chord`` panels per side chordwise and
-    ``n_span`` panels over the half span override the surface's own counts."""
+    ``n_span`` panels over the half span override the surface's own counts; ``lattice``: the
+    chordwise nodes of a vortex lattice (AVL's rule) instead of a panel mesh's."""
     controls = tuple(c for c in controls if c.surface == surface.name)
     s_sec = surface.span_coordinates()
     s_stations, centres = _span_stations(surface, controls, n_span)
@@ -205,10 +213,17 @@ def sample_surface(surface: LiftingSurface, controls: tuple[ControlSurface, ...]
     span_dir = _unit(lerp(sec_dir))
     normal_dir = _unit(np.cross(_X, span_dir))
 
-    base = spaced(n_chord or surface.n_chord, surface.chord_spacing)
+    n = n_chord or surface.n_chord
+    if lattice:
+        base, vortex, control = lattice_chord_points(n, surface.chord_spacing)
+        width = np.diff(base)
+        fractions = ((vortex - base[:-1]) / width, (control - base[:-1]) / width)
+    else:
+        base = spaced(n, surface.chord_spacing)
+        fractions = (np.full(n, 0.25), np.full(n, 0.75))
     stations = SurfaceStations(surface, s_stations, lerp(le_sec), station_chord, station_twist,
                                span_dir, normal_dir, np.tile(base, (len(s_stations), 1)), k, f,
-                               centres)
+                               centres, *fractions)
     _snap_hinges(stations, controls)
     return stations
 
