@@ -238,8 +238,6 @@ def solve(aircraft: AircraftOption = "ice101",
     _run(body)
 
 
-
-
 @contextmanager
 def _progress_bar(what: str):
     """A progress bar with counts on stderr; yields ``progress(done, total, step)``."""

@@ -142,12 +142,17 @@ class VortexLatticeSolver:
         return AeroResult(coeffs, condition, "vlm", self.lattice, surface, settings, timings,
                           loading)
 
-    @property
+    @cached_property
     def _mid(self) -> np.ndarray:
         """Where each bound vortex takes its force: at its strip's centre."""
         return (1.0 - self._centre) * self.a + self._centre * self.b
 
-    @property
+    @cached_property
+    def _mid_stretched(self) -> np.ndarray:
+        """:attr:`_mid` in the Prandtl-Glauert space of the influence kernels."""
+        return stretch(self._mid, self.beta)
+
+    @cached_property
     def _force_points(self) -> np.ndarray:
         """Where the loads take the relative wind: bound-vortex midpoints, then legs."""
         return np.concatenate([self._mid, self._legs[0]])
@@ -158,7 +163,7 @@ class VortexLatticeSolver:
         the suction analogy is on. ``per_panel`` adds the bound vortices' forces (P, 3)."""
         rho, s, n = condition.rho, self.beta, self.n_panels
         ref = np.asarray(self.aircraft.reference.point)
-        induced = kernels.horseshoe_velocity(stretch(self._mid, s), self._rows, _WAKE, gamma)
+        induced = kernels.horseshoe_velocity(self._mid_stretched, self._rows, _WAKE, gamma)
         induced[:, 0] /= s
         force = rho * gamma[:, None] * np.cross(wind[:n] + induced, self.b - self.a)
         moment = np.cross(self._mid - ref, force)
@@ -252,9 +257,9 @@ def vortex_rows(lattice: Lattice):
     for surf in lattice.surfaces:
         g = surf.grid
         n_rows, n_chord = g.shape[0], g.shape[1] - 1
-        quarter = g[:, :-1] + surf.vortex_fraction[None, :, None] * (g[:, 1:] - g[:, :-1])
+        bound = g[:, :-1] + surf.vortex_fraction[None, :, None] * (g[:, 1:] - g[:, :-1])
         line = np.empty((n_rows, 2 * n_chord + 1, 3))
-        line[:, 0::2], line[:, 1::2] = g, quarter
+        line[:, 0::2], line[:, 1::2] = g, bound
         rows.append(line.reshape(-1, 3))
         te = np.zeros((n_rows, 2 * n_chord + 1), dtype=bool)
         te[:, -1] = True

@@ -38,9 +38,12 @@ class _Piece:
 
 
 def _pieces(aircraft: Aircraft, surface: LiftingSurface, sides: tuple[Side, ...],
-            n_chord: int | None, n_span: int | None, halves: Mapping) -> list[_Piece]:
-    """The contiguous pieces of one surface, each as grids (M, N + 1, 3) per side."""
-    st = sample_surface(surface, aircraft.controls, n_chord, n_span, lattice=sides == ("camber",))
+            n_chord: int | None, n_span: int | None, halves: Mapping,
+            lattice: bool = False) -> list[_Piece]:
+    """The contiguous pieces of one surface, each as grids (M, N + 1, 3) per side;
+    ``lattice``: sampled for a vortex lattice (:func:`~tailless.geometry.stations.
+    sample_surface`)."""
+    st = sample_surface(surface, aircraft.controls, n_chord, n_span, lattice)
     chord = (st.vortex_fraction, st.control_fraction)
     undeflected = {s: st.grid(s) for s in sides}
     right = {s: deflect_grid(st, undeflected[s], s, aircraft.controls, halves["right"])
@@ -101,7 +104,8 @@ def vortex_lattice(aircraft: Aircraft, n_chord: int | None = None, n_span: int |
     halves = half_deflections(aircraft, check_deflections(aircraft, deflections))
     out = []
     for surface in aircraft.surfaces:
-        for piece in _pieces(aircraft, surface, ("camber",), n_chord, n_span, halves):
+        for piece in _pieces(aircraft, surface, ("camber",), n_chord, n_span, halves,
+                             lattice=True):
             out.append(LatticeSurface(piece.name, piece.grids["camber"], piece.strip_centre,
                                       *piece.chord_fractions))
     return Lattice(tuple(out))

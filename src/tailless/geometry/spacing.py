@@ -14,10 +14,7 @@ from ..errors import InputError
 
 def spaced(n: int, parameter: float = 1.0) -> np.ndarray:
     """n + 1 increasing node fractions from 0 to 1 for n intervals."""
-    if int(n) != n or n < 1:
-        raise InputError("panel count", n, "an integer >= 1")
-    if not -3.0 <= parameter <= 3.0:
-        raise InputError("spacing parameter", parameter, "a value in [-3, 3] (AVL convention)")
+    _check(n, parameter)
     t = np.linspace(0.0, 1.0, int(n) + 1)
     equal = t
     cosine = 0.5 * (1.0 - np.cos(np.pi * t))
@@ -40,7 +37,7 @@ def lattice_chord_points(n: int, parameter: float = 1.0
     (pi / 2) / (4n + 1) in x = 1 - cos theta (or sin theta for negative parameters).
     Returns (nodes (n + 1,) from 0 to 1, vortices (n,), control points (n,)) as chord fractions.
     """
-    spaced(n, parameter)                          # the same checks
+    _check(n, parameter)
     i = np.arange(int(n), dtype=float)
     sub = np.stack([4 * i, 4 * i + 1, 4 * i + 3])  # node, vortex, control point of each panel
     equal = sub / (4 * n)
@@ -51,6 +48,13 @@ def lattice_chord_points(n: int, parameter: float = 1.0
     nodes = np.append(x[0], 1.0)
     nodes[0] = 0.0
     return nodes, x[1], x[2]
+
+
+def _check(n: int, parameter: float) -> None:
+    if int(n) != n or n < 1:
+        raise InputError("panel count", n, "an integer >= 1")
+    if not -3.0 <= parameter <= 3.0:
+        raise InputError("spacing parameter", parameter, "a value in [-3, 3] (AVL convention)")
 
 
 def _blend(parameter: float, equal, cosine, sine):

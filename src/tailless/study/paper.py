@@ -32,6 +32,7 @@ EFFECTORS = ("amt_right", "dlef_right", "ssd_right")
 EFFECTOR_DEFLECTION_DEG = 30.0
 PITCH = {"elevon_left": 1.0, "elevon_right": 1.0}
 CROSS_CHECK = "trim"   # the condition at which the other fidelity's derivatives are computed
+TABLE2_ALPHA = 3.76
 
 
 def pitch_allocation(aircraft) -> dict | None:
@@ -47,7 +48,7 @@ def pitch_allocation(aircraft) -> dict | None:
         return symmetric
     pairs = {c.name: 1.0 for c in flaps if c.side in ("left", "right")}
     return pairs or None
-TABLE2_ALPHA = 3.76
+
 
 # the paper's numbers (METHOD.md section 8)
 PAPER = {
