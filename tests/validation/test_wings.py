@@ -23,6 +23,7 @@ import numpy as np
 import pytest
 
 import tailless as tl
+from tailless.frames import geometry_to_body, vector_geometry_to_body
 from tests.conftest import rectangular_wing
 from tests.validation.wings import delta_wing, elliptic_wing, swept_wing
 
@@ -185,12 +186,13 @@ def test_roll_side_force_off_the_tip_caps_is_the_lattices_suction():
     p_hat = 0.01
     level, rolling = tl.solve(wing, [cond, cond.replace(p=p_hat * 2 * cond.V / b)], "panel")
     mesh = level.mesh
-    force = -((rolling.surface["cp"] - level.surface["cp"]) * mesh.areas)[:, None] \
-        * mesh.normals / area / p_hat                          # geometry axes, per p hat
-    arm = mesh.centroids - np.asarray(wing.reference.point)
+    force = vector_geometry_to_body(
+        -((rolling.surface["cp"] - level.surface["cp"]) * mesh.areas)[:, None] * mesh.normals
+    ) / area / p_hat                                           # body axes, per p hat
+    arm = geometry_to_body(mesh.centroids, wing.reference.point)
     off_caps = np.abs(mesh.normals[:, 1]) < 0.9
-    cy_p = force[off_caps, 1].sum()                            # y is the same in body axes
-    cn_p = -np.cross(arm, force)[off_caps, 2].sum() / b        # body z = -geometry z
+    cy_p = force[off_caps, 1].sum()
+    cn_p = np.cross(arm, force)[off_caps, 2].sum() / b
     lattice = tl.derivatives(swept_wing(45.0), cond, "vlm", controls=(),
                              trailing_legs=False).body
     assert cy_p == pytest.approx(lattice["CY_p"], rel=0.12)
