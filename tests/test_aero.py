@@ -197,6 +197,13 @@ def test_panels_target_and_result_contents(ice):
     (dict(panels=3, fidelity="vlm"), "panels: got 3"),
     (dict(panels=500, n_chord=4), "not both"),
     (dict(viscous=-1.0), "viscous"),
+    (dict(n_chord=0), "n_chord: got 0; expected a whole number >= 1"),
+    (dict(n_span=2.5), "n_span: got 2.5"),
+    (dict(n_chord="8"), "n_chord: got '8'"),
+    (dict(fidelity="panel", n_chord=6, n_span=6, wake_length=0.0), "wake_length: got 0.0"),
+    # a dense system larger than any machine's memory (24 N^2 bytes): refused before meshing
+    (dict(panels=10**9), r"panels: got 1000000000; expected at most [\d,]+ unknowns"),
+    (dict(n_chord=10**5, n_span=10**5), r"n_chord 100000 x n_span 100000: got 10000000000"),
 ])
 def test_solver_errors(ice, bad, message):
     kw = dict(fidelity="vlm")
@@ -215,6 +222,20 @@ def test_mach_and_control_errors(ice):
         tl.solve(ice, fc(deflections={"rudder": 0.1}), "vlm")
     with pytest.raises(tl.InputError, match="condition"):
         tl.solve(ice, "alpha=3", "vlm")
+
+
+def test_rates_and_aircraft_errors(ice):
+    # at q = 20 rad/s (q c / 2V = 0.86) the foremost control points of this 6 x 6 mesh, 5.7 m
+    # ahead of the reference point, move at 1.1 times the flight speed (102 m/s)
+    for fid in ("vlm", "panel"):
+        with pytest.raises(tl.InputError, match=r"body rates \(p, q, r\): got \(0.0, 20.0, "
+                                                r"0.0\); expected .* up to 1.1\d* times"):
+            tl.solve(ice, fc(q=20.0), fid, n_chord=6, n_span=6)
+    assert tl.solve(ice, fc(q=1.0), "vlm", n_chord=6, n_span=6).Cm < 0   # a damped rate passes
+    with pytest.raises(tl.InputError, match="aircraft: got 'NoneType'; expected an Aircraft"):
+        tl.solve(None, fc(), "vlm")
+    with pytest.raises(tl.InputError, match="n_span: got -1"):
+        tl.vortex_lattice(ice, 6, -1)
 
 
 def test_image_plane_is_refused(ice):

@@ -59,7 +59,7 @@ def test_solve_table_and_errors():
     assert result.exit_code == 2 and "needs --fidelity panel" in result.output
 
 
-def test_derivatives_and_modes_commands():
+def test_derivatives_and_modes_commands(tmp_path):
     result = runner.invoke(app, ["derivatives", "--alpha", "4", "--panels", "300", "--json"])
     assert result.exit_code == 0, result.output
     start = result.output.index("{")
@@ -69,8 +69,11 @@ def test_derivatives_and_modes_commands():
     assert result.exit_code == 0, result.output
     for word in ("short period", "Dutch roll", "spiral", "Cn_beta", "MIL-F-8785C"):
         assert word in result.output
-    result = runner.invoke(app, ["modes", "--category", "Z", "--panels", "300"])
-    assert result.exit_code == 2 and "category: got 'Z'" in result.output
+    # a bad category is refused before anything is computed (the study's after a minute)
+    for command in (["modes", "--panels", "300"], ["study", "--out", str(tmp_path / "s")]):
+        result = runner.invoke(app, command + ["--category", "Z"])
+        assert result.exit_code == 2 and "'--category': got 'Z'" in result.output
+    assert not (tmp_path / "s").exists()
 
 
 def test_trailing_legs_toggle():

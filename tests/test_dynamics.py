@@ -204,6 +204,8 @@ def test_trim_level_and_infeasible():
     assert not slow.feasible and "outside" in slow.reason
     with pytest.raises(tl.InputError, match="pitch"):
         tl.trim(ICE, cond)
+    with pytest.raises(tl.InputError, match="pitch: got {}; expected at least one control"):
+        tl.trim(ICE, cond, pitch={})
     der = tl.derivatives(ICE, t.condition, "vlm", n_chord=8, n_span=10)
     # the balance is linear in beta, so a sideslip either way needs opposite deflections; the
     # right AMT deflects one way only (0 to 60 deg), so it holds one of the two sideslips and

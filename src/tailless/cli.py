@@ -19,7 +19,7 @@ from rich.table import Table
 
 from .aero.solve import solve as solve_case
 from .derivatives.compute import derivatives as compute_derivatives
-from .dynamics.handling import handling_qualities
+from .dynamics.handling import CATEGORIES, handling_qualities
 from .dynamics.linear import linearize
 from .dynamics.static import static_stability
 from .conditions import FlightCondition
@@ -54,6 +54,18 @@ PanelsOption = Annotated[Optional[int], typer.Option(
     help="About this many panels (vortices for the VLM).")]
 MethodOption = Annotated[str, typer.Option(help="linear (exact sensitivities) or fd.")]
 JsonOption = Annotated[bool, typer.Option("--json", help="Print JSON only.")]
+
+
+def _category(value: str) -> str:
+    """The --category value, checked before any computation."""
+    if value not in CATEGORIES:
+        raise typer.BadParameter(f"got {value!r}; expected one of {', '.join(CATEGORIES)} "
+                                 "(MIL-F-8785C flight phases)")
+    return value
+
+
+CategoryOption = Annotated[str, typer.Option(
+    callback=_category, help="MIL-F-8785C flight-phase category A, B or C.")]
 WakeOption = Annotated[str, typer.Option(
     help="Panel-method wake: freestream (along the flow) or x (one factorization for all "
          "alphas).")]
@@ -290,8 +302,7 @@ def modes(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vlm",
           temperature: TemperatureOption = None, panels: PanelsOption = None,
           method: MethodOption = "linear", trailing_legs: TrailingLegsOption = True,
           gamma: Annotated[float, typer.Option(help="Flight-path angle [deg].")] = 0.0,
-          category: Annotated[str, typer.Option(
-              help="MIL-F-8785C flight-phase category A, B or C.")] = "A",
+          category: CategoryOption = "A",
           as_json: JsonOption = False):
     """Linear model, modes, static criteria and handling qualities at one condition (the
     aircraft's mass properties; give the trimmed alpha)."""
@@ -385,8 +396,7 @@ def study(aircraft: AircraftOption = "ice101",
           scheduler: Annotated[Optional[str], typer.Option(
               help="Dask scheduler address (tcp://host:port) instead of local workers.")] = None,
           quick: Annotated[bool, typer.Option(help="Coarse mesh (about 800 panels).")] = False,
-          category: Annotated[str, typer.Option(
-              help="MIL-F-8785C flight-phase category.")] = "A"):
+          category: CategoryOption = "A"):
     """The paper's study on an aircraft: cases (stored, resumable, in parallel), trim,
     derivatives, modes and handling qualities, and a report in OUT/index.html."""
     def body():

@@ -13,6 +13,7 @@ import math
 import numpy as np
 
 from ..conditions import FlightCondition
+from ..errors import InputError
 from ..frames import vector_geometry_to_body
 from ..geometry.aircraft import Reference
 from .result import Coefficients, wind_axes
@@ -31,9 +32,21 @@ def rates_geometry(condition: FlightCondition) -> np.ndarray:
 
 
 def relative_wind(points, condition: FlightCondition, reference: Reference) -> np.ndarray:
-    """(N, 3) relative wind [m/s] at points (N, 3) of the aircraft, geometry axes."""
+    """(N, 3) relative wind [m/s] at points (N, 3) of the aircraft, geometry axes. Refuses body
+    rates that move a point as fast as the aircraft flies (reversed flow: outside a steady
+    potential-flow solution)."""
     r = np.asarray(points, dtype=float) - np.asarray(reference.point)
-    return freestream_geometry(condition) - np.cross(rates_geometry(condition), r)
+    turning = np.cross(rates_geometry(condition), r)
+    fastest = float(np.sqrt((turning**2).sum(axis=1)).max(initial=0.0)) / condition.V
+    if fastest >= 1.0:
+        v2 = 2.0 * condition.V
+        hats = (condition.p * reference.span / v2, condition.q * reference.chord / v2,
+                condition.r * reference.span / v2)
+        raise InputError("body rates (p, q, r)", (condition.p, condition.q, condition.r),
+                         "rates under which every point of the aircraft moves slower than it "
+                         f"flies (here up to {fastest:.3g} times the flight speed; rate hats "
+                         "p b/2V, q c/2V, r b/2V = " + ", ".join(f"{h:.3g}" for h in hats) + ")")
+    return freestream_geometry(condition) - turning
 
 
 def motion_direction_body(condition: FlightCondition) -> np.ndarray:

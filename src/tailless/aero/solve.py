@@ -16,6 +16,8 @@ lattice's legs leave its trailing edge along x, as AVL's.
 
 from __future__ import annotations
 
+import math
+import os
 from collections.abc import Callable, Sequence
 from typing import Literal
 
@@ -24,7 +26,7 @@ import numpy as np
 from ..conditions import FlightCondition
 from ..errors import InputError
 from ..geometry.aircraft import Aircraft
-from ..geometry.meshing import panel_mesh, vortex_lattice
+from ..geometry.meshing import check_counts, panel_mesh, vortex_lattice
 from .kinematics import freestream_geometry
 from .panel.solver import PanelSolver
 from .result import AeroResult
@@ -35,12 +37,33 @@ Fidelity = Literal["vlm", "panel", "euler", "rans"]
 FIDELITIES = ("vlm", "panel", "euler", "rans")
 WAKES = ("freestream", "x")
 MIN_CHORDWISE = 6   # panels per side: room for the hinge lines of a control-rich station
+DENSE_COPIES = 3    # N x N float64 arrays alive at the peak of a solve (influence matrices, LU;
+                    # measured: 2.4 at 8,000 panels and at 8,000 vortices)
+
+
+def resolution(aircraft: Aircraft, fidelity: str, panels: int | None = None,
+               n_chord: int | None = None, n_span: int | None = None) -> tuple:
+    """(n_chord, n_span) of a solve: the counts given (None: the surfaces' own), or those for
+    about ``panels`` panels; refuses anything but an Aircraft, and panels given with counts."""
+    if not isinstance(aircraft, Aircraft):
+        raise InputError("aircraft", type(aircraft).__name__,
+                         "an Aircraft (tl.ice101(), tl.Aircraft.from_file(...))")
+    check_counts(n_chord, n_span)
+    if n_chord is not None and n_span is not None:   # a lower bound, before meshing
+        check_system_size(n_chord * n_span * (2 if fidelity == "panel" else 1),
+                          f"panels of n_chord {n_chord} x n_span {n_span}")
+    if panels is None:
+        return n_chord, n_span
+    if n_chord is not None or n_span is not None:
+        raise InputError("panels", panels, "either panels or n_chord/n_span, not both")
+    return resolution_for(aircraft, panels, fidelity)
 
 
 def resolution_for(aircraft: Aircraft, panels: int, fidelity: str) -> tuple[int, int]:
     """(n_chord, n_span) giving about ``panels`` panels (vortices for the VLM)."""
     if int(panels) != panels or panels < 16:
         raise InputError("panels", panels, "an integer >= 16")
+    check_system_size(panels, "panels")
     surf = aircraft.surfaces[0]
     ratio = surf.n_chord / surf.n_span
 
@@ -85,10 +108,7 @@ def solve(aircraft: Aircraft, condition: FlightCondition | Sequence[FlightCondit
                          "a FlightCondition or a sequence of them")
     check_fidelity(fidelity, vortex_lift, trailing_legs)
     check_wake(wake)
-    if panels is not None:
-        if n_chord is not None or n_span is not None:
-            raise InputError("panels", panels, "either panels or n_chord/n_span, not both")
-        n_chord, n_span = resolution_for(aircraft, panels, fidelity)
+    n_chord, n_span = resolution(aircraft, fidelity, panels, n_chord, n_span)
     groups: dict = {}
     along_flow = fidelity == "panel" and wake == "freestream"
     for k, c in enumerate(conditions):
@@ -138,6 +158,19 @@ def check_wake(wake: str) -> None:
         raise InputError("wake", wake, f"one of {', '.join(WAKES)}")
 
 
+def check_system_size(n: int, field: str) -> None:
+    """Refuse a dense system of ``n`` unknowns that would not fit in this machine's memory."""
+    try:
+        memory = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+    except (AttributeError, ValueError, OSError):
+        return  # no sysconf (Windows): let numpy report it
+    need = DENSE_COPIES * 8 * n * n
+    if need > memory:
+        raise InputError(field, n, f"at most {math.isqrt(memory // (8 * DENSE_COPIES)):,} "
+                         f"unknowns on this machine: the dense system of {n:,} needs about "
+                         f"{need / 1e9:.0f} GB, the machine has {memory / 1e9:.0f} GB")
+
+
 def build_solver(aircraft: Aircraft, condition: FlightCondition, fidelity: str, *,
                  n_chord=None, n_span=None, vortex_lift=False, viscous=False,
                  wake_length=50.0, wake="freestream", trailing_legs=True):
@@ -150,6 +183,7 @@ def build_solver(aircraft: Aircraft, condition: FlightCondition, fidelity: str, 
     else:
         mesh = panel_mesh(aircraft, n_chord, n_span, deflections)
         heights = lateral_centroid_height(mesh)
+    check_system_size(mesh.n_panels, f"panels of the mesh (n_chord {n_chord}, n_span {n_span})")
     profile = _profile_drag(aircraft, condition, mesh, viscous, heights, fidelity)
     if fidelity == "vlm":
         return VortexLatticeSolver(aircraft, mesh, condition.M, vortex_lift, profile,

@@ -23,7 +23,7 @@ import numpy as np
 
 from ..aero.result import AeroResult
 from ..aero.sensitivity import FLOW_VARIABLES
-from ..aero.solve import build_solver, check_fidelity, check_wake, resolution_for
+from ..aero.solve import build_solver, check_fidelity, check_wake, resolution
 from ..conditions import FlightCondition
 from ..errors import InputError
 from ..geometry.aircraft import Aircraft
@@ -84,8 +84,7 @@ def derivatives(aircraft: Aircraft, condition: FlightCondition, fidelity: str = 
     check_fidelity(fidelity, vortex_lift, trailing_legs)
     if method not in ("linear", "fd"):
         raise InputError("method", method, "'linear' or 'fd'")
-    if panels is not None:
-        n_chord, n_span = resolution_for(aircraft, panels, fidelity)
+    n_chord, n_span = resolution(aircraft, fidelity, panels, n_chord, n_span)
     controls = aircraft.control_names if controls is None else tuple(controls)
     for name in controls:
         aircraft.control_parts(name)

@@ -31,6 +31,9 @@ from dataclasses import dataclass
 from ..errors import InputError
 from .modes import ModeSet
 
+CATEGORIES = ("A", "B", "C")   # MIL-F-8785C flight phases: nonterminal precision, nonterminal
+                               # gradual, terminal
+
 SP_ZETA = {"A": ((0.35, 1.30), (0.25, 2.00), (0.15, math.inf)),
            "B": ((0.30, 2.00), (0.20, 2.00), (0.15, math.inf)),
            "C": ((0.35, 1.30), (0.25, 2.00), (0.15, math.inf))}
@@ -66,12 +69,17 @@ def _first(levels):
     return 4
 
 
+def check_category(category: str) -> None:
+    """Refuse anything but MIL-F-8785C's flight-phase categories A, B and C."""
+    if category not in CATEGORIES:
+        raise InputError("category", category, "'A', 'B' or 'C' (MIL-F-8785C flight phases)")
+
+
 def handling_qualities(modes: ModeSet, category: str = "A", n_alpha: float | None = None
                        ) -> list[Verdict]:
     """Levels for each mode (module docstring). ``n_alpha``: load factor per radian of alpha,
     n/alpha = q S CL_alpha / (m g) [g/rad], for the CAP criterion."""
-    if category not in ("A", "B", "C"):
-        raise InputError("category", category, "'A', 'B' or 'C' (MIL-F-8785C flight phases)")
+    check_category(category)
     out = []
     sp = modes.by_name("short period")
     if sp is None:

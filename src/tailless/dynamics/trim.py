@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..aero.solve import build_solver, check_fidelity, resolution_for
+from ..aero.solve import build_solver, check_fidelity, resolution
 from ..conditions import G0, FlightCondition
 from ..derivatives.table import StabilityDerivatives
 from ..errors import InputError
@@ -80,6 +80,7 @@ def trim(aircraft: Aircraft, condition: FlightCondition, mass: MassProperties | 
          panels=None, g: float = G0) -> TrimResult:
     """Symmetric trim at the speed and atmosphere of ``condition`` (module docstring)."""
     check_fidelity(fidelity)
+    n_chord, n_span = resolution(aircraft, fidelity, panels, n_chord, n_span)
     mass = mass or aircraft.mass
     if mass is None:
         raise InputError("mass", None, "MassProperties (the aircraft has none)")
@@ -88,8 +89,8 @@ def trim(aircraft: Aircraft, condition: FlightCondition, mass: MassProperties | 
                          "{'elevon_left': 1, 'elevon_right': 1}")
     for name in pitch:
         aircraft.control_parts(name)
-    if panels is not None:
-        n_chord, n_span = resolution_for(aircraft, panels, fidelity)
+    if not any(pitch.values()):
+        raise InputError("pitch", pitch, "at least one control with a nonzero gain")
     opts = dict(n_chord=n_chord, n_span=n_span)
     ref = aircraft.reference
     cl_req = mass.mass * g * math.cos(gamma) / (condition.dynamic_pressure * ref.area)

@@ -12,6 +12,7 @@ triangles.
 
 from __future__ import annotations
 
+import numbers
 from collections.abc import Mapping
 from dataclasses import dataclass
 
@@ -20,13 +21,23 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
 
-from ..errors import MeshError
+from ..errors import InputError, MeshError
 from .aircraft import Aircraft, LiftingSurface
 from .deflect import check_deflections, deflect_grid, half_deflections
 from .mesh import EdgeSet, Lattice, LatticeSurface, SurfaceMesh
 from .stations import Side, sample_surface
 
 _MERGE_TOL = 1e-9  # nodes closer than this times the piece size are one node
+
+
+def check_counts(n_chord, n_span) -> None:
+    """Refuse panel counts that are not None (the surfaces' own) or whole numbers >= 1."""
+    for name, n in (("n_chord", n_chord), ("n_span", n_span)):
+        if n is None:
+            continue
+        if isinstance(n, bool) or not isinstance(n, numbers.Real) or not np.isfinite(n) \
+                or int(n) != n or n < 1:
+            raise InputError(name, n, "a whole number >= 1, or None for the surfaces' own count")
 
 
 @dataclass(frozen=True)
@@ -78,6 +89,7 @@ def panel_mesh(aircraft: Aircraft, n_chord: int | None = None, n_span: int | Non
     override the surfaces' own counts); deflections: control name -> angle [rad];
     leading_edge_separation: also list the leading edges as wake-shedding edges.
     """
+    check_counts(n_chord, n_span)
     halves = half_deflections(aircraft, check_deflections(aircraft, deflections))
     for surface in aircraft.surfaces:
         thin = [k for k, sec in enumerate(surface.sections) if sec.airfoil.thickness_ratio <= 0]
@@ -101,6 +113,7 @@ def panel_mesh(aircraft: Aircraft, n_chord: int | None = None, n_span: int | Non
 def vortex_lattice(aircraft: Aircraft, n_chord: int | None = None, n_span: int | None = None,
                    deflections: Mapping[str, float] | None = None) -> Lattice:
     """The camber-surface lattice of ``aircraft`` (arguments as :func:`panel_mesh`)."""
+    check_counts(n_chord, n_span)
     halves = half_deflections(aircraft, check_deflections(aircraft, deflections))
     out = []
     for surface in aircraft.surfaces:

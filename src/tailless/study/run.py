@@ -8,7 +8,7 @@ import time
 from pathlib import Path
 
 from ..derivatives.table import StabilityDerivatives
-from ..dynamics.handling import handling_qualities
+from ..dynamics.handling import check_category, handling_qualities
 from ..dynamics.linear import linearize
 from ..dynamics.static import static_stability
 from ..errors import InputError, TaillessError
@@ -63,6 +63,7 @@ def run_study(aircraft: Aircraft, out: str | Path, fidelity: str = "panel", work
     if aircraft.mass is None:
         raise InputError("aircraft.mass", None, "mass properties (the study trims the aircraft "
                          "and computes its modes)")
+    check_category(category)
     out = Path(out)
     t0 = time.perf_counter()
     resolution = _resolution(fidelity, quick)

@@ -44,7 +44,7 @@ from scipy.sparse import csc_matrix
 from scipy.sparse.linalg import LinearOperator, gmres, splu
 
 from ...conditions import FlightCondition
-from ...errors import TaillessError
+from ...errors import InputError, TaillessError
 from ...geometry.aircraft import Aircraft
 from ...geometry.mesh import SurfaceMesh
 from .. import kernels
@@ -84,6 +84,9 @@ class PanelSolver:
         if aircraft.z_symmetry != 0:
             raise TaillessError("the panel method does not model AVL's z image plane "
                                 f"(z_symmetry = {aircraft.z_symmetry})")
+        if not (np.isfinite(wake_length) and wake_length > 0):
+            raise InputError("wake_length", wake_length, "a positive length in reference spans "
+                             "(default 50: its far end then changes CL below 1e-3)")
         self.aircraft, self.mesh, self.mach = aircraft, mesh, mach
         self.beta = b = pg_beta(mach, "panel")
         self.wake = prescribed_wake(mesh, wake_length * aircraft.reference.span,
