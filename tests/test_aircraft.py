@@ -55,6 +55,23 @@ def test_control_field_checks():
         tl.ControlSurface(**{**base, "kind": "canard"})
 
 
+def test_twist_beyond_a_right_angle_is_refused():
+    with pytest.raises(ValueError, match="twist 95 deg is outside"):
+        tl.Section(leading_edge=(0, 0, 0), chord=1.0, twist=math.radians(95))
+
+
+def test_a_control_may_not_deflect_one_region_twice():
+    flap = dict(name="f", kind="flap", surface="wing", hinge=(0.7, 0.7))
+    # one name over adjacent spans (as AVL files give it, a part per section pair) is fine,
+    # and so are parts on opposite sides
+    rectangular_wing(controls=[tl.ControlSurface(span=(0.0, 1.0), **flap),
+                               tl.ControlSurface(span=(1.0, 1.5), **flap),
+                               tl.ControlSurface(span=(0.0, 1.0), side="left", **flap)])
+    with pytest.raises(ValueError, match=r"two parts on the same side .* overlap"):
+        rectangular_wing(controls=[tl.ControlSurface(span=(0.0, 1.0), side="both", **flap),
+                                   tl.ControlSurface(span=(0.5, 1.5), side="left", **flap)])
+
+
 def test_mass_properties_must_be_physical():
     with pytest.raises(ValueError, match="indefinite"):
         tl.MassProperties(mass=1, Ixx=1, Iyy=2, Izz=2, Ixz=5)

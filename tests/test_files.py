@@ -60,6 +60,8 @@ surfaces:
     assert str(path) in msg
     assert "reference.area: got -5; Input should be greater than 0" in msg
     assert "surfaces.0.sections.1.chord: got 'abc'" in msg
+    # one line per fault: not also "sections: too short" for the section that failed
+    assert len(msg.splitlines()) == 3 and "too_short" not in msg and "at least" not in msg
 
 
 def test_syntax_errors_give_the_line(tmp_path):

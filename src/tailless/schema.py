@@ -81,7 +81,11 @@ def _plain(value: Any) -> Any:
 def validation_problems(err: ValidationError) -> list[str]:
     """One line per problem: ``field.path: got VALUE; why``."""
     lines = []
-    for e in err.errors():
+    errors = err.errors()
+    for e in errors:
+        if e["type"] == "too_short" and any(o["loc"][:len(e["loc"])] == e["loc"]
+                                            and len(o["loc"]) > len(e["loc"]) for o in errors):
+            continue   # a sequence short only because an item inside it failed: said there
         msg = e["msg"].removeprefix("Value error, ")
         if not e["loc"]:   # a whole-object check: its message names the fields itself
             lines.append(f"{err.title}: {msg}")

@@ -70,6 +70,14 @@ class Section(FrozenModel):
     n_span: Annotated[int, Field(ge=1)] | None = None
     span_spacing: Annotated[float, Field(ge=-3, le=3)] | None = None
 
+    @field_validator("twist")
+    @classmethod
+    def _twist_range(cls, v):
+        if not abs(v) < math.pi / 2:
+            raise ValueError(f"twist {math.degrees(v):.6g} deg is outside +-90 deg (the section "
+                             "would face backwards)")
+        return v
+
 
 class LiftingSurface(FrozenModel):
     """A wing, fin or tail from two or more sections ordered root to tip.
@@ -172,8 +180,14 @@ class ControlSurface(FrozenModel):
     @classmethod
     def _limit_order(cls, v):
         if not v[0] <= v[1]:
-            raise ValueError("expected (lower, upper) deflection limits with lower <= upper")
+            raise ValueError("expected (lower, upper) deflection limits with lower <= upper "
+                             f"(here {math.degrees(v[0]):.6g}, {math.degrees(v[1]):.6g} deg)")
         return v
+
+    @property
+    def sides(self) -> frozenset[str]:
+        """The sides it lies on: {"right"}, {"left"} or both."""
+        return frozenset(("left", "right")) if self.side == "both" else frozenset((self.side,))
 
     @model_validator(mode="after")
     def _spoiler_fits(self):
@@ -219,6 +233,13 @@ class Aircraft(FrozenModel):
             if c.span[1] > surf.semispan + 1e-9:
                 raise ValueError(f"control '{c.name}' span ends at {c.span[1]} m, beyond the "
                                  f"end of surface '{surf.name}' ({surf.semispan:.6g} m)")
+        for k, a in enumerate(self.controls):   # one name may move several parts, each once
+            for b in self.controls[k + 1:]:
+                if (a.name == b.name and a.surface == b.surface and a.sides & b.sides
+                        and a.span[0] < b.span[1] and b.span[0] < a.span[1]):
+                    raise ValueError(f"control '{a.name}' has two parts on the same side of "
+                                     f"surface '{a.surface}' whose spans {a.span} and {b.span} "
+                                     "overlap (that region would deflect twice)")
         return self
 
     def surface(self, name: str) -> LiftingSurface:
