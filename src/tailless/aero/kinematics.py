@@ -39,9 +39,7 @@ def relative_wind(points, condition: FlightCondition, reference: Reference) -> n
     turning = np.cross(rates_geometry(condition), r)
     fastest = float(np.sqrt((turning**2).sum(axis=1)).max(initial=0.0)) / condition.V
     if fastest >= 1.0:
-        v2 = 2.0 * condition.V
-        hats = (condition.p * reference.span / v2, condition.q * reference.chord / v2,
-                condition.r * reference.span / v2)
+        hats = condition.nondimensional_rates(reference.span, reference.chord)
         raise InputError("body rates (p, q, r)", (condition.p, condition.q, condition.r),
                          "rates under which every point of the aircraft moves slower than it "
                          f"flies (here up to {fastest:.3g} times the flight speed; rate hats "
