@@ -215,6 +215,19 @@ def test_body_is_skipped_with_a_warning():
     assert len(ac.surfaces) == 2 and any("BODY" in str(w.message) for w in caught)
 
 
+def test_separate_components_are_warned_of():
+    # AVL gives every SURFACE without COMPONENT its own component and smooths the vortices of
+    # one component seen from another with a core; tailless joins them (validation:
+    # test_vertical_surfaces_against_avl)
+    with pytest.warns(UserWarning, match=r"2 AVL components \(Wing; Fin\)"):
+        parse_avl(SAMPLE)
+    joined = SAMPLE.replace("Fin\n6 1.0 5 1.0\n", "Fin\n6 1.0 5 1.0\nCOMPONENT\n1\n")
+    assert joined != SAMPLE
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        parse_avl(joined)
+
+
 def test_meshes_build_with_deflections():
     ac = parse_avl(SAMPLE)
     m = tl.panel_mesh(ac, deflections={"flap": math.radians(20), "rudder": math.radians(10)})

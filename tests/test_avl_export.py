@@ -35,7 +35,8 @@ def test_ice101_round_trip(tmp_path):
         text = avl_text(ice)
     assert sorted(str(w.message).split("'")[1] for w in record) == ["ssd_left", "ssd_right"]
     assert all("has no AVL counterpart" in str(w.message) for w in record)
-    assert text.count("SURFACE") == 2 and "COMPONENT" in text and "ssd_right" not in text
+    assert text.count("SURFACE") == 2 and "ssd_right" not in text
+    assert text.count("COMPONENT\n1\n") == 2   # one component: no AVL core between them
     _, back = export_and_read(ice, tmp_path)
     deflected = COND.replace(deflections={"elevon_right": tl.deg(5.0), "dlef_left": tl.deg(10.0)})
     for cond, rel in ((COND, 3e-4), (COND.replace(beta=tl.deg(3.0), p=0.05), 3e-4),

@@ -17,7 +17,7 @@ import pytest
 
 import tailless as tl
 from tests.validation.wings import (AVL_DERIVATIVES, avl_rectangle, avl_swept,
-                                    elliptic_wing, run_avl)
+                                    avl_with_vertical_surfaces, elliptic_wing, run_avl)
 
 pytest.importorskip("optvl", reason="optvl (AVL) is in the 'test' extra")
 
@@ -85,6 +85,38 @@ def test_washed_out_wings_against_avl(tmp_path, text):
     theirs, ours = both(tmp_path, text, 4.0, 0.0)
     for name in ("CL", "CL_alpha", "Cl_p"):
         assert ours[name] == pytest.approx(theirs[name], rel=2e-3), name
+
+
+@pytest.mark.parametrize("kind", ["fin", "winglets"])
+@pytest.mark.parametrize("trailing_legs", [False, True])
+def test_vertical_surfaces_against_avl(tmp_path, kind, trailing_legs):
+    # a centreline fin behind the wing, and winglets standing on its tips, in one AVL
+    # COMPONENT (no vortex core between the surfaces, as ours). Measured (ours / AVL), fin
+    # without the legs' forces: CY_beta -0.27331 / -0.27330, Cn_beta 0.07867 / 0.07868, CY_p
+    # 0.09172 / 0.09171, CY_r 0.18244 / 0.18245; winglets: CL 0.30142 / 0.30139, CY_beta
+    # -0.30998 / -0.30995, Cl_beta -0.13112 / -0.13110, CY_p -0.13507 / -0.13504 (with the legs'
+    # forces as close). With each SURFACE its own component AVL's core (two strip widths) parts
+    # the two: fin CY_beta -0.2768, CY_p 0.0842; winglets CL 0.2826 (6 % below), Cl_beta -0.0638
+    theirs, ours = both(tmp_path, avl_with_vertical_surfaces(kind), 4.0, 0.0, trailing_legs)
+    for name in ("CL", *AVL_DERIVATIVES):
+        assert ours[name] == pytest.approx(theirs[name], rel=2e-3, abs=5e-5), name
+
+
+def test_rudder_against_avl(tmp_path):
+    # control derivatives of the fin's rudder at alpha 0, 40 chordwise panels on the fin,
+    # measured (ours / AVL, per rad, stability axes): CY -0.19443 / -0.19429, Cl -0.01744 /
+    # -0.01743, Cn 0.06136 / 0.06131. At 10 chordwise panels the two part by 1.1 % (the hinge
+    # at 70 % chord between panels); at alpha 4 deg by 1.35 % at 40: our deflected fin moves in
+    # the wing's flow field, where AVL tilts the normals of its flat lattice
+    path = tmp_path / "fin.avl"
+    path.write_text(avl_with_vertical_surfaces("fin", n_chord_fin=40))
+    avl = run_avl(path, 0.0, 0.0).get_control_stab_derivs()
+    ours = tl.derivatives(tl.Aircraft.from_file(path),
+                          tl.FlightCondition(mach=0.02, alpha=0.0, altitude=0.0), "vlm",
+                          controls=("rudder",), trailing_legs=False)
+    for name, key in (("CY", "dCY"), ("Cl", "dCl'"), ("Cn", "dCn'")):
+        per_rad = float(avl[f"{key}/drudder"]) * 180.0 / math.pi   # AVL: per degree
+        assert ours[f"{name}_rudder"] == pytest.approx(per_rad, rel=2e-3), name
 
 
 def test_elliptic_wing_against_avl(tmp_path):

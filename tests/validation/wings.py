@@ -80,6 +80,26 @@ def avl_swept(n_chord: int = 12, n_span: int = 20, tip_z: float = 0.175,
                     n_chord, n_span)
 
 
+def avl_with_vertical_surfaces(kind: str, n_chord_fin: int = 10, one_component: bool = True
+                               ) -> str:
+    """The swept, tapered wing of :func:`avl_swept` (flat) with vertical surfaces: ``"fin"``, a
+    centreline fin behind the wing (0.8 m high, leading edge swept 26.6 deg, taper 0.58) with a
+    full-span rudder aft of 70 % chord; ``"winglets"``, a winglet (0.5 m high, chord 0.5 to
+    0.3 m) standing on each tip. ``one_component``: every SURFACE in AVL's COMPONENT 1 (else each
+    its own, where AVL smooths the others' vortices with a core)."""
+    text = avl_swept(tip_z=0.0).replace("wing\n12 1.0 20 1.0\n", "wing\n12 1.0 20 1.0\n"
+                                        + ("COMPONENT\n1\n" if one_component else ""))
+    component = "COMPONENT\n1\n" if one_component else ""
+    if kind == "fin":
+        rudder = "CONTROL\nrudder 1.0 0.7 0.0 0.0 0.0 1.0\n"
+        return (text + f"SURFACE\nfin\n{n_chord_fin} 1.0 12 1.0\n{component}"
+                f"SECTION\n1.2 0.0 0.0 0.6 0.0\n{rudder}SECTION\n1.6 0.0 0.8 0.35 0.0\n{rudder}")
+    if kind == "winglets":
+        return (text + f"SURFACE\nwinglet\n8 1.0 8 1.0\n{component}YDUPLICATE\n0.0\n"
+                "SECTION\n1.0 2.0 0.0 0.5 0.0\nSECTION\n1.3 2.0 0.5 0.3 0.0\n")
+    raise ValueError(kind)
+
+
 def run_avl(path, alpha_deg: float, mach: float, trailing_legs: bool = False):
     """AVL 3.40 (optvl's OVLSolver) run on the AVL file ``path`` at alpha [deg] and Mach: the
     solver, its forces and derivatives ready to read. ``trailing_legs``: AVL's ``T`` option

@@ -1,7 +1,8 @@
 """Import of AVL geometry files (.avl; Drela & Youngren, AVL 3.x User Primer).
 
 Read: the header (title; Mach; iYsym iZsym Zsym; Sref Cref Bref; Xref Yref Zref; optional CDp),
-and SURFACE blocks with COMPONENT/INDEX, YDUPLICATE, SCALE, TRANSLATE, ANGLE,
+and SURFACE blocks with COMPONENT/INDEX (AVL's vortex core between components is not
+modelled: a warning says so where there are several), YDUPLICATE, SCALE, TRANSLATE, ANGLE,
 Nchord/Cspace[/Nspan/Sspace], SECTION (Xle Yle Zle Chord Ainc [Nspan Sspace]), NACA, AIRFOIL
 (inline coordinates), AFILE (coordinate file relative to the .avl file), CONTROL (name gain
 Xhinge XYZhvec SgnDup), and comments (``#`` or ``!``, whole-line or trailing). A section
@@ -71,6 +72,7 @@ class _RawSurface:
     scale: tuple[float, float, float] = (1.0, 1.0, 1.0)
     translate: tuple[float, float, float] = (0.0, 0.0, 0.0)
     angle: float = 0.0
+    component: int | None = None
     sections: list[_RawSection] = field(default_factory=list)
 
 
@@ -106,6 +108,7 @@ def parse_avl(text: str, source: str = "<avl>", base_dir: Path | None = None) ->
         raise FileFormatError(f"{source}: iYsym = -1 (antisymmetric flow about y = 0) is not "
                               "supported; give the whole geometry (iYsym = 0) or iYsym = 1")
     surfaces = _surfaces(reader, source, base_dir or Path("."))
+    _warn_components(surfaces, source)
     built, controls = [], []
     for s in surfaces:
         surface, parts = _build_surface(s, iysym == 1, source)
@@ -119,6 +122,23 @@ def parse_avl(text: str, source: str = "<avl>", base_dir: Path | None = None) ->
         return build(Aircraft, data, source)
     except SchemaError as err:
         raise FileFormatError(str(err)) from None
+
+
+def _warn_components(surfaces: list[_RawSurface], source: str) -> None:
+    """Warn where AVL would see several components (a SURFACE without COMPONENT is its own):
+    AVL smooths one component's vortices seen from another with a core (two strip widths by
+    default), tailless does not, so the two differ where a surface joins another or lies in
+    its wake (a winglet on its own component: CL 6 % below the joined lattice, in
+    tests/validation/test_avl_reference.py)."""
+    groups: dict[int, list[str]] = {}
+    for k, s in enumerate(surfaces, start=1):
+        groups.setdefault(s.component if s.component is not None else k, []).append(s.name)
+    if len(groups) > 1:
+        listed = "; ".join(", ".join(names) for names in groups.values())
+        warnings.warn(f"{source}: the surfaces lie in {len(groups)} AVL components ({listed}); "
+                      "tailless joins them all (no vortex core between surfaces), so AVL "
+                      "itself gives this file other numbers where a surface meets another or "
+                      "its wake: put them in one COMPONENT to compare", stacklevel=3)
 
 
 def _first_nonblank(raw: list[str]) -> int:
@@ -214,7 +234,7 @@ def _surfaces(reader: _Reader, source: str, base_dir: Path) -> list[_RawSurface]
 def _surface_keyword(key, line, reader, current, source, base_dir) -> None:
     section = current.sections[-1] if current.sections else None
     if key in ("COMP", "INDE"):
-        reader.numbers(1, "component index")
+        current.component = int(reader.numbers(1, "component index")[0])
     elif key == "YDUP":
         current.ydup = reader.numbers(1, "Ydupl")[0]
     elif key == "SCAL":

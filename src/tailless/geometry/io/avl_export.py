@@ -2,12 +2,12 @@
 so that AVL itself can check our numbers on the same lattice.
 
 Written: the header (title; Mach; iYsym 0, iZsym, Zsym; Sref Cref Bref; Xref Yref Zref; CDp)
-and a SURFACE per surface (Nchord Cspace), a SECTION at every section, control edge and
-blend-zone edge of our own spanwise sampling with that interval's Nspan Sspace (so AVL lays the
-same strips as our lattice), NACA or inline AIRFOIL coordinates (a section inserted between two
-different airfoils gets their blend), and CONTROL lines. A mirrored surface whose controls all
-act on both sides is written once with YDUPLICATE (SgnDup = the duplicate sign); one with
-one-sided controls (the ICE 101's elevons) as two SURFACEs, the left half listed from tip to
+and a SURFACE per surface (Nchord Cspace; all in COMPONENT 1, see :func:`_surface`), a SECTION
+at every section, control edge and blend-zone edge of our own spanwise sampling with that
+interval's Nspan Sspace (so AVL lays the same strips as our lattice), NACA or inline AIRFOIL
+coordinates (a section inserted between two different airfoils gets their blend), and CONTROL
+lines. A mirrored surface whose controls all act on both sides is written once with
+YDUPLICATE (SgnDup = the duplicate sign); one with one-sided controls (the ICE 101's elevons) as two SURFACEs, the left half listed from tip to
 root so that its hinge vectors point along +y like the right half's (AVL deflects positively
 about the hinge vector by the right-hand rule: trailing edge down on both halves, as tailless).
 Kinds: a flap is AVL's Xhinge > 0; a leading-edge flap Xhinge < 0 with the gain's sign turned
@@ -43,7 +43,7 @@ def avl_text(aircraft: Aircraft) -> str:
         if control.kind == "spoiler":
             warnings.warn(f"AVL export: spoiler '{control.name}' has no AVL counterpart; left "
                           "out", stacklevel=2)
-    for index, surface in enumerate(aircraft.surfaces, start=1):
+    for surface in aircraft.surfaces:
         controls = [c for c in aircraft.controls
                     if c.surface == surface.name and c.kind != "spoiler"]
         one_sided = any(c.side != "both" for c in controls)
@@ -56,7 +56,7 @@ def avl_text(aircraft: Aircraft) -> str:
                   if surface.mirrored and one_sided else
                   (("both" if surface.mirrored else "right", surface.name),))
         for half, name in halves:
-            lines += _surface(stations, intervals, controls, half, name, index)
+            lines += _surface(stations, intervals, controls, half, name)
     return "\n".join(lines) + "\n"
 
 
@@ -69,14 +69,15 @@ def write_avl(aircraft: Aircraft, path: str | Path) -> Path:
 
 
 def _surface(st: SurfaceStations, intervals: list, controls: list[ControlSurface], half: str,
-             name: str, component: int) -> list[str]:
+             name: str) -> list[str]:
     """SURFACE block lines for one half ("right": as defined, "left": its mirror image) or both
-    (YDUPLICATE), a SECTION at each end of the stations' ``intervals``. Both halves of a
-    surface are one AVL COMPONENT: AVL smooths the vortices of different components with a
-    core, which would part the halves at their common root."""
+    (YDUPLICATE), a SECTION at each end of the stations' ``intervals``. Every surface is
+    COMPONENT 1: AVL smooths the vortices of one component seen from another with a core
+    (two strip widths by default), which tailless does not; in one component AVL solves the
+    lattice tailless solves (halves joined at their root, a winglet on its wing)."""
     surface = st.surface
     lines = ["", "#" + "=" * 60, "SURFACE", name, "#Nchord Cspace",
-             f"{surface.n_chord} {surface.chord_spacing:g}", "COMPONENT", str(component)]
+             f"{surface.n_chord} {surface.chord_spacing:g}", "COMPONENT", "1"]
     if half == "both":
         lines += ["YDUPLICATE", f"{surface.mirror_plane_y:.9g}"]
     ends = np.concatenate([[0], np.cumsum([n for _, _, n, _ in intervals])])
