@@ -2,12 +2,15 @@
 Goethert's rule, profile-drag correction, factorization reuse, and the errors."""
 
 import math
+import warnings
 
 import numpy as np
 import pytest
 
 import tailless as tl
+from tailless.geometry.io.avl import parse_avl
 from tests.conftest import rectangular_wing
+from tests.validation.wings import avl_wing_and_tail
 
 
 @pytest.fixture(scope="module")
@@ -236,6 +239,26 @@ def test_rates_and_aircraft_errors(ice):
         tl.solve(None, fc(), "vlm")
     with pytest.raises(tl.InputError, match="n_span: got -1"):
         tl.vortex_lattice(ice, 6, -1)
+
+
+def test_a_surface_in_another_wake_plane_is_warned_of():
+    # a tail in its wing's wake plane: the wing's trailing legs pass beside the tail's control
+    # points and the forces depend on where the strips fall (measured Cm_alpha -2.594 / -2.266 /
+    # -1.382 with 7 / 9 / 20 tail strips a side); 0.1 m (a fifth of the tail chord) above it the
+    # lattice converges and nothing is said
+    cond = tl.FlightCondition(mach=0.02, alpha=tl.deg(4.0), altitude=0.0)
+    with pytest.warns(UserWarning, match=r"control point\(s\) of 'tail' lie in the wake of "
+                                         r"'wing', within 0.25 strip widths"):
+        res = tl.solve(parse_avl(avl_wing_and_tail(9, 0.0)), cond, "vlm")
+    assert len(res.settings["warnings"]) == 1
+    cm_alpha = []
+    for strips in (7, 13):
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            der = tl.derivatives(parse_avl(avl_wing_and_tail(strips, 0.1)), cond, "vlm",
+                                 controls=())
+        cm_alpha.append(der["Cm_alpha"])
+    assert cm_alpha[0] == pytest.approx(cm_alpha[1], rel=2e-3)   # measured -2.6099 / -2.6110
 
 
 def test_image_plane_is_refused(ice):

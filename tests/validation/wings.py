@@ -100,6 +100,16 @@ def avl_with_vertical_surfaces(kind: str, n_chord_fin: int = 10, one_component: 
     raise ValueError(kind)
 
 
+def avl_wing_and_tail(n_span_tail: int, z_tail: float) -> str:
+    """The flat wing of :func:`avl_swept` and a horizontal tail (span 1.6 m, chord 0.5 to 0.35 m,
+    leading edge 1.5 m behind the wing's root trailing edge) ``z_tail`` [m] above the wing's
+    plane, ``n_span_tail`` strips a side, both in AVL's COMPONENT 1."""
+    text = avl_swept(tip_z=0.0).replace("wing\n12 1.0 20 1.0\n",
+                                        "wing\n12 1.0 20 1.0\nCOMPONENT\n1\n")
+    return (text + f"SURFACE\ntail\n8 1.0 {n_span_tail} 1.0\nCOMPONENT\n1\nYDUPLICATE\n0.0\n"
+            f"SECTION\n2.5 0.0 {z_tail} 0.5 0.0\nSECTION\n2.8 0.8 {z_tail} 0.35 0.0\n")
+
+
 def run_avl(path, alpha_deg: float, mach: float, trailing_legs: bool = False):
     """AVL 3.40 (optvl's OVLSolver) run on the AVL file ``path`` at alpha [deg] and Mach: the
     solver, its forces and derivatives ready to read. ``trailing_legs``: AVL's ``T`` option

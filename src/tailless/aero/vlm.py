@@ -26,7 +26,10 @@ them; panel method, 4 % section: -0.044 / -0.043 at 24 / 40 panels a side), and 
 -0.048 instead of -0.088 (panel method -0.088 / -0.085). Tested against AVL itself, with and without
 those forces, in ``tests/validation/test_avl_reference.py``.
 Induced drag: Trefftz plane (:mod:`.trefftz`). The influence matrix does not depend on the
-flow angles or rates, so one LU factorization serves every condition at a Mach number.
+flow angles or rates, so one LU factorization serves every condition at a Mach number. A surface
+whose control points lie in another's wake plane, beside its trailing legs, gets unreliable
+forces; the solver says so (:func:`wake_plane_warnings`, in each result's
+``settings["warnings"]``).
 
 Leading-edge suction analogy (Polhamus, NASA TN D-3767, 1966), ``vortex_lift=True``: the
 leading-edge thrust of each chordwise strip, T = -(strip force . chord direction) when T > 0,
@@ -37,11 +40,13 @@ the leading edge, so CN gains Kv sin^2(alpha) for a flat sharp-edged wing.
 from __future__ import annotations
 
 import time
+import warnings
 from functools import cached_property
 
 import numpy as np
 from scipy.linalg import lu_factor, lu_solve
 from scipy.sparse import csr_matrix
+from scipy.spatial import cKDTree
 
 from ..conditions import FlightCondition
 from ..errors import TaillessError
@@ -85,8 +90,11 @@ class VortexLatticeSolver:
         self.trailing_legs = trailing_legs
         self._legs = surface_legs(lattice, rows, is_te, at_a, at_b, trailing_legs)
         at = lattice.control_fractions[:, None]
-        self.control = ((1.0 - self._centre) * (c[:, 0] + at * (c[:, 3] - c[:, 0]))
-                        + self._centre * (c[:, 1] + at * (c[:, 2] - c[:, 1])))
+        edge_a, edge_b = c[:, 0] + at * (c[:, 3] - c[:, 0]), c[:, 1] + at * (c[:, 2] - c[:, 1])
+        self.control = (1.0 - self._centre) * edge_a + self._centre * edge_b
+        self.warnings = wake_plane_warnings(lattice, self.control, edge_a, edge_b, rows, is_te)
+        for text in self.warnings:
+            warnings.warn(text, stacklevel=2)
         normal = np.cross(c[:, 3] - c[:, 1], c[:, 2] - c[:, 0])
         self.normal = normal / np.linalg.norm(normal, axis=1, keepdims=True)
         self.area = 0.5 * np.linalg.norm(normal, axis=1)
@@ -135,7 +143,7 @@ class VortexLatticeSolver:
                    "forces": time.perf_counter() - t1}
         settings = {"panels": self.n_panels, "mach": self.mach, "beta": s,
                     "vortex_lift": self.vortex_lift, "trailing_leg_forces": self.trailing_legs,
-                    "wake": "horseshoe legs along +x"}
+                    "wake": "horseshoe legs along +x", "warnings": list(self.warnings)}
         ends_a, ends_b, chord, centres = self._wake_geometry
         loading = span_loading(ends_a, ends_b, self._strip_circulation(gamma), chord,
                                condition.V, ref, centres)
@@ -301,3 +309,43 @@ def surface_legs(lattice: Lattice, rows, is_te, at_a, at_b, include: bool = True
     circulation = csr_matrix((v, (r, c)), shape=(len(piece), n))
     start, end = rows[piece], rows[piece + 1]
     return 0.5 * (start + end), end - start, circulation
+
+
+WAKE_PLANE_GAP = 0.25   # strip widths: a trailing leg nearer a control point than this warns
+
+
+def wake_plane_warnings(lattice: Lattice, control, edge_a, edge_b, rows, is_te) -> list[str]:
+    """Warnings for control points (P, 3) in another surface's wake plane: a trailing leg, from a
+    trailing-edge node of :func:`vortex_rows` along +x, passing downstream of its start within
+    WAKE_PLANE_GAP of the width of the point's strip (between its edge points ``edge_a``,
+    ``edge_b`` (P, 3)). There the induced velocity is near singular and the forces depend on
+    where the strips happen to fall: a tail in its wing's wake plane (the wing of
+    tests/validation/wings.py avl_swept, span 4 m; tail span 1.6 m, chord 0.5 to 0.35 m, 1.5 m
+    behind it) had Cm_alpha -2.594 / -2.266 / -2.469 / -2.516 / -1.382 with 7 / 9 / 10 / 13 / 20
+    tail strips a side; 0.05 m off the plane -2.575 to -2.597, 0.1 m off -2.609 to -2.612."""
+    names = [surf.name for surf in lattice.surfaces]
+    panel_surface = np.repeat(np.arange(len(names)),
+                              [surf.shape[0] * surf.shape[1] for surf in lattice.surfaces])
+    row_surface = np.repeat(np.arange(len(names)),
+                            [surf.grid.shape[0] * (2 * surf.shape[1] + 1)
+                             for surf in lattice.surfaces])[is_te]
+    ends = rows[is_te]
+    width = np.linalg.norm((edge_b - edge_a)[:, 1:], axis=1)
+    near = cKDTree(ends[:, 1:]).query_ball_point(control[:, 1:], WAKE_PLANE_GAP * width)
+    found: dict[tuple[int, int], list] = {}
+    for p, legs in enumerate(near):
+        for k in legs:
+            if control[p, 0] > ends[k, 0]:
+                gap = float(np.linalg.norm(control[p, 1:] - ends[k, 1:]))
+                found.setdefault((panel_surface[p], row_surface[k]), []).append(
+                    (gap, width[p], p))
+    out = []
+    for (point_surface, leg_surface), hits in found.items():
+        gap, strip, _ = min(hits)
+        count = len({p for _, _, p in hits})
+        out.append(f"vortex lattice: {count} control point(s) of '{names[point_surface]}' lie "
+                   f"in the wake of '{names[leg_surface]}', within {WAKE_PLANE_GAP:g} strip "
+                   f"widths of its trailing legs (nearest {gap:.3g} m in a strip {strip:.3g} m "
+                   "wide): the forces there are unreliable; move the surface off that wake "
+                   "plane (a tenth of its chord) or lay its strip edges on the legs")
+    return out

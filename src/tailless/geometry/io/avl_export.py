@@ -1,20 +1,20 @@
 """Export of an aircraft to an AVL geometry file (.avl; Drela & Youngren, AVL 3.x User Primer),
 so that AVL itself can check our numbers on the same lattice.
 
-Written: the header (title; Mach; iYsym 0, iZsym, Zsym; Sref Cref Bref; Xref Yref Zref; CDp)
-and a SURFACE per surface (Nchord Cspace; all in COMPONENT 1, see :func:`_surface`), a SECTION
-at every section, control edge and blend-zone edge of our own spanwise sampling with that
-interval's Nspan Sspace (so AVL lays the same strips as our lattice), NACA or inline AIRFOIL
-coordinates (a section inserted between two different airfoils gets their blend), and CONTROL
-lines. A mirrored surface whose controls all act on both sides is written once with
-YDUPLICATE (SgnDup = the duplicate sign); one with one-sided controls (the ICE 101's elevons) as two SURFACEs, the left half listed from tip to
-root so that its hinge vectors point along +y like the right half's (AVL deflects positively
+Written: the header (title; Mach; iYsym 0, iZsym, Zsym; Sref Cref Bref; Xref Yref Zref; CDp) and a
+SURFACE per surface (Nchord Cspace; all in COMPONENT 1, see :func:`_surface`), a SECTION at every
+section, control edge and blend-zone edge of our own spanwise sampling with that interval's Nspan
+Sspace (so AVL lays the same strips as our lattice), NACA or inline AIRFOIL coordinates (a section
+inserted between two different airfoils gets their blend), and CONTROL lines. A mirrored surface
+whose controls all act on both sides is written once with YDUPLICATE (SgnDup = the duplicate sign);
+one with one-sided controls (the ICE 101's elevons) as two SURFACEs, the left half listed from tip
+to root so that its hinge vectors point along +y like the right half's (AVL deflects positively
 about the hinge vector by the right-hand rule: trailing edge down on both halves, as tailless).
 Kinds: a flap is AVL's Xhinge > 0; a leading-edge flap Xhinge < 0 with the gain's sign turned
-(tailless puts its leading edge down for positive deflection, AVL up); an all-moving tip
-Xhinge = 0 with our hinge axis as XYZhvec (AVL tilts the normals of the whole chord about it,
-which is how its linear model moves an all-moving surface). Spoilers have no AVL counterpart and
-are left out with a warning. Limits are not AVL input.
+(tailless puts its leading edge down for positive deflection, AVL up); an all-moving tip Xhinge = 0
+with our hinge axis as XYZhvec (AVL tilts the normals of the whole chord about it, which is how its
+linear model moves an all-moving surface). Spoilers have no AVL counterpart and are left out with a
+warning. Limits are not AVL input.
 """
 
 from __future__ import annotations
