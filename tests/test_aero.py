@@ -261,6 +261,28 @@ def test_a_surface_in_another_wake_plane_is_warned_of():
     assert cm_alpha[0] == pytest.approx(cm_alpha[1], rel=2e-3)   # measured -2.6099 / -2.6110
 
 
+def test_a_wake_through_another_surface_is_warned_of(ice):
+    # the AVL sample's wing (2 deg incidence) and its fin behind it: at alpha 4 deg the wing's
+    # wake along the freestream cuts the fin (measured CY_beta -0.377 against -0.317 with the
+    # wake along x, which passes below it; CL at 2 deg 0.461 / 0.494); the ICE 101, with its
+    # tips and elevons deflected, never meets its own wake
+    from tests.test_avl import SAMPLE
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        plane = parse_avl(SAMPLE)
+    cond = tl.FlightCondition(mach=0.2, alpha=tl.deg(4.0), altitude=0.0)
+    with pytest.warns(UserWarning, match=r"the wake of 'Wing' passes through \d+ panel\(s\) "
+                                         r"of 'Fin'"):
+        crossed = tl.solve(plane, cond, "panel")
+    assert any("passes through" in w for w in crossed.settings["warnings"])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        tl.solve(plane, cond, "panel", wake="x")
+        tl.solve(ice, fc(alpha=tl.deg(20.0), deflections={"amt_right": tl.deg(30.0),
+                                                          "elevon_left": tl.deg(-30.0)}),
+                 "panel", n_chord=8, n_span=10)
+
+
 def test_image_plane_is_refused(ice):
     ground = ice.model_copy(update={"z_symmetry": 1, "z_symmetry_plane": -2.0})
     for fid in ("vlm", "panel"):

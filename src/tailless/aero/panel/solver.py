@@ -16,7 +16,8 @@ integration; induced drag from the Trefftz plane of the wake. The wake's lift (t
 loading's CL) is a check on the pressure-integrated one, which a mesh too coarse for the flow
 gets wrong first (the ICE 101 with 6 x 6 panels a side: -12 %; 20 x 30: -0.4 %): a result
 whose two lifts differ by more than LIFT_GAP, beyond the linear wake's own 1 - cos(alpha),
-carries a warning in ``settings["warnings"]``.
+carries a warning in ``settings["warnings"]``, as does one whose prescribed wake passes through
+another surface (:func:`.wake.wake_crossings`).
 
 Convergence: lift, moment and rate derivatives converge at first order in the chordwise panel
 count (``benchmarks/panel_convergence.py``: AR-20 wing, 4 % section, Cm_q about c/4 -0.726 /
@@ -37,6 +38,7 @@ from __future__ import annotations
 
 import math
 import time
+import warnings
 
 import numpy as np
 from scipy.linalg import lu_factor, lu_solve
@@ -57,7 +59,7 @@ from ..sensitivity import (FLOW_VARIABLES, body_coefficient_derivatives, directi
                            wind_derivatives)
 from ..trefftz import trefftz_forces, trefftz_plane
 from .gradient import SurfaceGradient, neighbours
-from .wake import prescribed_wake
+from .wake import prescribed_wake, wake_crossings
 
 LU_FROM = 3          # right-hand sides from which an LU factorization beats GMRES
 GMRES_RTOL = 1e-10
@@ -91,6 +93,9 @@ class PanelSolver:
         self.beta = b = pg_beta(mach, "panel")
         self.wake = prescribed_wake(mesh, wake_length * aircraft.reference.span,
                                     wake_direction)
+        self.warnings = wake_crossings(mesh, self.wake)
+        for text in self.warnings:
+            warnings.warn(text, stacklevel=2)
         self._trefftz_ends = [trefftz_plane(self.wake.edge[:, k], self.wake.direction)
                               for k in (0, 1)]
         corners = stretch(mesh.corners, b)
@@ -233,8 +238,8 @@ class PanelSolver:
         settings = {"panels": self.n_panels, "wake_panels": len(self.wake), "mach": self.mach,
                     "beta": b, "far_field": kernels.FAR_FIELD,
                     "wake": "flat, along " + ", ".join(f"{v + 0.0:.6g}" for v in w.direction),
-                    "lift_gap": gap, "warnings": lift_gap_warning(gap, coeffs.CL, loading.CL,
-                                                                  condition.alpha)}
+                    "lift_gap": gap, "warnings": self.warnings + lift_gap_warning(
+                        gap, coeffs.CL, loading.CL, condition.alpha)}
         return AeroResult(coeffs, condition, "panel", mesh, surface, settings, {}, loading)
 
     def flow_sensitivities(self, condition: FlightCondition) -> dict:

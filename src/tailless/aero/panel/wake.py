@@ -48,3 +48,35 @@ def prescribed_wake(mesh: SurfaceMesh, length: float, direction=(1.0, 0.0, 0.0))
     corners = np.stack([b2, a2, a2 + length * d, b2 + length * d], axis=1)
     return Wake(corners, edges.upper.copy(), edges.lower.copy(), np.stack([a2, b2], axis=1), d,
                 edges.chord.copy())
+
+
+def wake_crossings(mesh: SurfaceMesh, wake: Wake) -> list[str]:
+    """Warnings for panels a wake panel passes through: panels downstream of its edge, within
+    its breadth, whose corners lie on both sides of its plane. The prescribed sheet then cuts
+    the body and the solution is void there (a tail 0.1 m above the wing of tests/validation/
+    wings.py avl_wing_and_tail, in the wing's wake along the freestream at 4 deg: CL_alpha 42
+    against 4.6 in the wing's plane, where the wake passes 0.1 m above it)."""
+    d, names = wake.direction, mesh.component_names
+    corners, centroids = mesh.corners, mesh.centroids
+    found: dict[tuple[int, int], int] = {}
+    for w in range(len(wake)):
+        start, end = wake.edge[w]
+        breadth = (end - start) - np.dot(end - start, d) * d
+        across = (centroids - start) @ breadth / np.dot(breadth, breadth)
+        near = np.flatnonzero((across > 0.0) & (across < 1.0))   # within the panel's breadth
+        normal = np.cross(breadth, d)
+        rel = corners[near] - start
+        along, height = rel @ d, rel @ (normal / np.linalg.norm(normal))
+        inside = near[(along.min(axis=1) > max(0.0, np.dot(end - start, d)))
+                      & (along.max(axis=1) < np.linalg.norm(wake.corners[w, 3]
+                                                            - wake.corners[w, 0]))
+                      & (height.min(axis=1) < 0.0) & (height.max(axis=1) > 0.0)]
+        source = int(mesh.component[wake.upper[w]])
+        for target in mesh.component[inside]:
+            found[(source, int(target))] = found.get((source, int(target)), 0) + 1
+    along = ", ".join(f"{v + 0.0:.3g}" for v in d)
+    return [f"panel method: the wake of '{names[a]}' passes through {n} panel(s) of "
+            f"'{names[b]}' (the prescribed wake along {along}): the "
+            "solution is not valid there; move the surface off the wake, which rises with "
+            "alpha by tan(alpha) per unit length behind the trailing edge"
+            for (a, b), n in found.items()]
