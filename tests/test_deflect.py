@@ -37,6 +37,23 @@ def test_flap_rotates_trailing_edge_down():
     assert np.allclose(g[jl, :, 2], 0.0)
 
 
+def test_flap_on_a_fin_turns_right_about_its_root_to_tip_hinge():
+    # a vertical surface has no "down": positive deflection is the right-hand rotation about
+    # the hinge line taken root to tip (the wing's "trailing edge down", and AVL's rule). A fin
+    # built upward turns its trailing edge to the right (+y), one built downward to the left
+    for tip_z, side in ((1.0, 1.0), (-1.0, -1.0)):
+        fin = tl.LiftingSurface(name="fin", n_chord=10, n_span=6, sections=(
+            tl.Section(leading_edge=(0, 0, 0), chord=1.0),
+            tl.Section(leading_edge=(0, 0, tip_z), chord=1.0)))
+        ac = tl.Aircraft(name="fin", reference=tl.Reference(area=1.0, chord=1.0, span=1.0),
+                         surfaces=(fin,), controls=(tl.ControlSurface(
+                             name="rudder", kind="flap", surface="fin", span=(0.0, 1.0),
+                             hinge=(0.7, 0.7)),))
+        g = tl.vortex_lattice(ac, deflections={"rudder": D}).surfaces[0].grid
+        assert g[3, -1, 1] == pytest.approx(side * 0.3 * math.sin(D))
+        assert g[3, -1, 0] == pytest.approx(0.7 + 0.3 * math.cos(D))
+
+
 def test_leading_edge_flap_droops():
     ac = wing_with("leading_edge_flap", (0.5, 1.5), (0.2, 0.2))
     g = tl.vortex_lattice(ac, deflections={"c": D}).surfaces[0].grid
