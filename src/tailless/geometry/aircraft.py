@@ -149,8 +149,9 @@ class ControlSurface(FrozenModel):
     multiplies the commanded deflection (AVL gain). ``limits`` [rad] bound the deflection.
     Positive deflection is the working direction (DESIGN.md): trailing edge down for flaps, leading
     edge down for leading-edge flaps, up for spoilers, tip trailing edge down for all-moving tips;
-    "down" is the right-hand rotation about the hinge axis taken root to tip, so a flap on a fin
-    built upward turns its trailing edge to +y (a rudder with the usual sign takes gain -1).
+    "up" is the side of the normal, the x axis crossed with the root-to-tip direction, so on a fin
+    built upward "down" is +y and a flap turns its trailing edge to +y (a rudder with the usual
+    sign takes gain -1).
     """
 
     name: Identifier
