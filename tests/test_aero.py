@@ -283,6 +283,29 @@ def test_a_wake_through_another_surface_is_warned_of(ice):
                  "panel", n_chord=8, n_span=10)
 
 
+def test_overlapping_components_are_warned_of():
+    # a fin whose root stands inside a 12 % wing: both volumes are held at zero potential, and
+    # the solution is void (measured CL 0.238 at beta 0, against 0.208 with the fin behind)
+    wing = tl.LiftingSurface(name="wing", mirrored=True, n_chord=8, n_span=8, sections=(
+        tl.Section(leading_edge=(0, 0, 0), chord=1.0, airfoil="NACA 0012"),
+        tl.Section(leading_edge=(0.3, 2, 0), chord=0.6, airfoil="NACA 0012")))
+
+    def with_fin(x):
+        fin = tl.LiftingSurface(name="fin", n_chord=6, n_span=4, sections=(
+            tl.Section(leading_edge=(x, 0, 0), chord=0.6, airfoil="NACA 0010"),
+            tl.Section(leading_edge=(x + 0.3, 0, 0.8), chord=0.4, airfoil="NACA 0010")))
+        return tl.Aircraft(name="t", surfaces=(wing, fin),
+                           reference=tl.Reference(area=3.2, chord=0.8, span=4.0))
+    cond = tl.FlightCondition(mach=0.1, alpha=0.0, altitude=0.0)
+    with pytest.warns(UserWarning) as record:
+        buried = tl.solve(with_fin(0.3), cond, "panel")
+    said = [w for w in buried.settings["warnings"] if "lie inside" in w]
+    assert said and "panel(s) of 'fin' lie inside 'wing'" in said[0]
+    assert {str(w.message) for w in record} >= set(said)
+    behind = tl.solve(with_fin(1.5), cond, "panel", wake="x")
+    assert not any("inside" in w for w in behind.settings["warnings"])
+
+
 def test_image_plane_is_refused(ice):
     ground = ice.model_copy(update={"z_symmetry": 1, "z_symmetry_plane": -2.0})
     for fid in ("vlm", "panel"):

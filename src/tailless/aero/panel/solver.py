@@ -17,7 +17,8 @@ loading's CL) is a check on the pressure-integrated one, which a mesh too coarse
 gets wrong first (the ICE 101 with 6 x 6 panels a side: -12 %; 20 x 30: -0.4 %): a result
 whose two lifts differ by more than LIFT_GAP, beyond the linear wake's own 1 - cos(alpha),
 carries a warning in ``settings["warnings"]``, as does one whose prescribed wake passes through
-another surface (:func:`.wake.wake_crossings`).
+another surface (:func:`.wake.wake_crossings`) or whose components overlap
+(:func:`overlap_warnings`).
 
 Convergence: lift, moment and rate derivatives converge at first order in the chordwise panel
 count (``benchmarks/panel_convergence.py``: AR-20 wing, 4 % section, Cm_q about c/4 -0.726 /
@@ -94,8 +95,6 @@ class PanelSolver:
         self.wake = prescribed_wake(mesh, wake_length * aircraft.reference.span,
                                     wake_direction)
         self.warnings = wake_crossings(mesh, self.wake)
-        for text in self.warnings:
-            warnings.warn(text, stacklevel=2)
         self._trefftz_ends = [trefftz_plane(self.wake.edge[:, k], self.wake.direction)
                               for k in (0, 1)]
         corners = stretch(mesh.corners, b)
@@ -105,12 +104,15 @@ class PanelSolver:
         self.normals_s = va / np.linalg.norm(va, axis=1, keepdims=True)
         dub, src = kernels.panel_influence(self.centroids_s, corners, is_tri)
         np.fill_diagonal(dub, -0.5)
+        self.warnings += overlap_warnings(mesh, dub)
         if len(self.wake):
             wdub, _ = kernels.panel_influence(self.centroids_s, stretch(self.wake.corners, b),
                                               np.zeros(len(self.wake), dtype=bool))
             np.add.at(dub.T, self.wake.upper, wdub.T)
             np.subtract.at(dub.T, self.wake.lower, wdub.T)
         self.matrix, self.source = dub, src
+        for text in self.warnings:
+            warnings.warn(text, stacklevel=2)
         self.gradient = SurfaceGradient(self.centroids_s, self.normals_s,
                                         stretch(mesh.nodes, b), *neighbours(mesh))
         self._lu = None
@@ -263,6 +265,24 @@ class PanelSolver:
 def lift_gap(cl: float, cl_trefftz: float) -> float:
     """(pressure-integrated CL - the wake's CL) / |the wake's CL| (/ 0.05 near zero lift)."""
     return (cl - cl_trefftz) / max(abs(cl_trefftz), 0.05)
+
+
+def overlap_warnings(mesh: SurfaceMesh, doublet: np.ndarray) -> list[str]:
+    """Warnings for components that reach into one another: panel centroids inside another
+    closed component, where the unit doublets of that component's panels (``doublet``, the
+    (N, N) potential influence with -1/2 on the diagonal) sum to -1 (0 outside). Each
+    component's inside is held at zero perturbation potential, so overlapping volumes make
+    the solution void (a fin whose root lay inside a 12 % wing raised CL by 15 % at beta 0)."""
+    out, names = [], mesh.component_names
+    for k in range(len(names)) if len(names) > 1 else ():
+        mine = mesh.component == k
+        winding = doublet @ mine.astype(float)
+        others = mesh.component[~mine & (winding < -0.5)]
+        for j in np.unique(others):
+            out.append(f"panel method: {int((others == j).sum())} panel(s) of '{names[j]}' lie "
+                       f"inside '{names[k]}': overlapping components make the solution void; "
+                       "move the surfaces apart (or end one at the other's surface)")
+    return out
 
 
 def lift_gap_warning(gap: float, cl: float, cl_trefftz: float, alpha: float) -> list[str]:
