@@ -3,6 +3,7 @@ identical results, and the report (loaded in headless Chromium when one is insta
 
 import copy
 import json
+import math
 import os
 import shutil
 import signal
@@ -153,6 +154,7 @@ def test_report_files(report):
     assert "Park et al." in text and "0.122787" in text and "Dutch roll" in text
     assert "Caveats at this fidelity:" in text
     assert all(f"{c}_left, {c}_right: potential flow" in text for c in ("amt", "ssd"))
+    assert "Solver warning" not in text     # the ICE 101 meets no wake and no other surface
     assert set(result["dynamics"]) == {"trim", "climb", "sideslip", "our trim"}
     data = json.loads((out / "results.json").read_text())
     assert data["trim"]["feasible"]
@@ -161,16 +163,18 @@ def test_report_files(report):
 def test_report_mesh_check(report, tmp_path):
     # a panel-method study lists the solves whose pressure CL strays from the wake's CL, worst
     # first (the flags themselves are tested in test_aero.py; here two are set by hand)
+    from tailless.aero.panel.solver import lift_gap_warning
     from tailless.report.study_report import write_study_report
     _, result = report
     study = copy.deepcopy(result)
     study["fidelity"] = "panel"
     for alpha, gap in ((8, 0.02), (10, 0.09), (12, -0.12)):
-        flags = ["CL gap"] if abs(gap) > 0.05 else []
+        flags = lift_gap_warning(gap, 0.5 * (1 + gap), 0.5, math.radians(alpha))
         study["results"][f"sweep alpha {alpha}"]["settings"].update(lift_gap=gap, warnings=flags)
     text = (write_study_report(study, tmp_path).parent / "report.md").read_text()
     assert ("Mesh check: 2 of 3 solves" in text and
             "sweep alpha 12 (-12.0 %), sweep alpha 10 (+9.0 %)." in text)
+    assert "Solver warning" not in text     # the lift gaps are the mesh check's, not repeated
 
 
 def test_report_fidelity_cross_check(report, tmp_path):
@@ -233,6 +237,10 @@ def test_study_of_a_users_aircraft(tmp_path):
     assert result["trim"]["feasible"] and set(result["trim"]["deflections"]) == {"flap"}
     page = write_study_report(result, tmp_path)
     assert "flap" in (tmp_path / "trim.csv").read_text() and page.exists()
+    # the panel cross-check's wake (alpha 1.63 deg) cuts the fin, and the report says so
+    text = (tmp_path / "report.md").read_text()
+    assert "Solver warning (1 case(s): panel cross-check): panel method: the wake of 'Wing' " \
+        "passes through" in text
     no_mass = parse_avl(SAMPLE)
     with pytest.raises(tl.InputError, match="mass"):
         run_study(no_mass, tmp_path / "x", "vlm", workers=1, quick=True, show_progress=False)

@@ -15,7 +15,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from ..aero.panel.solver import LIFT_GAP  # noqa: E402
+from ..aero.panel.solver import LIFT_GAP, LIFT_GAP_WORDS  # noqa: E402
 from ..derivatives.compute import control_caveats  # noqa: E402
 from ..geometry.io.export import write_mesh  # noqa: E402
 from ..geometry.meshing import panel_mesh  # noqa: E402
@@ -106,6 +106,23 @@ def _body(record_base: dict, alpha_deg: float) -> dict:
     return {"CA": -cx, "CN": -cz, "Cm": record_base["Cm"]}
 
 
+def _solver_warnings(rep: Report, results: dict, caveats: list[str]) -> None:
+    """The solvers' other warnings (geometry: wakes through surfaces, overlapping components,
+    surfaces in a wake plane), each once with the cases that carried it; not the lift gaps (the
+    mesh check) nor the control ``caveats`` (written with the control derivatives)."""
+    seen: dict[str, list[str]] = {}
+    for label, record in results.items():
+        said = record.get("settings", {}).get("warnings", []) + \
+            record.get("notes", {}).get("warnings", [])
+        for text in dict.fromkeys(said):
+            if not text.startswith(LIFT_GAP_WORDS) and text not in caveats:
+                seen.setdefault(text, []).append(label)
+    for text, labels in seen.items():
+        where = ", ".join(labels[:4]) + (f" and {len(labels) - 4} more" if len(labels) > 4
+                                          else "")
+        rep.text(f"Solver warning ({len(labels)} case(s): {where}): {text}.")
+
+
 def write_study_report(study: dict, out: str | Path) -> Path:
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
@@ -121,7 +138,8 @@ def write_study_report(study: dict, out: str | Path) -> Path:
              "built-in ICE 101 is a documented wing-only model, so differences are expected.")
     if fid == "panel":
         solves = {k: r["settings"] for k, r in res.items() if "lift_gap" in r.get("settings", {})}
-        flagged = sorted((k for k, s in solves.items() if s["warnings"]),
+        flagged = sorted((k for k, s in solves.items()
+                          if any(w.startswith(LIFT_GAP_WORDS) for w in s["warnings"])),
                          key=lambda k: -abs(solves[k]["lift_gap"]))
         listed = ", ".join(f"{k} ({100 * solves[k]['lift_gap']:+.1f} %)" for k in flagged[:6])
         more = f" and {len(flagged) - 6} more" if len(flagged) > 6 else ""
@@ -132,6 +150,11 @@ def write_study_report(study: dict, out: str | Path) -> Path:
                   "edges and deflected controls need finer panels): refine it before trusting "
                   "those numbers."
                   if flagged else "."))
+    records = dict(res)
+    if "derivatives" in study["cross_check"]:
+        records[f"{study['cross_check']['fidelity']} cross-check"] = {
+            "notes": study["cross_check"]["derivatives"].notes}
+    _solver_warnings(rep, records, control_caveats(ac, ac.control_names))
 
     rep.heading("Forces and moments")
     c = t2["coefficients"]

@@ -67,6 +67,7 @@ GMRES_RTOL = 1e-10
 PRECONDITIONER_THRESHOLD = 1e-2   # entries kept in the sparse preconditioner
 LIFT_GAP = 0.05      # tolerated |CL / CL_trefftz - 1| on top of 1 - cos(alpha): a threshold
                      # chosen here (converged ICE 101 meshes stay within 1 % at low alpha)
+LIFT_GAP_WORDS = "pressure-integrated CL"   # how a lift-gap warning begins
 
 
 class PanelSolver:
@@ -289,6 +290,6 @@ def lift_gap_warning(gap: float, cl: float, cl_trefftz: float, alpha: float) -> 
     """A warning when the :func:`lift_gap` ``gap`` exceeds LIFT_GAP + 1 - cos(alpha) [rad]."""
     if abs(gap) <= LIFT_GAP + 1 - math.cos(alpha):
         return []
-    return [f"pressure-integrated CL {cl:.4f} differs from the wake's Trefftz-plane CL "
+    return [f"{LIFT_GAP_WORDS} {cl:.4f} differs from the wake's Trefftz-plane CL "
             f"{cl_trefftz:.4f} by {100 * gap:+.1f} %: the mesh does not resolve the flow (thin "
             "leading edges and deflected controls need finer panels); refine it"]
