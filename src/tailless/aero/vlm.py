@@ -63,6 +63,7 @@ from .sensitivity import (FLOW_VARIABLES, body_coefficient_derivatives, directio
 from .trefftz import trefftz_forces
 
 _WAKE = np.array([1.0, 0.0, 0.0])
+WAKE_PLANE_GAP = 0.25   # strip widths: a trailing leg nearer a control point than this warns
 
 
 class VortexLatticeSolver:
@@ -309,9 +310,6 @@ def surface_legs(lattice: Lattice, rows, is_te, at_a, at_b, include: bool = True
     circulation = csr_matrix((v, (r, c)), shape=(len(piece), n))
     start, end = rows[piece], rows[piece + 1]
     return 0.5 * (start + end), end - start, circulation
-
-
-WAKE_PLANE_GAP = 0.25   # strip widths: a trailing leg nearer a control point than this warns
 
 
 def wake_plane_warnings(lattice: Lattice, control, edge_a, edge_b, rows, is_te) -> list[str]:
