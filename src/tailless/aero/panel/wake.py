@@ -51,13 +51,15 @@ def prescribed_wake(mesh: SurfaceMesh, length: float, direction=(1.0, 0.0, 0.0))
 
 
 def wake_crossings(mesh: SurfaceMesh, wake: Wake) -> list[str]:
-    """Warnings for panels a wake panel passes through: panels downstream of its edge, within
-    its breadth, whose corners lie on both sides of its plane. The prescribed sheet then cuts
-    the body and the solution is void there (a tail 0.1 m above the wing of tests/validation/
-    wings.py avl_wing_and_tail, in the wing's wake along the freestream at 4 deg: CL_alpha 42
-    against 4.6 in the wing's plane, where the wake passes 0.1 m above it)."""
+    """Warnings for panels a wake panel passes through: panels downstream of its edge, within its
+    breadth, whose corners lie on both sides of its plane (a surface that only touches the
+    sheet, as a fin standing on the wake plane, is not said to be cut). The prescribed sheet
+    then cuts the body and the solution is void there (a tail 0.1 m above the wing of
+    tests/validation/ wings.py avl_wing_and_tail, in the wing's wake along the freestream at 4
+    deg: CL_alpha 42 against 4.6 in the wing's plane, where the wake passes 0.1 m above it)."""
     d, names = wake.direction, mesh.component_names
     corners, centroids = mesh.corners, mesh.centroids
+    touch = 1e-9 * np.ptp(mesh.nodes, axis=0).max()   # [m]: a corner this near lies on the sheet
     found: dict[tuple[int, int], int] = {}
     for w in range(len(wake)):
         start, end = wake.edge[w]
@@ -70,7 +72,7 @@ def wake_crossings(mesh: SurfaceMesh, wake: Wake) -> list[str]:
         inside = near[(along.min(axis=1) > max(0.0, np.dot(end - start, d)))
                       & (along.max(axis=1) < np.linalg.norm(wake.corners[w, 3]
                                                             - wake.corners[w, 0]))
-                      & (height.min(axis=1) < 0.0) & (height.max(axis=1) > 0.0)]
+                      & (height.min(axis=1) < -touch) & (height.max(axis=1) > touch)]
         source = int(mesh.component[wake.upper[w]])
         for target in mesh.component[inside]:
             found[(source, int(target))] = found.get((source, int(target)), 0) + 1
