@@ -55,7 +55,7 @@ def wake_crossings(mesh: SurfaceMesh, wake: Wake) -> list[str]:
     breadth, whose corners lie on both sides of its plane (a surface that only touches the
     sheet, as a fin standing on the wake plane, is not said to be cut). The prescribed sheet
     then cuts the body and the solution is void there (a tail 0.1 m above the wing of
-    tests/validation/ wings.py avl_wing_and_tail, in the wing's wake along the freestream at 4
+    tests/validation/wings.py avl_wing_and_tail, in the wing's wake along the freestream at 4
     deg: CL_alpha 42 against 4.6 in the wing's plane, where the wake passes 0.1 m above it)."""
     d, names = wake.direction, mesh.component_names
     corners, centroids = mesh.corners, mesh.centroids
