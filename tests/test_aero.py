@@ -271,8 +271,8 @@ def test_a_wake_through_another_surface_is_warned_of(ice):
         warnings.simplefilter("ignore")
         plane = parse_avl(SAMPLE)
     cond = tl.FlightCondition(mach=0.2, alpha=tl.deg(4.0), altitude=0.0)
-    with pytest.warns(UserWarning, match=r"the wake of 'Wing' passes through \d+ panel\(s\) "
-                                         r"of 'Fin'"):
+    with pytest.warns(UserWarning, match=r"the wake of 'Wing' passes through or along \d+ "
+                                         r"panel\(s\) of 'Fin'"):
         crossed = tl.solve(plane, cond, "panel")
     assert any("passes through" in w for w in crossed.settings["warnings"])
     with warnings.catch_warnings():
@@ -283,27 +283,40 @@ def test_a_wake_through_another_surface_is_warned_of(ice):
                  "panel", n_chord=8, n_span=10)
 
 
-def test_overlapping_components_are_warned_of():
-    # a fin whose root stands inside a 12 % wing: both volumes are held at zero potential, and
-    # the solution is void (measured CL 0.238 at beta 0, against 0.208 with the fin behind)
+def wing_and_fin(x: float, z: float = 0.0) -> tl.Aircraft:
+    """A 12 % wing (chord 1 to 0.6 m, span 4 m) and a centreline fin with its root leading edge
+    at (x, 0, z)."""
     wing = tl.LiftingSurface(name="wing", mirrored=True, n_chord=8, n_span=8, sections=(
         tl.Section(leading_edge=(0, 0, 0), chord=1.0, airfoil="NACA 0012"),
         tl.Section(leading_edge=(0.3, 2, 0), chord=0.6, airfoil="NACA 0012")))
+    fin = tl.LiftingSurface(name="fin", n_chord=6, n_span=4, sections=(
+        tl.Section(leading_edge=(x, 0, z), chord=0.6, airfoil="NACA 0010"),
+        tl.Section(leading_edge=(x + 0.3, 0, z + 0.8), chord=0.4, airfoil="NACA 0010")))
+    return tl.Aircraft(name="t", surfaces=(wing, fin),
+                       reference=tl.Reference(area=3.2, chord=0.8, span=4.0))
 
-    def with_fin(x):
-        fin = tl.LiftingSurface(name="fin", n_chord=6, n_span=4, sections=(
-            tl.Section(leading_edge=(x, 0, 0), chord=0.6, airfoil="NACA 0010"),
-            tl.Section(leading_edge=(x + 0.3, 0, 0.8), chord=0.4, airfoil="NACA 0010")))
-        return tl.Aircraft(name="t", surfaces=(wing, fin),
-                           reference=tl.Reference(area=3.2, chord=0.8, span=4.0))
+
+def test_overlapping_components_are_warned_of():
+    # a fin whose root stands inside the wing: both volumes are held at zero potential, and
+    # the solution is void (measured CL 0.238 at beta 0, against 0.208 with the fin behind)
     cond = tl.FlightCondition(mach=0.1, alpha=0.0, altitude=0.0)
     with pytest.warns(UserWarning) as record:
-        buried = tl.solve(with_fin(0.3), cond, "panel")
+        buried = tl.solve(wing_and_fin(0.3), cond, "panel")
     said = [w for w in buried.settings["warnings"] if "lie inside" in w]
     assert said and "panel(s) of 'fin' lie inside 'wing'" in said[0]
     assert {str(w.message) for w in record} >= set(said)
-    behind = tl.solve(with_fin(1.5), cond, "panel", wake="x")
-    assert not any("inside" in w for w in behind.settings["warnings"])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        tl.solve(wing_and_fin(1.5, 0.01), cond, "panel", wake="x")
+
+
+def test_a_fin_standing_on_the_wake_sheet_is_warned_of():
+    # the wing's wake along x lines the root cap of a fin standing on the wing's plane behind
+    # it: measured CL 0.172 and CY_beta -0.54, against 0.2115 and -0.30 with the fin 0.01 m up
+    cond = tl.FlightCondition(mach=0.1, alpha=0.05, altitude=0.0)
+    with pytest.warns(UserWarning, match=r"the wake of 'wing' passes through or along \d+ "
+                                         r"panel\(s\) of 'fin'"):
+        tl.solve(wing_and_fin(1.5), cond, "panel", wake="x")
 
 
 def test_image_plane_is_refused(ice):

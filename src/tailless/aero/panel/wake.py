@@ -52,9 +52,10 @@ def prescribed_wake(mesh: SurfaceMesh, length: float, direction=(1.0, 0.0, 0.0))
 
 def wake_crossings(mesh: SurfaceMesh, wake: Wake) -> list[str]:
     """Warnings for panels a wake panel passes through: panels downstream of its edge, within its
-    breadth, whose corners lie on both sides of its plane (a surface that only touches the
-    sheet, as a fin standing on the wake plane, is not said to be cut). The prescribed sheet
-    then cuts the body and the solution is void there (a tail 0.1 m above the wing of
+    breadth, whose corners lie on both sides of its plane or whose centroid lies in it (a fin
+    standing on the wake plane: its root cap lies in the sheet). The prescribed sheet then cuts
+    or lines the body and the solution is void there (a fin standing on a wake along x: CL 0.172
+    against 0.2115 raised 0.01 m, CY_beta -0.54 against -0.30; a tail 0.1 m above the wing of
     tests/validation/wings.py avl_wing_and_tail, in the wing's wake along the freestream at 4
     deg: CL_alpha 42 against 4.6 in the wing's plane, where the wake passes 0.1 m above it)."""
     d, names = wake.direction, mesh.component_names
@@ -67,17 +68,20 @@ def wake_crossings(mesh: SurfaceMesh, wake: Wake) -> list[str]:
         across = (centroids - start) @ breadth / np.dot(breadth, breadth)
         near = np.flatnonzero((across > 0.0) & (across < 1.0))   # within the panel's breadth
         normal = np.cross(breadth, d)
+        normal /= np.linalg.norm(normal)
         rel = corners[near] - start
-        along, height = rel @ d, rel @ (normal / np.linalg.norm(normal))
+        along, height = rel @ d, rel @ normal
+        cut = (height.min(axis=1) < -touch) & (height.max(axis=1) > touch)
+        on_sheet = np.abs((centroids[near] - start) @ normal) <= touch
         inside = near[(along.min(axis=1) > max(0.0, np.dot(end - start, d)))
                       & (along.max(axis=1) < np.linalg.norm(wake.corners[w, 3]
                                                             - wake.corners[w, 0]))
-                      & (height.min(axis=1) < -touch) & (height.max(axis=1) > touch)]
+                      & (cut | on_sheet)]
         source = int(mesh.component[wake.upper[w]])
         for target in mesh.component[inside]:
             found[(source, int(target))] = found.get((source, int(target)), 0) + 1
     along = ", ".join(f"{v + 0.0:.3g}" for v in d)
-    return [f"panel method: the wake of '{names[a]}' passes through {n} panel(s) of "
+    return [f"panel method: the wake of '{names[a]}' passes through or along {n} panel(s) of "
             f"'{names[b]}' (the prescribed wake along {along}): the "
             "solution is not valid there; move the surface off the wake, which rises with "
             "alpha by tan(alpha) per unit length behind the trailing edge"
