@@ -319,8 +319,16 @@ def test_a_fin_standing_on_the_wake_sheet_is_warned_of():
         tl.solve(wing_and_fin(1.5), cond, "panel", wake="x")
 
 
-def test_image_plane_is_refused(ice):
+def test_image_plane(ice):
+    # the lattice has AVL's z image plane (validated against AVL in test_avl_reference.py):
+    # over the ground the ICE 101 lifts more and with less induced drag; the panel method has
+    # no image, and a plane through the aircraft is refused
     ground = ice.model_copy(update={"z_symmetry": 1, "z_symmetry_plane": -2.0})
-    for fid in ("vlm", "panel"):
-        with pytest.raises(tl.TaillessError, match="image plane"):
-            tl.solve(ground, fc(), fid, n_chord=6, n_span=6)
+    free, near = (tl.solve(ac, fc(), "vlm", n_chord=6, n_span=6) for ac in (ice, ground))
+    assert near.CL > free.CL * 1.05 and near.CDi / near.CL**2 < free.CDi / free.CL**2
+    with pytest.raises(tl.TaillessError, match="image plane"):
+        tl.solve(ground, fc(), "panel", n_chord=6, n_span=6)
+    through = ice.model_copy(update={"z_symmetry": 1, "z_symmetry_plane": 0.0})
+    with pytest.raises(tl.InputError, match=r"z_symmetry_plane: got 0.0; expected a z image "
+                                            r"plane with the whole lattice on one side"):
+        tl.solve(through, fc(), "vlm", n_chord=6, n_span=6)

@@ -28,13 +28,15 @@ def both(tmp_path, text, alpha_deg, mach, trailing_legs=False):
     path = tmp_path / "wing.avl"
     path.write_text(text)
     avl = run_avl(path, alpha_deg, mach, trailing_legs)
-    theirs = {"CL": float(avl.get_total_forces()["CL"])}
+    forces = avl.get_total_forces()
+    theirs = {"CL": float(forces["CL"]), "CDi": float(forces["CDff"]), "Cm": float(forces["Cm"])}
     theirs.update({k: float(avl.get_stab_derivs()[v]) for k, v in AVL_DERIVATIVES.items()})
     ours = tl.derivatives(tl.Aircraft.from_file(path),
                           tl.FlightCondition(mach=max(mach, 0.02), alpha=math.radians(alpha_deg),
                                              altitude=0.0), "vlm", controls=(),
                           trailing_legs=trailing_legs)
-    return theirs, {"CL": ours.base["CL"], **{k: ours[k] for k in AVL_DERIVATIVES}}
+    return theirs, {"CL": ours.base["CL"], "CDi": ours.base["CD"], "Cm": ours.base["Cm"],
+                    **{k: ours[k] for k in AVL_DERIVATIVES}}
 
 
 @pytest.mark.parametrize("mach", [0.0, 0.5])
@@ -98,7 +100,7 @@ def test_vertical_surfaces_against_avl(tmp_path, kind, trailing_legs):
     # forces as close). With each SURFACE its own component AVL's core (two strip widths) parts
     # the two: fin CY_beta -0.2768, CY_p 0.0842; winglets CL 0.2826 (6 % below), Cl_beta -0.0638
     theirs, ours = both(tmp_path, avl_with_vertical_surfaces(kind), 4.0, 0.0, trailing_legs)
-    for name in ("CL", *AVL_DERIVATIVES):
+    for name in ("CL", "CDi", "Cm", *AVL_DERIVATIVES):
         assert ours[name] == pytest.approx(theirs[name], rel=2e-3, abs=5e-5), name
 
 
@@ -117,6 +119,25 @@ def test_rudder_against_avl(tmp_path):
     for name, key in (("CY", "dCY"), ("Cl", "dCl'"), ("Cn", "dCn'")):
         per_rad = float(avl[f"{key}/drudder"]) * 180.0 / math.pi   # AVL: per degree
         assert ours[f"{name}_rudder"] == pytest.approx(per_rad, rel=2e-3), name
+
+
+@pytest.mark.parametrize("text", [avl_rectangle(), avl_swept()])
+@pytest.mark.parametrize("iz, z_plane, legs", [(0, 0.0, False), (1, -0.5, False),
+                                               (1, -0.25, False), (-1, -0.5, False),
+                                               (1, -0.5, True)])
+def test_ground_effect_and_induced_drag_against_avl(tmp_path, text, iz, z_plane, legs):
+    # AVL's z image plane (iZsym 1: ground effect, -1: a free surface) at 0.5 and 0.25 chords
+    # below the wing, and the Trefftz-plane drag against AVL's CDff. Measured (ours / AVL),
+    # rectangle: CL 0.25163 / 0.25161 free, 0.31942 / 0.31938 and 0.40691 / 0.40684 over the
+    # ground, 0.20701 / 0.20699 under the free surface; CDi 0.005084 / 0.005083 free, 0.004925 /
+    # 0.004923 and 0.005677 / 0.005674 over the ground. Before the wash was taken at AVL's strip
+    # centres (at the strips' geometric mid-points) the free rectangle's CDi was 0.004935,
+    # 2.9 % low, converging at first order in the strips (span efficiency 1.024 at 24 strips a
+    # side, 1.002 at 96; now 0.9938 at 12 and at 96). With the legs' forces (AVL's T) as close
+    theirs, ours = both(tmp_path, text.replace("0 0 0.0\n", f"0 {iz} {z_plane}\n", 1), 4.0,
+                        0.0, trailing_legs=legs)
+    for name in ("CL", "CDi", "Cm", *AVL_DERIVATIVES):
+        assert ours[name] == pytest.approx(theirs[name], rel=2e-3, abs=5e-5), name
 
 
 def test_elliptic_wing_against_avl(tmp_path):

@@ -13,23 +13,34 @@ from __future__ import annotations
 import numpy as np
 
 
-def trefftz_forces(ends_a, ends_b, gamma, speed: float, rho: float) -> tuple[float, float, float]:
+def trefftz_forces(ends_a, ends_b, gamma, speed: float, rho: float,
+                   image: tuple[float, int] | None = None, at=0.5) -> tuple[float, float, float]:
     """(lift +z, side force +y, induced drag +x) [N] in geometry axes from wake strips with end
-    points (K, 2) as (y, z) [m] and circulations (K,) [m^2/s]."""
+    points (K, 2) as (y, z) [m] and circulations (K,) [m^2/s]. ``image``: (z [m], iZsym) of a
+    plane z = const in which the wake has an image of -iZsym times its circulation (AVL's z
+    symmetry: 1 for ground effect), whose wash the strips feel too. ``at`` (K,) or scalar:
+    where across each strip its wash is taken (0 at a, 1 at b; AVL takes its strips' control
+    points)."""
     a, b, g = np.asarray(ends_a, float), np.asarray(ends_b, float), np.asarray(gamma, float)
+    at = np.broadcast_to(np.asarray(at, float), g.shape)
     ds = b - a
     length = np.linalg.norm(ds, axis=1)
     keep = length > 0
-    a, b, g, ds, length = a[keep], b[keep], g[keep], ds[keep], length[keep]
-    mid = 0.5 * (a + b)
+    a, b, g, ds, length, at = a[keep], b[keep], g[keep], ds[keep], length[keep], at[keep]
+    mid = a + at[:, None] * ds
     normal = np.column_stack([-ds[:, 1], ds[:, 0]]) / length[:, None]   # +z for a +y strip
     # vortices along +x of strength g at b, -g at a; v = G/(2 pi r^2) (-dz, dy)
     wash = np.zeros(len(mid))
-    for ends, sign in ((b, 1.0), (a, -1.0)):
+    vortices = [(b, g), (a, -g)]
+    if image is not None:
+        z0, iz = image
+        mirror = np.array([0.0, 2.0 * z0])
+        vortices += [(mirror + b * [1, -1], -iz * g), (mirror + a * [1, -1], iz * g)]
+    for ends, strength in vortices:
         d = mid[:, None, :] - ends[None]
         r2 = np.einsum("ijk,ijk->ij", d, d)
         with np.errstate(divide="ignore", invalid="ignore"):
-            k = np.where(r2 > 1e-24, sign * g[None] / (2 * np.pi * r2), 0.0)
+            k = np.where(r2 > 1e-24, strength[None] / (2 * np.pi * r2), 0.0)
         v = np.stack([-d[..., 1] * k, d[..., 0] * k], axis=-1).sum(axis=1)
         wash += np.einsum("ik,ik->i", v, normal)
     drag = -0.5 * rho * np.sum(g * wash * length)
