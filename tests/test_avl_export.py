@@ -74,6 +74,8 @@ def test_avl_agrees_on_the_exported_ice101(tmp_path):
     controls = ("elevon_right", "amt_right", "dlef_right")
     ours = tl.derivatives(ice, COND, "vlm", controls=controls, trailing_legs=False)
     assert ours.base["CL"] == pytest.approx(theirs["CL"], rel=2e-3)
+    # Trefftz-plane drag, measured 0.0032987 / 0.0032909 (its CDff)
+    assert ours.base["CD"] == pytest.approx(theirs["CDff"], rel=5e-3)
     for name, key in (("CL_alpha", "dCL/dalpha"), ("Cl_beta", "dCl'/dbeta"),
                       ("Cl_p", "dCl'/dp'"), ("CL_q", "dCL/dq'"), ("Cl_r", "dCl'/dr'")):
         assert ours[name] == pytest.approx(derivs[key], rel=5e-3), name
