@@ -1,12 +1,12 @@
-"""Benchmark: tailless's vortex lattice beside AVL 3.40 itself (through optvl, in the 'test'
-extra), on the AVL file of ``tests/validation/wings.py``: the swept, tapered wing with 5 deg
-of dihedral at alpha 4 deg, M 0, at three lattice sizes. Printed: vortices, CL and the
-stability derivatives by both codes, without the forces on the trailing legs (AVL 3.40's
-default; ours with ``trailing_legs=False``) and with them (AVL's ``T`` option; our default),
-and the time for one run with its derivatives, without the legs' forces: AVL's ``x`` (set-up,
-its own LU and the derivative right-hand sides) and our ``tl.derivatives`` (lattice, assembly,
-LU, the exact flow sensitivities, and the Mach derivative, which AVL does not give: two more
-lattices at M +- 0.01). Both best of three, 2 cores.
+"""Benchmark: tailless's vortex lattice beside AVL 3.40 itself (through optvl, in the 'test' extra),
+on the AVL file of ``tests/validation/wings.py``: the swept, tapered wing with 5 deg of dihedral at
+alpha 4 deg, M 0, at three lattice sizes. Printed: vortices, CL, the Trefftz-plane induced drag
+(AVL's CDff) and the stability derivatives by both codes, without the forces on the trailing legs
+(AVL 3.40's default; ours with ``trailing_legs=False``) and with them (AVL's ``T`` option; our
+default), and the time for one run with its derivatives, without the legs' forces: AVL's ``x``
+(set-up, its own LU and the derivative right-hand sides) and our ``tl.derivatives`` (lattice,
+assembly, LU, the exact flow sensitivities, and the Mach derivative, which AVL does not give: two
+more lattices at M +- 0.01). Both best of three, 2 cores.
 Run: ``python benchmarks/compare_avl.py``.
 """
 
@@ -32,7 +32,8 @@ DERIVATIVES = {k: AVL_DERIVATIVES[k] for k in ("CL_alpha", "Cm_alpha", "Cl_beta"
 def avl_figures(path: Path, trailing_legs: bool = False):
     solver = run_avl(path, 4.0, 0.0, trailing_legs)
     derivs = solver.get_stab_derivs()
-    return {"CL": float(solver.get_total_forces()["CL"]),
+    forces = solver.get_total_forces()
+    return {"CL": float(forces["CL"]), "CDi": float(forces["CDff"]),
             **{k: float(derivs[v]) for k, v in DERIVATIVES.items()}}
 
 
@@ -41,7 +42,7 @@ def run_ours(path: Path, trailing_legs: bool = False):
     der = tl.derivatives(ac, tl.FlightCondition(mach=0.02, alpha=math.radians(4.0),
                                                 altitude=0.0),
                          "vlm", controls=(), trailing_legs=trailing_legs)
-    return {"CL": der.base["CL"], **{k: der[k] for k in DERIVATIVES}}
+    return {"CL": der.base["CL"], "CDi": der.base["CD"], **{k: der[k] for k in DERIVATIVES}}
 
 
 def main():
@@ -63,10 +64,11 @@ def main():
               "(one run with its derivatives)")
         print(f"{'':<10} {'tailless':>10} {'AVL':>10} {'diff':>9}   with the legs' forces:"
               f" {'tailless':>10} {'AVL':>10} {'diff':>9}")
-        for k in ("CL",) + tuple(DERIVATIVES):
-            print(f"{k:<10} {ours[k]:>10.5f} {avl[k]:>10.5f} {ours[k] - avl[k]:>+9.5f}"
-                  f"{'':>25} {ours_legs[k]:>10.5f} {avl_legs[k]:>10.5f}"
-                  f" {ours_legs[k] - avl_legs[k]:>+9.5f}")
+        for k in ("CL", "CDi") + tuple(DERIVATIVES):
+            d = 6 if k == "CDi" else 5
+            print(f"{k:<10} {ours[k]:>10.{d}f} {avl[k]:>10.{d}f} {ours[k] - avl[k]:>+9.{d}f}"
+                  f"{'':>25} {ours_legs[k]:>10.{d}f} {avl_legs[k]:>10.{d}f}"
+                  f" {ours_legs[k] - avl_legs[k]:>+9.{d}f}")
 
 
 if __name__ == "__main__":
