@@ -320,15 +320,44 @@ def test_a_fin_standing_on_the_wake_sheet_is_warned_of():
 
 
 def test_image_plane(ice):
-    # the lattice has AVL's z image plane (validated against AVL in test_avl_reference.py):
-    # over the ground the ICE 101 lifts more and with less induced drag; the panel method has
-    # no image, and a plane through the aircraft is refused
+    # both solvers mirror the aircraft in AVL's z image plane (the lattice against AVL itself
+    # in test_avl_reference.py): over the ground the ICE 101 lifts more and with less induced
+    # drag; the panel method's wake then runs along x by default, and one along the freestream,
+    # which would pass through the plane, is refused, as is a plane through the aircraft
     ground = ice.model_copy(update={"z_symmetry": 1, "z_symmetry_plane": -2.0})
-    free, near = (tl.solve(ac, fc(), "vlm", n_chord=6, n_span=6) for ac in (ice, ground))
-    assert near.CL > free.CL * 1.05 and near.CDi / near.CL**2 < free.CDi / free.CL**2
-    with pytest.raises(tl.TaillessError, match="image plane"):
-        tl.solve(ground, fc(), "panel", n_chord=6, n_span=6)
+    for fid in ("vlm", "panel"):
+        free, near = (tl.solve(ac, fc(), fid, n_chord=6, n_span=6) for ac in (ice, ground))
+        assert near.CL > free.CL * 1.05 and near.CDi / near.CL**2 < free.CDi / free.CL**2
+    assert near.settings["wake"] == "flat, along 1, 0, 0"
+    with pytest.raises(tl.InputError, match="wake: got 'along .*'; expected a wake along x"):
+        tl.solve(ground, fc(), "panel", n_chord=6, n_span=6, wake="freestream")
     through = ice.model_copy(update={"z_symmetry": 1, "z_symmetry_plane": 0.0})
-    with pytest.raises(tl.InputError, match=r"z_symmetry_plane: got 0.0; expected a z image "
-                                            r"plane with the whole lattice on one side"):
-        tl.solve(through, fc(), "vlm", n_chord=6, n_span=6)
+    for fid in ("vlm", "panel"):
+        with pytest.raises(tl.InputError, match=r"z_symmetry_plane: got 0.0; expected a z "
+                                                r"image plane with the whole aircraft on one"):
+            tl.solve(through, fc(), fid, n_chord=6, n_span=6, wake="x")
+
+
+def test_ground_images_are_the_mirrored_aircraft():
+    # over the ground (iZsym 1) the flow is that about the aircraft and its mirror image in
+    # the plane, at alpha 0 where the freestream is symmetric about it too: the same
+    # circulation (lattice) and pressures (panel method) to rounding, and half the pair's drag
+    def wing(z, twist, name):
+        return tl.LiftingSurface(name=name, mirrored=True, n_chord=10, n_span=8, sections=(
+            tl.Section(leading_edge=(0, 0, z), chord=1.0, twist=twist, airfoil="NACA 0012"),
+            tl.Section(leading_edge=(0.3, 2, z), chord=0.6, twist=twist, airfoil="NACA 0012")))
+    z0, twist, ref = -0.4, tl.deg(4.0), tl.Reference(area=3.2, chord=0.8, span=4.0)
+    imaged = tl.Aircraft(name="over the ground", surfaces=(wing(0.0, twist, "wing"),),
+                         reference=ref, z_symmetry=1, z_symmetry_plane=z0)
+    pair = tl.Aircraft(name="and its mirror image", reference=ref, surfaces=(
+        wing(0.0, twist, "wing"), wing(2 * z0, -twist, "mirror")))
+    cond = tl.FlightCondition(speed=10.0, alpha=0.0, altitude=0.0)
+    a, b = (tl.solve(ac, cond, "vlm") for ac in (imaged, pair))
+    n = len(a.surface["gamma"])
+    assert np.abs(a.surface["gamma"] - b.surface["gamma"][:n]).max() < 1e-12
+    assert a.CDi == pytest.approx(b.CDi / 2, rel=1e-9)
+    a, b = (tl.solve(ac, cond, "panel", wake="x") for ac in (imaged, pair))
+    real = b.mesh.component == 0
+    assert np.abs(a.surface["cp"] - b.surface["cp"][real]).max() < 1e-8   # measured 7.5e-10
+    assert a.CDi == pytest.approx(b.CDi / 2, rel=1e-6)
+    assert a.CL > 0.3 and abs(b.CZ) < 1e-10

@@ -66,9 +66,9 @@ def _category(value: str) -> str:
 
 CategoryOption = Annotated[str, typer.Option(
     callback=_category, help="MIL-F-8785C flight-phase category A, B or C.")]
-WakeOption = Annotated[str, typer.Option(
-    help="Panel-method wake: freestream (along the flow) or x (one factorization for all "
-         "alphas).")]
+WakeOption = Annotated[Optional[str], typer.Option(
+    help="Panel-method wake: freestream (along the flow; the default) or x (one factorization "
+         "for all alphas; the default over a z image plane).")]
 DeflectOption = Annotated[list[str], typer.Option(
     help="Control deflection NAME=DEGREES; repeat for several.")]
 NChordOption = Annotated[Optional[int], typer.Option(help="Chordwise panels per side "
@@ -204,7 +204,7 @@ def solve(aircraft: AircraftOption = "ice101",
           loading: Annotated[Optional[Path], typer.Option(
               help="Write the spanwise loading (y, chord, Gamma, c*cl, cl per wake strip) "
                    "as CSV.")] = None,
-          wake: WakeOption = "freestream", as_json: JsonOption = False):
+          wake: WakeOption = None, as_json: JsonOption = False):
     """Solve one flight condition and print the coefficients (body, wind, moments) and the
     Trefftz-plane lift CL_trefftz (AVL's CLff)."""
     def body():
@@ -348,7 +348,7 @@ def sweep(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vlm",
               help="Polhamus suction analogy (VLM).")] = False,
           trailing_legs: TrailingLegsOption = True,
           csv_out: Annotated[Optional[Path], typer.Option("--csv", help="Write a CSV.")] = None,
-          wake: WakeOption = "freestream", as_json: JsonOption = False):
+          wake: WakeOption = None, as_json: JsonOption = False):
     """An alpha sweep: CL, CD, CN, CA, Cm, Cl, Cn per alpha (on one factorization for the VLM
     and for the panel method with --wake x)."""
     def body():

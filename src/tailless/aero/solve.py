@@ -6,7 +6,8 @@ own ratio. Several conditions at once are grouped by geometry (deflections) and 
 and for the panel method's default wake by flow angles too; each group shares one assembled
 and factorized system.
 
-Wake (panel method): ``wake="freestream"`` (default) lays the prescribed wake along the
+Wake (panel method): ``wake="freestream"`` (the default, but over AVL's z image plane, where
+``"x"`` is) lays the prescribed wake along the
 condition's freestream, as the steady limit of a shed wake; ``wake="x"`` along the geometry x
 axis (the linear-theory and AVL choice), so that one factorization serves every alpha and beta.
 On the ICE 101 (3,080 panels) the x-axis wake gives CN -0.15 % at 4 deg, -1.4 % at 12, -3.9 %
@@ -89,17 +90,18 @@ def solve(aircraft: Aircraft, condition: FlightCondition | Sequence[FlightCondit
           fidelity: Fidelity = "vlm", *, n_chord: int | None = None, n_span: int | None = None,
           panels: int | None = None, vortex_lift: bool = False,
           viscous: bool | float = False, wake_length: float = 50.0,
-          wake: str = "freestream", trailing_legs: bool = True,
+          wake: str | None = None, trailing_legs: bool = True,
           progress: Callable[[int, int, str], None] | None = None):
     """Solve one condition (returns an AeroResult) or a sequence (returns a list).
 
     viscous: False; True to add the estimated zero-alpha drag correction (paper Eqs. 20-24,
     :mod:`.viscous`); or a number, the dCD0 to use. vortex_lift: the Polhamus suction analogy
     (VLM). wake_length: panel-method wake length [reference spans]; wake: its direction,
-    ``"freestream"`` or ``"x"`` (module docstring). trailing_legs: the VLM's forces on its trailing
-    legs' parts on the surface (AVL's ``T`` option, :mod:`.vlm`); False loads the bound vortices
-    alone, as AeroSandbox and AVL 3.40 by default do. ``progress(done, total, step)`` is called
-    before each group of conditions that shares a system, and once at the end.
+    ``"freestream"`` or ``"x"``; None for the default (module docstring). trailing_legs: the
+    VLM's forces on its trailing legs' parts on the surface (AVL's ``T`` option, :mod:`.vlm`);
+    False loads the bound vortices alone, as AeroSandbox and AVL 3.40 by default do.
+    ``progress(done, total, step)`` is called before each group of conditions that shares a
+    system, and once at the end.
     """
     single = isinstance(condition, FlightCondition)
     conditions = [condition] if single else list(condition)
@@ -109,6 +111,7 @@ def solve(aircraft: Aircraft, condition: FlightCondition | Sequence[FlightCondit
     check_fidelity(fidelity, vortex_lift, trailing_legs)
     check_wake(wake)
     n_chord, n_span = resolution(aircraft, fidelity, panels, n_chord, n_span)
+    wake = resolve_wake(aircraft, wake)
     groups: dict = {}
     along_flow = fidelity == "panel" and wake == "freestream"
     for k, c in enumerate(conditions):
@@ -152,10 +155,18 @@ def check_fidelity(fidelity: str, vortex_lift: bool = False, trailing_legs: bool
                          "vortex-lattice option; the panel method integrates pressures)")
 
 
-def check_wake(wake: str) -> None:
+def check_wake(wake: str | None) -> None:
     """Refuse an unknown panel-method wake direction."""
-    if wake not in WAKES:
+    if wake is not None and wake not in WAKES:
         raise InputError("wake", wake, f"one of {', '.join(WAKES)}")
+
+
+def resolve_wake(aircraft: Aircraft, wake: str | None) -> str:
+    """The panel method's wake direction: as given; by default along the freestream, and
+    along x over a z image plane (a wake along the freestream would pass through it)."""
+    if wake is None:
+        return "x" if aircraft.z_symmetry else "freestream"
+    return wake
 
 
 def check_system_size(n: int, field: str) -> None:
@@ -173,7 +184,7 @@ def check_system_size(n: int, field: str) -> None:
 
 def build_solver(aircraft: Aircraft, condition: FlightCondition, fidelity: str, *,
                  n_chord=None, n_span=None, vortex_lift=False, viscous=False,
-                 wake_length=50.0, wake="freestream", trailing_legs=True):
+                 wake_length=50.0, wake=None, trailing_legs=True):
     """The assembled solver for the geometry (deflections) and Mach number of ``condition``,
     and for the panel method's default wake its flow angles (the wake along its freestream)."""
     deflections = dict(condition.deflections)
@@ -188,7 +199,8 @@ def build_solver(aircraft: Aircraft, condition: FlightCondition, fidelity: str, 
     if fidelity == "vlm":
         return VortexLatticeSolver(aircraft, mesh, condition.M, vortex_lift, profile,
                                    trailing_legs)
-    direction = (freestream_geometry(condition) / condition.V if wake == "freestream"
+    direction = (freestream_geometry(condition) / condition.V
+                 if resolve_wake(aircraft, wake) == "freestream"
                  else (1.0, 0.0, 0.0))
     return PanelSolver(aircraft, mesh, condition.M, wake_length, profile, direction)
 

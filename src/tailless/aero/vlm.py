@@ -29,7 +29,7 @@ Induced drag: Trefftz plane (:mod:`.trefftz`), the wash taken at the strips' cen
 takes it: its CDff within 0.05 %; at the strips' geometric mid-points a cosine-spaced rectangle's
 CDi was 2.9 % low at 24 strips a side and converged at first order). AVL's z image plane
 (``Aircraft.z_symmetry``: 1 ground effect, -1 a free surface) adds each horseshoe's mirror image
-(:func:`image_plane`). The influence matrix does not depend on the
+(:mod:`.images`). The influence matrix does not depend on the
 flow angles or rates, so one LU factorization serves every condition at a Mach number. A surface
 whose control points lie in another's wake plane, beside its trailing legs, gets unreliable
 forces; the solver says so (:func:`wake_plane_warnings`, in each result's
@@ -53,12 +53,12 @@ from scipy.sparse import csr_matrix
 from scipy.spatial import cKDTree
 
 from ..conditions import FlightCondition
-from ..errors import InputError
 from ..geometry.aircraft import Aircraft
 from ..geometry.mesh import Lattice
 from . import kernels
 from .compressibility import beta as pg_beta
 from .compressibility import stretch
+from .images import image_plane, reflect
 from .kinematics import coefficients, relative_wind
 from .loading import span_loading
 from .result import AeroResult
@@ -104,12 +104,13 @@ class VortexLatticeSolver:
         self._rows = (stretch(rows, s), is_te, at_a, at_b)
         aic = kernels.horseshoe_normalwash(stretch(self.control, s), scaled_normal, self._rows,
                                            _WAKE)
+        # the image of a horseshoe carries -iZsym times its circulation in the same order of
+        # its points (AVL's VVOR: the reflected points in reverse, times iZsym)
         self._image = image_plane(aircraft, rows)
         if self._image:
-            z0, sign = self._image
-            self._image_rows = (stretch(reflect(rows, z0), s), is_te, at_a, at_b)
-            aic += sign * kernels.horseshoe_normalwash(stretch(self.control, s), scaled_normal,
-                                                       self._image_rows, _WAKE)
+            self._image_rows = (stretch(reflect(rows, self._image[0]), s), is_te, at_a, at_b)
+            aic -= self._image[1] * kernels.horseshoe_normalwash(
+                stretch(self.control, s), scaled_normal, self._image_rows, _WAKE)
         self._lu = lu_factor(aic)
         self.assembly_time = time.perf_counter() - t0
 
@@ -180,7 +181,7 @@ class VortexLatticeSolver:
         ref = np.asarray(self.aircraft.reference.point)
         induced = kernels.horseshoe_velocity(self._mid_stretched, self._rows, _WAKE, gamma)
         if self._image:
-            induced += self._image[1] * kernels.horseshoe_velocity(
+            induced -= self._image[1] * kernels.horseshoe_velocity(
                 self._mid_stretched, self._image_rows, _WAKE, gamma)
         induced[:, 0] /= s
         force = rho * gamma[:, None] * np.cross(wind[:n] + induced, self.b - self.a)
@@ -235,9 +236,8 @@ class VortexLatticeSolver:
 
     def _trefftz(self, gamma, condition):
         ends_a, ends_b, _, centres = self._wake_geometry
-        plane = (self._image[0], self.aircraft.z_symmetry) if self._image else None
         return trefftz_forces(ends_a, ends_b, self._strip_circulation(gamma), condition.V,
-                              condition.rho, plane, centres)
+                              condition.rho, self._image, centres)
 
     def _suction_analogy(self, force):
         """Extra (force, moment) of the Polhamus suction analogy (module docstring)."""
@@ -264,29 +264,6 @@ class VortexLatticeSolver:
             extra_f += df.sum(0)
             extra_m += np.cross(le_mid - ref, df).sum(0)
         return extra_f, extra_m
-
-
-def image_plane(aircraft: Aircraft, rows) -> tuple[float, float] | None:
-    """(z [m] of AVL's z image plane, the sign of each image horseshoe's circulation) or None.
-    The image of a horseshoe reflected in z = z0 carries -iZsym times its circulation in the
-    same order of its points (AVL's VVOR: the reflected points in reverse, times iZsym), so
-    that iZsym = 1 (ground effect) gives no flow through the plane. The lattice must lie
-    wholly on one side of it, off it."""
-    if aircraft.z_symmetry == 0:
-        return None
-    z0 = aircraft.z_symmetry_plane
-    side = np.sign(np.round(rows[:, 2] - z0, 12))
-    if not (side.min() > 0 or side.max() < 0):
-        raise InputError("z_symmetry_plane", z0, "a z image plane with the whole lattice on one "
-                         f"side (it spans z {rows[:, 2].min():.4g} to {rows[:, 2].max():.4g} m)")
-    return z0, -float(aircraft.z_symmetry)
-
-
-def reflect(points, z0: float) -> np.ndarray:
-    """Points (..., 3) mirrored in the plane z = z0 [m]."""
-    out = np.array(points, dtype=float, copy=True)
-    out[..., 2] = 2.0 * z0 - out[..., 2]
-    return out
 
 
 def vortex_rows(lattice: Lattice):

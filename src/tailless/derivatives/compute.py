@@ -76,7 +76,7 @@ def derivatives(aircraft: Aircraft, condition: FlightCondition, fidelity: str = 
                 panels: int | None = None, vortex_lift: bool = False, viscous=False,
                 controls: tuple[str, ...] | None = None,
                 progress: Callable[[int, int, str], None] | None = None,
-                wake: str = "freestream", trailing_legs: bool = True) -> StabilityDerivatives:
+                wake: str | None = None, trailing_legs: bool = True) -> StabilityDerivatives:
     """Static, speed, rotary and control derivatives at ``condition`` (see module docstring).
     ``controls``: the controls to differentiate (default: all of the aircraft's).
     ``progress(done, total, step)`` is called before each step. The solver options are

@@ -53,6 +53,7 @@ from ...geometry.mesh import SurfaceMesh
 from .. import kernels
 from ..compressibility import beta as pg_beta
 from ..compressibility import stretch
+from ..images import image_plane, reflect
 from ..kinematics import coefficients, relative_wind
 from ..loading import span_loading
 from ..result import AeroResult
@@ -85,9 +86,6 @@ class PanelSolver:
         result; default the aircraft's cdp at the reference point."""
         t0 = time.perf_counter()
         self.profile_drag = profile_drag or (aircraft.cdp, (0.0, 0.0, 0.0))
-        if aircraft.z_symmetry != 0:
-            raise TaillessError("the panel method does not model AVL's z image plane "
-                                f"(z_symmetry = {aircraft.z_symmetry})")
         if not (np.isfinite(wake_length) and wake_length > 0):
             raise InputError("wake_length", wake_length, "a positive length in reference spans "
                              "(default 50: its far end then changes CL below 1e-3)")
@@ -95,6 +93,11 @@ class PanelSolver:
         self.beta = b = pg_beta(mach, "panel")
         self.wake = prescribed_wake(mesh, wake_length * aircraft.reference.span,
                                     wake_direction)
+        self._image = image_plane(aircraft, mesh.nodes)
+        if self._image and abs(self.wake.direction[2]) > 1e-12:
+            raise InputError("wake", "along " + ", ".join(f"{v:.3g}" for v in self.wake.direction),
+                             "a wake along x over a z image plane (wake='x'; one along the "
+                             "freestream would pass through it)")
         self.warnings = wake_crossings(mesh, self.wake)
         self._trefftz_ends = [trefftz_plane(self.wake.edge[:, k], self.wake.direction)
                               for k in (0, 1)]
@@ -106,9 +109,19 @@ class PanelSolver:
         dub, src = kernels.panel_influence(self.centroids_s, corners, is_tri)
         np.fill_diagonal(dub, -0.5)
         self.warnings += overlap_warnings(mesh, dub)
+        if self._image:
+            image_dub, image_src = kernels.panel_influence(
+                self.centroids_s, mirror_panels(corners, is_tri, self._image[0]), is_tri)
+            dub += self._image[1] * image_dub
+            src += self._image[1] * image_src
         if len(self.wake):
-            wdub, _ = kernels.panel_influence(self.centroids_s, stretch(self.wake.corners, b),
-                                              np.zeros(len(self.wake), dtype=bool))
+            wake_corners = stretch(self.wake.corners, b)
+            plain = np.zeros(len(self.wake), dtype=bool)
+            wdub, _ = kernels.panel_influence(self.centroids_s, wake_corners, plain)
+            if self._image:
+                wdub += self._image[1] * kernels.panel_influence(
+                    self.centroids_s, mirror_panels(wake_corners, plain, self._image[0]),
+                    plain)[0]
             np.add.at(dub.T, self.wake.upper, wdub.T)
             np.subtract.at(dub.T, self.wake.lower, wdub.T)
         self.matrix, self.source = dub, src
@@ -218,7 +231,8 @@ class PanelSolver:
         force = -(condition.dynamic_pressure * cp)[:, None] * self.mesh.vector_areas
         moment = np.cross(self.mesh.centroids - np.asarray(self.aircraft.reference.point), force)
         mu_wake = (mu[self.wake.upper] - mu[self.wake.lower]) / self.beta
-        drag = trefftz_forces(*self._trefftz_ends, mu_wake, condition.V, condition.rho)[2]
+        drag = trefftz_forces(*self._trefftz_ends, mu_wake, condition.V, condition.rho,
+                              self._image)[2]
         return force.sum(0), moment.sum(0), np.array(drag)
 
     def _result(self, condition, mu, sigma, wind_s) -> AeroResult:
@@ -266,6 +280,15 @@ class PanelSolver:
 def lift_gap(cl: float, cl_trefftz: float) -> float:
     """(pressure-integrated CL - the wake's CL) / |the wake's CL| (/ 0.05 near zero lift)."""
     return (cl - cl_trefftz) / max(abs(cl_trefftz), 0.05)
+
+
+def mirror_panels(corners, is_triangle, z0: float) -> np.ndarray:
+    """Corners (N, 4, 3) of the panels' mirror images in the plane z = z0 [m], their order
+    reversed so that each image keeps the outward normal of the mirrored body (a triangle's
+    repeated corner stays last). With the same doublet and source strengths times iZsym they
+    make the flow symmetric (iZsym 1) or antisymmetric (-1) about the plane."""
+    order = np.where(np.asarray(is_triangle)[:, None], [2, 1, 0, 0], [3, 2, 1, 0])
+    return np.take_along_axis(reflect(corners, z0), order[:, :, None], axis=1)
 
 
 def overlap_warnings(mesh: SurfaceMesh, doublet: np.ndarray) -> list[str]:
