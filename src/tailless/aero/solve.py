@@ -39,7 +39,8 @@ FIDELITIES = ("vlm", "panel", "euler", "rans")
 WAKES = ("freestream", "x")
 MIN_CHORDWISE = 6   # panels per side: room for the hinge lines of a control-rich station
 DENSE_COPIES = 3    # N x N float64 arrays alive at the peak of a solve (influence matrices, LU;
-                    # measured: 2.4 at 8,000 panels and at 8,000 vortices)
+                    # measured: 2.4 at 8,000 panels and at 8,000 vortices; 3.9 for the panel
+                    # method over an image plane, whose two image influences come on top)
 
 
 def resolution(aircraft: Aircraft, fidelity: str, panels: int | None = None,
@@ -169,15 +170,16 @@ def resolve_wake(aircraft: Aircraft, wake: str | None) -> str:
     return wake
 
 
-def check_system_size(n: int, field: str) -> None:
-    """Refuse a dense system of ``n`` unknowns that would not fit in this machine's memory."""
+def check_system_size(n: int, field: str, copies: int = DENSE_COPIES) -> None:
+    """Refuse a dense system of ``n`` unknowns that would not fit in this machine's memory,
+    ``copies`` N x N arrays at its peak."""
     try:
         memory = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
     except (AttributeError, ValueError, OSError):
         return  # no sysconf (Windows): let numpy report it
-    need = DENSE_COPIES * 8 * n * n
+    need = copies * 8 * n * n
     if need > memory:
-        raise InputError(field, n, f"at most {math.isqrt(memory // (8 * DENSE_COPIES)):,} "
+        raise InputError(field, n, f"at most {math.isqrt(memory // (8 * copies)):,} "
                          f"unknowns on this machine: the dense system of {n:,} needs about "
                          f"{need / 1e9:.0f} GB, the machine has {memory / 1e9:.0f} GB")
 
@@ -194,7 +196,8 @@ def build_solver(aircraft: Aircraft, condition: FlightCondition, fidelity: str, 
     else:
         mesh = panel_mesh(aircraft, n_chord, n_span, deflections)
         heights = lateral_centroid_height(mesh)
-    check_system_size(mesh.n_panels, f"panels of the mesh (n_chord {n_chord}, n_span {n_span})")
+    check_system_size(mesh.n_panels, f"panels of the mesh (n_chord {n_chord}, n_span {n_span})",
+                      DENSE_COPIES + (2 if aircraft.z_symmetry and fidelity == "panel" else 0))
     profile = _profile_drag(aircraft, condition, mesh, viscous, heights, fidelity)
     if fidelity == "vlm":
         return VortexLatticeSolver(aircraft, mesh, condition.M, vortex_lift, profile,

@@ -109,8 +109,10 @@ class VortexLatticeSolver:
         self._image = image_plane(aircraft, rows)
         if self._image:
             self._image_rows = (stretch(reflect(rows, self._image[0]), s), is_te, at_a, at_b)
-            aic -= self._image[1] * kernels.horseshoe_normalwash(
-                stretch(self.control, s), scaled_normal, self._image_rows, _WAKE)
+            image = kernels.horseshoe_normalwash(stretch(self.control, s), scaled_normal,
+                                                 self._image_rows, _WAKE)
+            (np.subtract if self._image[1] > 0 else np.add)(aic, image, out=aic)
+            del image
         self._lu = lu_factor(aic)
         self.assembly_time = time.perf_counter() - t0
 

@@ -109,19 +109,21 @@ class PanelSolver:
         dub, src = kernels.panel_influence(self.centroids_s, corners, is_tri)
         np.fill_diagonal(dub, -0.5)
         self.warnings += overlap_warnings(mesh, dub)
-        if self._image:
+        if self._image:   # in place: the images' influences are two more N x N arrays
+            add = np.add if self._image[1] > 0 else np.subtract
             image_dub, image_src = kernels.panel_influence(
                 self.centroids_s, mirror_panels(corners, is_tri, self._image[0]), is_tri)
-            dub += self._image[1] * image_dub
-            src += self._image[1] * image_src
+            add(dub, image_dub, out=dub)
+            add(src, image_src, out=src)
+            del image_dub, image_src
         if len(self.wake):
             wake_corners = stretch(self.wake.corners, b)
             plain = np.zeros(len(self.wake), dtype=bool)
             wdub, _ = kernels.panel_influence(self.centroids_s, wake_corners, plain)
             if self._image:
-                wdub += self._image[1] * kernels.panel_influence(
+                add(wdub, kernels.panel_influence(
                     self.centroids_s, mirror_panels(wake_corners, plain, self._image[0]),
-                    plain)[0]
+                    plain)[0], out=wdub)
             np.add.at(dub.T, self.wake.upper, wdub.T)
             np.subtract.at(dub.T, self.wake.lower, wdub.T)
         self.matrix, self.source = dub, src
