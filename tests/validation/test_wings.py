@@ -267,6 +267,25 @@ def test_suction_analogy_against_polhamus(aspect_ratio):
     assert 2.9 < kv < 3.6   # Polhamus Fig. 6: Kv close to pi for these aspect ratios
 
 
+@pytest.mark.parametrize("n_chord", [4, 10])
+def test_cambered_lattice_zero_lift_angle_is_thin_airfoil_theory(n_chord):
+    # thin-airfoil theory (Katz & Plotkin sec. 5.3): alpha_L0 = -(1/pi) int_0^pi dz/dx
+    # (cos theta - 1) d theta, -2.0772 deg for the NACA 2412 mean line; an untwisted wing of
+    # large aspect ratio (here 100) has its section's zero-lift angle. Measured -2.0777 /
+    # -2.0804 deg at 4 / 10 chordwise panels (with the panels' chord slopes as normals the
+    # camber lift was 27 / 10 % low); AVL and ours both give -2.213 deg at A = 4, a lifting-
+    # surface effect that fades as 1 / A
+    m, p = 0.02, 0.4
+    theta = np.linspace(0.0, math.pi, 200001)
+    x = 0.5 * (1.0 - np.cos(theta))
+    slope = np.where(x < p, 2 * m / p**2 * (p - x), 2 * m / (1 - p) ** 2 * (p - x))
+    alpha_l0 = -np.trapezoid(slope * (np.cos(theta) - 1.0), theta) / math.pi
+    wing = rectangular_wing(airfoil="2412", n_chord=n_chord, n_span=24, semispan=50.0)
+    der = tl.derivatives(wing, tl.FlightCondition(mach=0.1, alpha=0.0, altitude=0.0), "vlm",
+                         controls=())
+    assert -der.base["CL"] / der["CL_alpha"] == pytest.approx(alpha_l0, rel=3e-3)
+
+
 def test_symmetric_aircraft_has_no_lateral_forces():
     ice = tl.ice101()
     cond = tl.FlightCondition(mach=0.3, alpha=tl.deg(5.0), density=1.10557, temperature=287.371)

@@ -80,6 +80,18 @@ def avl_swept(n_chord: int = 12, n_span: int = 20, tip_z: float = 0.175,
                     n_chord, n_span)
 
 
+def avl_cambered(n_chord: int = 10, n_span: int = 16, semispan: float = 2.0,
+                 tip_chord: float = 1.0, tip_airfoil: str = "2412") -> str:
+    """A mirrored wing from a NACA 2412 root (chord 1 m) to ``tip_airfoil`` at the tip (chord
+    ``tip_chord``), straight leading edge, moments about 0.25 m; Sref the trapezoid's area,
+    Cref its mean chord."""
+    area = semispan * (1.0 + tip_chord)
+    return (f"cambered wing\n0.0\n0 0 0.0\n{area} {area / (2 * semispan)} {2 * semispan}\n"
+            f"0.25 0.0 0.0\nSURFACE\nwing\n{n_chord} 1.0 {n_span} 1.0\nCOMPONENT\n1\n"
+            f"YDUPLICATE\n0.0\nSECTION\n0.0 0.0 0.0 1.0 0.0\nNACA\n2412\n"
+            f"SECTION\n0.0 {semispan} 0.0 {tip_chord} 0.0\nNACA\n{tip_airfoil}\n")
+
+
 def avl_with_vertical_surfaces(kind: str, n_chord_fin: int = 10, one_component: bool = True
                                ) -> str:
     """The swept, tapered wing of :func:`avl_swept` (flat) with vertical surfaces: ``"fin"``, a

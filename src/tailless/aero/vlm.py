@@ -13,7 +13,11 @@ twisted, cambered and deflected lattices right: AVL keeps its lattice flat and t
 normals instead; legs laid straight along x from the bound vortex pass off a twisted surface,
 beside control points as close as the strips are narrow (a rectangle, AR 4, with a uniform
 -2 deg twist then had a 2.7 % larger CL_alpha than untwisted; now its CL at alpha equals the
-untwisted wing's at alpha - 2 deg within 2e-4).
+untwisted wing's at alpha - 2 deg within 2e-4). The flow is made tangent to the camber line
+at each control point, not to its panel's chord (:func:`tangent_normals`; the chord's slope is
+the camber line's at the panel's middle, and with it a NACA 2412 wing's camber lift was 10 %
+low at 10 chordwise panels and 27 % at 4; now within 0.1 % of AVL at 10 and of its converged
+value at 4).
 Compressibility: :mod:`.compressibility`. Forces: Kutta-Joukowski on the bound vortices with the
 local relative wind (freestream plus body rates about the moment reference point) plus the induced
 velocity, and on the legs' parts on the surface (bound to it, from the bound vortex back to the
@@ -97,8 +101,9 @@ class VortexLatticeSolver:
         for text in self.warnings:
             warnings.warn(text, stacklevel=2)
         normal = np.cross(c[:, 3] - c[:, 1], c[:, 2] - c[:, 0])
-        self.normal = normal / np.linalg.norm(normal, axis=1, keepdims=True)
         self.area = 0.5 * np.linalg.norm(normal, axis=1)
+        chord = (1.0 - self._centre) * (c[:, 3] - c[:, 0]) + self._centre * (c[:, 2] - c[:, 1])
+        self.normal = tangent_normals(normal, chord, lattice.camber_angles)
         scaled_normal = self.normal * np.array([1.0 / self.beta, 1.0, 1.0])
         s = self.beta
         self._rows = (stretch(rows, s), is_te, at_a, at_b)
@@ -266,6 +271,17 @@ class VortexLatticeSolver:
             extra_f += df.sum(0)
             extra_m += np.cross(le_mid - ref, df).sum(0)
         return extra_f, extra_m
+
+
+def tangent_normals(normal, chord, angle) -> np.ndarray:
+    """(P, 3) unit normals at the control points: each panel's ``normal`` (P, 3) turned in the
+    plane of its ``chord`` direction (P, 3) by the camber ``angle`` (P,) [rad] (positive: the
+    tangent turns towards the normal, the normal back towards -chord), so that the flow is made
+    tangent to the camber line there rather than to the panel's chord."""
+    n = normal / np.linalg.norm(normal, axis=1, keepdims=True)
+    t = chord - np.einsum("ij,ij->i", chord, n)[:, None] * n
+    t /= np.linalg.norm(t, axis=1, keepdims=True)
+    return n * np.cos(angle)[:, None] - t * np.sin(angle)[:, None]
 
 
 def vortex_rows(lattice: Lattice):

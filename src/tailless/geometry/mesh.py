@@ -185,13 +185,16 @@ class LatticeSurface:
     strip_centre (M - 1,): where across each strip its control point and bound-vortex midpoint
     lie (0 at node row j, 1 at j + 1; AVL's rule, :class:`~tailless.geometry.stations.
     SurfaceStations`); vortex_fraction, control_fraction (N,): where along each chordwise panel
-    (0 at node i, 1 at i + 1) its bound vortex and control point lie (AVL's chordwise rule)."""
+    (0 at node i, 1 at i + 1) its bound vortex and control point lie (AVL's chordwise rule);
+    camber_angle (M - 1, N) [rad]: the camber tangent's turn from each panel's chord at its
+    control point, towards the upper side (:func:`~tailless.geometry.meshing.camber_angles`)."""
 
     name: str
     grid: np.ndarray
     strip_centre: np.ndarray
     vortex_fraction: np.ndarray
     control_fraction: np.ndarray
+    camber_angle: np.ndarray | None = None
 
     @property
     def shape(self) -> tuple[int, int]:
@@ -229,6 +232,13 @@ class Lattice:
     def strip_centres(self) -> np.ndarray:
         """(P,) each panel's strip-centre fraction, in :attr:`corners` order."""
         return np.concatenate([np.repeat(s.strip_centre, s.shape[1]) for s in self.surfaces])
+
+    @cached_property
+    def camber_angles(self) -> np.ndarray:
+        """(P,) [rad] the camber tangent's turn from each panel's chord at its control point
+        (:func:`~tailless.geometry.meshing.camber_angles`; 0 where not given)."""
+        return np.concatenate([np.zeros(s.shape[0] * s.shape[1]) if s.camber_angle is None
+                               else s.camber_angle.ravel() for s in self.surfaces])
 
     def planform(self) -> dict[str, float]:
         """Planform properties projected on the x-y plane, exact for chords linear between

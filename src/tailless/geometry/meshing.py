@@ -17,6 +17,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.interpolate import CubicSpline
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
@@ -114,14 +115,51 @@ def vortex_lattice(aircraft: Aircraft, n_chord: int | None = None, n_span: int |
                    deflections: Mapping[str, float] | None = None) -> Lattice:
     """The camber-surface lattice of ``aircraft`` (arguments as :func:`panel_mesh`)."""
     check_counts(n_chord, n_span)
-    halves = half_deflections(aircraft, check_deflections(aircraft, deflections))
+    deflections = check_deflections(aircraft, deflections)
+    halves, plain = half_deflections(aircraft, deflections), half_deflections(aircraft, {})
     out = []
     for surface in aircraft.surfaces:
-        for piece in _pieces(aircraft, surface, ("camber",), n_chord, n_span, halves,
-                             lattice=True):
+        pieces = _pieces(aircraft, surface, ("camber",), n_chord, n_span, halves, lattice=True)
+        undeflected = (_pieces(aircraft, surface, ("camber",), n_chord, n_span, plain,
+                               lattice=True) if deflections else pieces)
+        for piece, base in zip(pieces, undeflected):
+            angle = camber_angles(base.grids["camber"], base.strip_centre,
+                                  piece.chord_fractions[1])
             out.append(LatticeSurface(piece.name, piece.grids["camber"], piece.strip_centre,
-                                      *piece.chord_fractions))
+                                      *piece.chord_fractions, angle))
     return Lattice(tuple(out))
+
+
+def camber_angles(grid: np.ndarray, strip_centre: np.ndarray, control_fraction: np.ndarray
+                  ) -> np.ndarray:
+    """(M - 1, N) [rad]: how far the camber line's tangent at each panel's control point turns
+    from the panel's chord (positive towards the upper side), from the chordwise line of nodes
+    (M, N + 1, 3) at each strip's centre, through a cubic spline. A panel's own normal is that
+    of its chord, the mean slope over the panel; the tangent at the control point is what
+    thin-airfoil theory asks (AVL's normals): with the chord's slope a NACA 2412 strip's
+    camber lift was 11 % low at 10 chordwise panels, converging at first order."""
+    n_strips, n_chord = grid.shape[0] - 1, grid.shape[1] - 1
+    out = np.zeros((n_strips, n_chord))
+    if n_chord < 2:
+        return out
+    lines = (1.0 - strip_centre)[:, None, None] * grid[:-1] + strip_centre[:, None, None] * grid[1:]
+    for j, line in enumerate(lines):
+        chord = line[-1] - line[0]
+        length = np.linalg.norm(chord)
+        across = line[1:] - line[:-1]
+        upward = np.cross(chord, grid[j + 1, 0] - grid[j, 0])      # as the panels' normals
+        if length == 0.0 or np.linalg.norm(upward) == 0.0:
+            continue
+        e_c = chord / length
+        e_n = upward - np.dot(upward, e_c) * e_c
+        e_n /= np.linalg.norm(e_n)
+        xi, eta = (line - line[0]) @ e_c, (line - line[0]) @ e_n
+        if np.any(np.diff(xi) <= 0.0):
+            continue
+        x_cp = xi[:-1] + control_fraction * np.diff(xi)
+        tangent = CubicSpline(xi, eta).derivative()(x_cp)
+        out[j] = np.arctan(tangent) - np.arctan((across @ e_n) / (across @ e_c))
+    return out
 
 
 # -- assembly of ring grids into a closed mesh --------------------------------------------------

@@ -101,16 +101,16 @@ class SurfaceStations:
 
     s: (M,) span coordinate [m]; leading_edge: (M, 3) [m]; chord: (M,) [m]; twist: (M,) [rad];
     span_dir, normal_dir: (M, 3) unit vectors; xc: (M, N + 1) chord fractions, 0 at the leading
-    edge and 1 at the trailing edge; section, weight: (M,) the section below each station and the
-    interpolation weight towards the next one (for the airfoil blend); strip_centre: (M - 1,)
-    where across each strip (0 at its first station, 1 at its next) the vortex lattice puts its
-    control point and bound-vortex midpoint: AVL's rule, the odd points of the same spacing with
-    twice the panels (0.5 for equal spacing; the angular mid-point for cosine spacing, which
-    makes the lattice converge fast along the span); vortex_fraction, control_fraction: (N,)
-    where in each chordwise panel (0 at its leading node, 1 at its trailing one) the vortex
-    lattice puts its bound vortex and control point (AVL's chordwise rule,
-    :func:`~tailless.geometry.spacing.lattice_chord_points`, for a lattice; 0.25 and 0.75 for
-    a panel mesh, which has no use for them). Hinge lines move nodes, not these fractions.
+    edge and 1 at the trailing edge; section, weight: (M,) the section below each station and
+    the next one's share of its airfoil (the blend of a surface ruled between them);
+    strip_centre: (M - 1,) where across each strip (0 at its first station, 1 at its next) the
+    vortex lattice puts its control point and bound-vortex midpoint: AVL's rule, the odd points
+    of the same spacing with twice the panels (0.5 for equal spacing; the angular mid-point for
+    cosine spacing, which makes the lattice converge fast along the span); vortex_fraction,
+    control_fraction: (N,) where in each chordwise panel (0 at its leading node, 1 at its
+    trailing one) the vortex lattice puts its bound vortex and control point (AVL's chordwise
+    rule, :func:`~tailless.geometry.spacing.lattice_chord_points`, for a lattice; 0.25 and 0.75
+    for a panel mesh, which has no use for them). Hinge lines move nodes, not these fractions.
     """
 
     surface: LiftingSurface
@@ -201,6 +201,12 @@ def sample_surface(surface: LiftingSurface, controls: tuple[ControlSurface, ...]
         return (1 - w) * a[k] + w * a[k + 1]
     chords = np.array([sec.chord for sec in surface.sections])
     twists = np.array([sec.twist for sec in surface.sections])
+    # the airfoils blend as on a surface ruled between the sections (AVL weights its camber
+    # slopes so, by chord): the next section's share of the heights is f c1 / ((1 - f) c0 + f c1)
+    # (by f alone, a wing tapering to half its chord and from NACA 2412 to 0012 had 17 % less
+    # camber lift than AVL)
+    ruled = (1 - f) * chords[k] + f * chords[k + 1]
+    airfoil_weight = np.where(ruled > 0, f * chords[k + 1] / np.where(ruled > 0, ruled, 1.0), f)
     # the chord line is ruled between sections, as AVL interpolates it (its chord x and z
     # projections linearly): chord and twist at a station from the interpolated chord vector
     chord_x, chord_z = lerp(chords * np.cos(twists)), lerp(chords * np.sin(twists))
@@ -222,8 +228,8 @@ def sample_surface(surface: LiftingSurface, controls: tuple[ControlSurface, ...]
         base = spaced(n, surface.chord_spacing)
         fractions = (np.full(n, 0.25), np.full(n, 0.75))
     stations = SurfaceStations(surface, s_stations, lerp(le_sec), station_chord, station_twist,
-                               span_dir, normal_dir, np.tile(base, (len(s_stations), 1)), k, f,
-                               centres, *fractions)
+                               span_dir, normal_dir, np.tile(base, (len(s_stations), 1)), k,
+                               airfoil_weight, centres, *fractions)
     _snap_hinges(stations, controls)
     return stations
 
