@@ -137,7 +137,7 @@ def camber_angles(grid: np.ndarray, strip_centre: np.ndarray, control_fraction: 
     (M, N + 1, 3) at each strip's centre, through a cubic spline. A panel's own normal is that
     of its chord, the mean slope over the panel; the tangent at the control point is what
     thin-airfoil theory asks (AVL's normals): with the chord's slope a NACA 2412 strip's
-    camber lift was 11 % low at 10 chordwise panels, converging at first order."""
+    camber lift was 10 % low at 10 chordwise panels, converging at first order."""
     n_strips, n_chord = grid.shape[0] - 1, grid.shape[1] - 1
     out = np.zeros((n_strips, n_chord))
     if n_chord < 2:
