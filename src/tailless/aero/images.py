@@ -31,3 +31,10 @@ def reflect(points, z0: float) -> np.ndarray:
     out = np.array(points, dtype=float, copy=True)
     out[..., 2] = 2.0 * z0 - out[..., 2]
     return out
+
+
+def add_image(total: np.ndarray, image: np.ndarray, factor: float) -> None:
+    """total += factor * image in place, ``image`` overwritten: the images' N x N influences
+    then need no third array of that size."""
+    image *= factor
+    total += image

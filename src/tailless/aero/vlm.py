@@ -62,7 +62,7 @@ from ..geometry.mesh import Lattice
 from . import kernels
 from .compressibility import beta as pg_beta
 from .compressibility import stretch
-from .images import image_plane, reflect
+from .images import add_image, image_plane, reflect
 from .kinematics import coefficients, relative_wind
 from .loading import span_loading
 from .result import AeroResult
@@ -72,6 +72,8 @@ from .trefftz import trefftz_forces
 
 _WAKE = np.array([1.0, 0.0, 0.0])
 WAKE_PLANE_GAP = 0.25   # strip widths: a trailing leg nearer a control point than this warns
+                        # (a threshold chosen here: 0.05 m off the tail case of
+                        # wake_plane_warnings, 0.35 widths, leaves Cm_alpha within 1.3 %)
 
 
 class VortexLatticeSolver:
@@ -107,17 +109,17 @@ class VortexLatticeSolver:
         scaled_normal = self.normal * np.array([1.0 / self.beta, 1.0, 1.0])
         s = self.beta
         self._rows = (stretch(rows, s), is_te, at_a, at_b)
-        aic = kernels.horseshoe_normalwash(stretch(self.control, s), scaled_normal, self._rows,
-                                           _WAKE)
+        control = stretch(self.control, s)
+        aic = kernels.horseshoe_normalwash(control, scaled_normal, self._rows, _WAKE)
         # the image of a horseshoe carries -iZsym times its circulation in the same order of
         # its points (AVL's VVOR: the reflected points in reverse, times iZsym)
         self._image = image_plane(aircraft, rows)
         if self._image:
+            self._image_sign = -float(self._image[1])
             self._image_rows = (stretch(reflect(rows, self._image[0]), s), is_te, at_a, at_b)
-            image = kernels.horseshoe_normalwash(stretch(self.control, s), scaled_normal,
-                                                 self._image_rows, _WAKE)
-            (np.subtract if self._image[1] > 0 else np.add)(aic, image, out=aic)
-            del image
+            add_image(aic, kernels.horseshoe_normalwash(control, scaled_normal,
+                                                        self._image_rows, _WAKE),
+                      self._image_sign)
         self._lu = lu_factor(aic)
         self.assembly_time = time.perf_counter() - t0
 
@@ -188,8 +190,8 @@ class VortexLatticeSolver:
         ref = np.asarray(self.aircraft.reference.point)
         induced = kernels.horseshoe_velocity(self._mid_stretched, self._rows, _WAKE, gamma)
         if self._image:
-            induced -= self._image[1] * kernels.horseshoe_velocity(
-                self._mid_stretched, self._image_rows, _WAKE, gamma)
+            add_image(induced, kernels.horseshoe_velocity(self._mid_stretched, self._image_rows,
+                                                          _WAKE, gamma), self._image_sign)
         induced[:, 0] /= s
         force = rho * gamma[:, None] * np.cross(wind[:n] + induced, self.b - self.a)
         moment = np.cross(self._mid - ref, force)

@@ -53,7 +53,7 @@ from ...geometry.mesh import SurfaceMesh
 from .. import kernels
 from ..compressibility import beta as pg_beta
 from ..compressibility import stretch
-from ..images import image_plane, reflect
+from ..images import add_image, image_plane, reflect
 from ..kinematics import coefficients, relative_wind
 from ..loading import span_loading
 from ..result import AeroResult
@@ -109,21 +109,20 @@ class PanelSolver:
         dub, src = kernels.panel_influence(self.centroids_s, corners, is_tri)
         np.fill_diagonal(dub, -0.5)
         self.warnings += overlap_warnings(mesh, dub)
-        if self._image:   # in place: the images' influences are two more N x N arrays
-            add = np.add if self._image[1] > 0 else np.subtract
+        if self._image:   # the images carry iZsym times the panels' strengths
             image_dub, image_src = kernels.panel_influence(
                 self.centroids_s, mirror_panels(corners, is_tri, self._image[0]), is_tri)
-            add(dub, image_dub, out=dub)
-            add(src, image_src, out=src)
+            add_image(dub, image_dub, self._image[1])
+            add_image(src, image_src, self._image[1])
             del image_dub, image_src
         if len(self.wake):
             wake_corners = stretch(self.wake.corners, b)
             plain = np.zeros(len(self.wake), dtype=bool)
             wdub, _ = kernels.panel_influence(self.centroids_s, wake_corners, plain)
             if self._image:
-                add(wdub, kernels.panel_influence(
+                add_image(wdub, kernels.panel_influence(
                     self.centroids_s, mirror_panels(wake_corners, plain, self._image[0]),
-                    plain)[0], out=wdub)
+                    plain)[0], self._image[1])
             np.add.at(dub.T, self.wake.upper, wdub.T)
             np.subtract.at(dub.T, self.wake.lower, wdub.T)
         self.matrix, self.source = dub, src
