@@ -47,6 +47,7 @@ class _Piece:
     grids: dict  # side -> (M, N + 1, 3)
     strip_centre: np.ndarray  # (M - 1,) as SurfaceStations.strip_centre, in the piece's order
     chord_fractions: tuple    # (vortex, control) (N,) as SurfaceStations
+    camber: np.ndarray | None  # (M - 1, N) :func:`camber_angles` for a lattice, else None
 
 
 def _pieces(aircraft: Aircraft, surface: LiftingSurface, sides: tuple[Side, ...],
@@ -61,24 +62,39 @@ def _pieces(aircraft: Aircraft, surface: LiftingSurface, sides: tuple[Side, ...]
     right = {s: deflect_grid(st, undeflected[s], s, aircraft.controls, halves["right"])
              for s in sides}
     centre = st.strip_centre
+
+    def camber(grid, centres):
+        """The camber's turn at the control points, of the undeflected surface: a deflection
+        turns the panels rigidly (:func:`camber_angles`)."""
+        return camber_angles(grid, centres, st.control_fraction) if lattice else None
     if not surface.mirrored:
-        return [_Piece(surface.name, right, centre, chord)]
+        return [_Piece(surface.name, right, centre, chord,
+                       camber(undeflected.get("camber"), centre))]
     plane = surface.mirror_plane_y
-    left = {}
-    for s in sides:
-        g = deflect_grid(st, undeflected[s], s, aircraft.controls, halves["left"])
+
+    def mirrored(g):
+        g = g.copy()
         g[..., 1] = 2.0 * plane - g[..., 1]
-        left[s] = g
+        return g
+    left = {s: mirrored(deflect_grid(st, undeflected[s], s, aircraft.controls, halves["left"]))
+            for s in sides}
     if abs(st.leading_edge[0, 1] - plane) < 1e-9:
-        joined = {}
-        for s in sides:
-            root = 0.5 * (left[s][0] + right[s][0])
-            joined[s] = np.concatenate([left[s][:0:-1], root[None], right[s][1:]])
-        return [_Piece(surface.name, joined, np.concatenate([1.0 - centre[::-1], centre]),
-                       chord)]
+        joined = {s: _join(left[s], right[s]) for s in sides}
+        centres = np.concatenate([1.0 - centre[::-1], centre])
+        flat = undeflected.get("camber")
+        return [_Piece(surface.name, joined, centres, chord,
+                       camber(None if flat is None else _join(mirrored(flat), flat), centres))]
+    strips = camber(undeflected.get("camber"), centre)
     return [_Piece(f"{surface.name}_left", {s: g[::-1] for s, g in left.items()},
-                   1.0 - centre[::-1], chord),
-            _Piece(f"{surface.name}_right", right, centre, chord)]
+                   1.0 - centre[::-1], chord, None if strips is None else strips[::-1]),
+            _Piece(f"{surface.name}_right", right, centre, chord, strips)]
+
+
+def _join(left: np.ndarray, right: np.ndarray) -> np.ndarray:
+    """One grid across the mirror plane from a half's mirror image and the half (both from the
+    root), the root row their mean."""
+    root = 0.5 * (left[0] + right[0])
+    return np.concatenate([left[:0:-1], root[None], right[1:]])
 
 
 def panel_mesh(aircraft: Aircraft, n_chord: int | None = None, n_span: int | None = None,
@@ -115,18 +131,13 @@ def vortex_lattice(aircraft: Aircraft, n_chord: int | None = None, n_span: int |
                    deflections: Mapping[str, float] | None = None) -> Lattice:
     """The camber-surface lattice of ``aircraft`` (arguments as :func:`panel_mesh`)."""
     check_counts(n_chord, n_span)
-    deflections = check_deflections(aircraft, deflections)
-    halves, plain = half_deflections(aircraft, deflections), half_deflections(aircraft, {})
+    halves = half_deflections(aircraft, check_deflections(aircraft, deflections))
     out = []
     for surface in aircraft.surfaces:
-        pieces = _pieces(aircraft, surface, ("camber",), n_chord, n_span, halves, lattice=True)
-        undeflected = (_pieces(aircraft, surface, ("camber",), n_chord, n_span, plain,
-                               lattice=True) if deflections else pieces)
-        for piece, base in zip(pieces, undeflected):
-            angle = camber_angles(base.grids["camber"], base.strip_centre,
-                                  piece.chord_fractions[1])
+        for piece in _pieces(aircraft, surface, ("camber",), n_chord, n_span, halves,
+                             lattice=True):
             out.append(LatticeSurface(piece.name, piece.grids["camber"], piece.strip_centre,
-                                      *piece.chord_fractions, angle))
+                                      *piece.chord_fractions, piece.camber))
     return Lattice(tuple(out))
 
 
