@@ -28,6 +28,7 @@ from ..conditions import FlightCondition
 from ..errors import InputError
 from ..geometry.aircraft import Aircraft
 from ..geometry.meshing import check_counts, panel_mesh, vortex_lattice
+from ..geometry.spacing import is_count
 from .kinematics import freestream_geometry
 from .panel.solver import PanelSolver
 from .result import AeroResult
@@ -63,7 +64,7 @@ def resolution(aircraft: Aircraft, fidelity: str, panels: int | None = None,
 
 def resolution_for(aircraft: Aircraft, panels: int, fidelity: str) -> tuple[int, int]:
     """(n_chord, n_span) giving about ``panels`` panels (vortices for the VLM)."""
-    if int(panels) != panels or panels < 16:
+    if not is_count(panels, 16):
         raise InputError("panels", panels, "an integer >= 16")
     check_system_size(panels, "panels")
     surf = aircraft.surfaces[0]

@@ -12,7 +12,6 @@ triangles.
 
 from __future__ import annotations
 
-import numbers
 from collections.abc import Mapping
 from dataclasses import dataclass
 
@@ -26,6 +25,7 @@ from ..errors import InputError, MeshError
 from .aircraft import Aircraft, LiftingSurface
 from .deflect import check_deflections, deflect_grid, half_deflections
 from .mesh import EdgeSet, Lattice, LatticeSurface, SurfaceMesh
+from .spacing import is_count
 from .stations import Side, sample_surface
 
 _MERGE_TOL = 1e-9  # nodes closer than this times the piece size are one node
@@ -34,10 +34,7 @@ _MERGE_TOL = 1e-9  # nodes closer than this times the piece size are one node
 def check_counts(n_chord, n_span) -> None:
     """Refuse panel counts that are not None (the surfaces' own) or whole numbers >= 1."""
     for name, n in (("n_chord", n_chord), ("n_span", n_span)):
-        if n is None:
-            continue
-        if isinstance(n, bool) or not isinstance(n, numbers.Real) or not np.isfinite(n) \
-                or int(n) != n or n < 1:
+        if n is not None and not is_count(n):
             raise InputError(name, n, "a whole number >= 1, or None for the surfaces' own count")
 
 

@@ -7,6 +7,8 @@ linearly, as in AVL (Drela & Youngren, AVL User Primer, "SURFACE" keyword).
 
 from __future__ import annotations
 
+import numbers
+
 import numpy as np
 
 from ..errors import InputError
@@ -50,8 +52,14 @@ def lattice_chord_points(n: int, parameter: float = 1.0
     return nodes, x[1], x[2]
 
 
+def is_count(n, minimum: int = 1) -> bool:
+    """Whether ``n`` is a whole number (not a bool, string or NaN) of at least ``minimum``."""
+    return (not isinstance(n, bool) and isinstance(n, numbers.Real) and bool(np.isfinite(n))
+            and int(n) == n and n >= minimum)
+
+
 def _check(n: int, parameter: float) -> None:
-    if int(n) != n or n < 1:
+    if not is_count(n):
         raise InputError("panel count", n, "an integer >= 1")
     if not -3.0 <= parameter <= 3.0:
         raise InputError("spacing parameter", parameter, "a value in [-3, 3] (AVL convention)")
