@@ -19,11 +19,11 @@ from rich.table import Table
 
 from .aero.solve import solve as solve_case
 from .derivatives.compute import derivatives as compute_derivatives
-from .dynamics.handling import CATEGORIES, handling_qualities
+from .dynamics.handling import check_category, handling_qualities
 from .dynamics.linear import linearize
 from .dynamics.static import static_stability
 from .conditions import FlightCondition
-from .errors import TaillessError
+from .errors import InputError, TaillessError
 from .geometry.aircraft import Aircraft
 from .geometry.ice101 import ice101
 from .geometry.io.export import write_mesh
@@ -58,9 +58,10 @@ JsonOption = Annotated[bool, typer.Option("--json", help="Print JSON only.")]
 
 def _category(value: str) -> str:
     """The --category value, checked before any computation."""
-    if value not in CATEGORIES:
-        raise typer.BadParameter(f"got {value!r}; expected one of {', '.join(CATEGORIES)} "
-                                 "(MIL-F-8785C flight phases)")
+    try:
+        check_category(value)
+    except InputError as exc:
+        raise typer.BadParameter(f"got {value!r}; expected {exc.expected}") from None
     return value
 
 

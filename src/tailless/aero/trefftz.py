@@ -3,8 +3,9 @@
 The wake far downstream is a set of straight strips in the plane normal to the wake direction
 (the geometry x axis, or the freestream; :func:`trefftz_plane` gives the coordinates), each of
 constant circulation Gamma (positive as the lift of a bound vortex along +y). Each strip is
-equivalent to two trailing point vortices at its ends; their normal wash w at the strip
-midpoints gives the induced drag D = -(rho/2) sum Gamma w ds, and the Kutta-Joukowski force of
+equivalent to two trailing point vortices at its ends; their normal wash w at one point of
+each strip (its midpoint, or the lattice's strip centre, where AVL takes it) gives the induced
+drag D = -(rho/2) sum Gamma w ds, and the Kutta-Joukowski force of
 the bound circulation gives lift rho V sum Gamma dy and side force -rho V sum Gamma dz.
 """
 
@@ -14,15 +15,16 @@ import numpy as np
 
 
 def trefftz_forces(ends_a, ends_b, gamma, speed: float, rho: float,
-                   image: tuple[float, int] | None = None, at=0.5) -> tuple[float, float, float]:
+                   image: tuple[float, int] | None = None, centre=0.5
+                   ) -> tuple[float, float, float]:
     """(lift +z, side force +y, induced drag +x) [N] in geometry axes from wake strips with end
     points (K, 2) as (y, z) [m] and circulations (K,) [m^2/s]. ``image``: (z [m], iZsym) of a
     plane z = const in which the wake has an image of -iZsym times its circulation (AVL's z
-    symmetry: 1 for ground effect), whose wash the strips feel too. ``at`` (K,) or scalar:
-    where across each strip its wash is taken (0 at a, 1 at b; AVL takes its strips' control
-    points)."""
+    symmetry: 1 for ground effect), whose wash the strips feel too. ``centre`` (K,) or scalar:
+    where across each strip its wash is taken (0 at a, 1 at b), as in
+    :func:`~tailless.aero.loading.span_loading`."""
     a, b, g = np.asarray(ends_a, float), np.asarray(ends_b, float), np.asarray(gamma, float)
-    at = np.broadcast_to(np.asarray(at, float), g.shape)
+    at = np.broadcast_to(np.asarray(centre, float), g.shape)
     ds = b - a
     length = np.linalg.norm(ds, axis=1)
     keep = length > 0

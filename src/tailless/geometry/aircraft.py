@@ -205,8 +205,8 @@ class Aircraft(FrozenModel):
 
     ``cdp``: profile (parasite) drag coefficient added by solvers that ask for it (AVL CDp).
     ``mach``: the file's default Mach number (AVL header). ``z_symmetry``/``z_symmetry_plane``:
-    AVL's iZsym/Zsym image plane (1 ground effect, -1 free-surface): the vortex lattice models
-    it, the panel method refuses an aircraft that sets it.
+    AVL's iZsym/Zsym image plane (1 ground effect, -1 free-surface), which both solvers model
+    (:mod:`tailless.aero.images`).
     """
 
     name: str = "aircraft"
