@@ -108,6 +108,32 @@ def test_split_real_roots_keep_their_pair():
         pytest.approx(omega)
 
 
+def test_real_roots_of_opposite_sign_are_a_divergence_without_damping():
+    # lambda^2 + 2 zeta wn lambda + wn^2 with roots -0.04695, +0.04392 (the ICE 101's phugoid at
+    # the paper's trim) has wn^2 < 0: no damping ratio; it diverges as its unstable root does
+    # (before: zeta 0.033 from the pair's sum, which passed the phugoid's Level 2 "zeta >= 0")
+    mode = Mode("phugoid", complex(-0.04695), np.ones(4), "longitudinal",
+                partner=complex(0.04392))
+    assert mode.divergence and not mode.stable
+    assert mode.damping_ratio == -1.0 and mode.natural_frequency == pytest.approx(0.04392)
+    assert mode.time_to_half_or_double == pytest.approx(math.log(2) / 0.04392)
+    verdict = {v.item: v for v in tl.handling_qualities(ModeSet([mode]), "A")}
+    assert verdict["phugoid damping"].level == 4     # T2 15.8 s < 55 s (MIL-F-8785C 3.2.1.2)
+    slow = Mode("phugoid", complex(-0.04695), np.ones(4), "longitudinal",
+                partner=complex(0.01))               # T2 69 s >= 55 s: Level 3
+    assert {v.item: v for v in tl.handling_qualities(ModeSet([slow]), "A")}[
+        "phugoid damping"].level == 3
+    # the 747 made statically unstable (Cm_alpha +0.5 per rad, its static margin negative): the
+    # short period splits into a real root pair of opposite sign; the unstable root is shown
+    der = tl.StabilityDerivatives.from_dict(dict(B747, Cm_alpha=0.5), reference=B747_REF)
+    lin = tl.linearize(der, B747_MASS, B747_COND, g=9.81, thrust="in_derivatives")
+    sp = lin.modes().by_name("short period")
+    roots = np.linalg.eigvals(lin.longitudinal.A)
+    assert sp.divergence and sp.eigenvalue.real == pytest.approx(roots.real.max())
+    assert {v.item: v for v in tl.handling_qualities(lin.modes(), "A")}[
+        "short-period damping"].level == 4
+
+
 def test_unstable_spiral_and_coupled_roll_spiral_are_named():
     import dataclasses
     # less dihedral effect and yaw damping: the 747's spiral diverges, still named spiral

@@ -7,7 +7,9 @@ p b/2V, r b/2V, phi):
 
 * longitudinal: the speed fraction |u/V| / (|u/V| + |alpha|) separates the phugoid (speed and
   attitude at nearly constant alpha, fraction > 0.5) from the short period (alpha and pitch
-  rate). Real roots (an over-damped short period, an aperiodic phugoid) are named the same way.
+  rate). Real roots (an over-damped short period, an aperiodic phugoid) are named the same way;
+  a pair of them of opposite sign is a divergence (no damping ratio: zeta -1, as its unstable
+  root).
 * lateral: psi gives a zero root ("heading", neutral). An oscillatory pair with sideslip
   |beta| > 0.15 |phi| is the Dutch roll; an oscillatory pair with little sideslip is the
   coupled roll-spiral mode; real roots: the larger |lambda| with roll content is the roll
@@ -42,19 +44,31 @@ class Mode:
         return abs(self.eigenvalue.imag) > 1e-12
 
     @property
+    def divergence(self) -> bool:
+        """A pair of real roots of opposite sign: lambda^2 + 2 zeta wn lambda + wn^2 with
+        wn^2 = l1 l2 < 0, no damping ratio; the unstable root governs (a saddle)."""
+        return self.partner is not None and self.eigenvalue.real * self.partner.real < 0
+
+    @property
     def natural_frequency(self) -> float:
-        """omega_n = |lambda| [rad/s]; sqrt(|l1 l2|) for a pair of real roots."""
+        """omega_n = |lambda| [rad/s]; sqrt(l1 l2) for a pair of real roots of one sign; the
+        unstable root's |lambda| for a divergence."""
+        if self.divergence:
+            return max(self.eigenvalue.real, self.partner.real)
         if self.partner is not None:
-            return math.sqrt(abs(self.eigenvalue.real * self.partner.real))
+            return math.sqrt(self.eigenvalue.real * self.partner.real)
         return abs(self.eigenvalue)
 
     @property
     def damping_ratio(self) -> float:
         """zeta = -Re(lambda) / |lambda| (a single real root: +1 stable, -1 unstable); for a
-        pair of real roots l1, l2 of lambda^2 + 2 zeta wn lambda + wn^2: -(l1 + l2) / (2 wn)."""
+        pair of real roots l1, l2 of one sign, of lambda^2 + 2 zeta wn lambda + wn^2:
+        -(l1 + l2) / (2 wn); -1 for a divergence (as its unstable root alone)."""
         wn = self.natural_frequency
         if wn == 0:
             return 0.0
+        if self.divergence:
+            return -1.0
         if self.partner is not None:
             return -(self.eigenvalue.real + self.partner.real) / (2 * wn)
         return -self.eigenvalue.real / wn
@@ -194,8 +208,8 @@ def lateral_modes(model) -> list[Mode]:
 
 def _settle(candidates, motion, unique_names) -> list[Mode]:
     """Build modes. A name claimed by exactly two real roots is one mode split into two real
-    roots (an over-damped short period, an aperiodic phugoid); any other name claimed twice is
-    given to neither, silently or not."""
+    roots (an over-damped short period, an aperiodic phugoid, a divergence); any other name
+    claimed twice is given to neither, silently or not."""
     out, done = [], set()
     for name, lam, vec, note, _ in candidates:
         claims = [c for c in candidates if c[0] == name]
@@ -204,8 +218,10 @@ def _settle(candidates, motion, unique_names) -> list[Mode]:
                 continue
             if len(claims) == 2 and all(abs(c[1].imag) <= 1e-12 for c in claims):
                 done.add(name)
-                (_, l1, v1, _, _), (_, l2, _, _, _) = claims
-                kind = "real roots" + (", over-damped" if l1.real * l2.real > 0 else "")
+                # the unstable root first where there is one (it governs), else the faster
+                (_, l1, v1, _, _), (_, l2, _, _, _) = sorted(claims, key=lambda c: c[1].real <= 0)
+                kind = "real roots" + (", over-damped" if max(l1.real, l2.real) < 0 else
+                                       ", a divergence" if l1.real * l2.real < 0 else "")
                 out.append(Mode(name, l1, v1, motion, f"{kind}: {l1.real:+.5f}, {l2.real:+.5f}",
                                 partner=l2))
                 continue
