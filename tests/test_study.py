@@ -201,6 +201,26 @@ def test_report_fidelity_cross_check(report, tmp_path):
     assert "the panel method could not run on this aircraft (no panels here)" in text
 
 
+def test_eigenvalue_map_frames_every_root_with_the_categorys_bounds():
+    # the ICE 101's short period (-4.98, -3.04 1/s at the paper's trim) and roll root (-4.79)
+    # had fallen outside a fixed -2.5 frame; the rays were category A's for every category
+    import numpy as np
+
+    from tailless.dynamics.modes import Mode
+    from tailless.report.study_report import _eigenvalue_map
+    modes = [Mode("short period", -4.97513 + 0j, np.ones(4), "x", partner=-3.03584 + 0j),
+             Mode("Dutch roll", 0.03 + 3.2j, np.ones(5), "x"), Mode("spiral", 1.4 + 0j,
+                                                                   np.ones(5), "x")]
+    fig = _eigenvalue_map({"trim": {"modes": modes}}, "B")
+    ax = fig.axes[0]
+    (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
+    assert x0 < -4.97513 and x1 > 1.4 and y0 < -3.2 and y1 > 3.2
+    labels = [t.get_text() for t in ax.texts]
+    # MIL-F-8785C category B: short period Level 1 zeta >= 0.30, Dutch roll zeta >= 0.08,
+    # zeta wn >= 0.15
+    assert {"zeta 0.3 (SP L1)", "zeta 0.08 (DR L1)", "zeta wn 0.15 (DR L1)"} <= set(labels)
+
+
 def test_report_in_headless_chromium(report):
     browser = shutil.which("chromium") or shutil.which("chromium-browser")
     if browser is None:

@@ -17,6 +17,7 @@ import numpy as np  # noqa: E402
 
 from ..aero.panel.solver import LIFT_GAP, LIFT_GAP_WORDS  # noqa: E402
 from ..derivatives.compute import control_caveats  # noqa: E402
+from ..dynamics.handling import DUTCH_ROLL, SP_ZETA  # noqa: E402
 from ..geometry.io.export import write_mesh  # noqa: E402
 from ..geometry.meshing import panel_mesh  # noqa: E402
 from ..study.paper import (CROSS_CHECK, DERIVATIVE_SWEEP_DEG, EFFECTOR_DEFLECTION_DEG,  # noqa: E402
@@ -282,30 +283,9 @@ def write_study_report(study: dict, out: str | Path) -> Path:
               ["condition", "item", "value", "level", "bound"],
               [[n, v.item, v.value, v.level if v.level is not None else "-", v.bound]
                for n, d in dyn.items() for v in d["handling"]])
-    fig, ax = plt.subplots(figsize=(8, 6))
-    for n, d in dyn.items():
-        ev = [m.eigenvalue for m in d["modes"] if not m.neutral]
-        ev += [complex(m.partner) for m in d["modes"] if m.partner is not None]
-        ev = np.array(ev + [e.conjugate() for e in ev if abs(e.imag) > 1e-12])
-        ax.plot(ev.real, ev.imag, "o", label=n)
-    lim = 2.5
-    for zeta, style, text in ((0.35, "--", "zeta 0.35 (SP L1)"), (0.19, ":", "zeta 0.19 (DR L1)")):
-        s = -zeta * lim
-        w = math.sqrt(1 - zeta**2) * lim
-        ax.plot([0, s], [0, w], style, color="gray")
-        ax.plot([0, s], [0, -w], style, color="gray")
-        ax.text(s, w, text, fontsize=8)
-    ax.axvline(-0.35, color="gray", lw=0.8)
-    ax.text(-0.35, -lim * 0.9, "zeta wn 0.35 (DR L1)", fontsize=8, rotation=90)
-    ax.axvline(0.0, color="k", lw=0.8)
-    ax.set_xlim(-lim, 1.0)
-    ax.set_ylim(-lim, lim)
-    ax.set_xlabel("real [1/s]")
-    ax.set_ylabel("imaginary [rad/s]")
-    ax.legend(fontsize=8)
-    ax.grid(alpha=0.3)
-    rep.figure(fig, "fig_eigenvalues", f"Eigenvalue map with MIL-F-8785C Class IV category A "
-               f"Level-1 boundaries (short period and Dutch roll damping, Dutch roll zeta wn), "
+    rep.figure(_eigenvalue_map(dyn, study["category"]), "fig_eigenvalues",
+               f"Eigenvalue map with MIL-F-8785C Class IV category {study['category']} Level-1 "
+               f"boundaries (short period and Dutch roll damping, Dutch roll zeta wn), "
                f"{mesh_words}")
     if fid == "panel" and "cp" in t2:
         mesh = panel_mesh(ac, t2["settings"]["n_chord"], t2["settings"]["n_span"])
@@ -402,3 +382,37 @@ def _effector_figure(rep: Report, res: dict, effectors: list, mesh_words: str) -
     rep.figure(fig, "fig_controls", f"Control effectiveness: change of CL, Cm, Cl, Cn for a "
                f"{EFFECTOR_DEFLECTION_DEG:g}-deg deflection of the right AMT, DLEF and SSD, "
                f"{mesh_words} (potential flow: see the caveats under the control derivatives)")
+
+
+def _eigenvalue_map(dyn: dict, category: str):
+    """Every condition's eigenvalues (both roots of a split pair), framed to show them all,
+    with the category's Level-1 rays (short period and Dutch roll zeta) and Dutch roll
+    zeta wn line."""
+    fig, ax = plt.subplots(figsize=(8, 6))
+    every = []
+    for n, d in dyn.items():
+        ev = [m.eigenvalue for m in d["modes"] if not m.neutral]
+        ev += [complex(m.partner) for m in d["modes"] if m.partner is not None]
+        ev = np.array(ev + [e.conjugate() for e in ev if abs(e.imag) > 1e-12])
+        every.extend(ev)
+        ax.plot(ev.real, ev.imag, "o", label=n)
+    every = np.array(every + [-2.5 + 2.5j, 1.0], dtype=complex)   # at least this frame
+    lim, right = 1.1 * max(np.abs(every.real).max(), np.abs(every.imag).max()), \
+        1.1 * every.real.max()
+    sp_zeta, (dr_zeta, dr_zeta_wn, _) = SP_ZETA[category][0][0], DUTCH_ROLL[category]
+    for zeta, style, text in ((sp_zeta, "--", f"zeta {sp_zeta} (SP L1)"),
+                              (dr_zeta, ":", f"zeta {dr_zeta} (DR L1)")):
+        s, w = -zeta * lim, math.sqrt(1 - zeta**2) * lim
+        ax.plot([0, s], [0, w], style, color="gray")
+        ax.plot([0, s], [0, -w], style, color="gray")
+        ax.text(s, w, text, fontsize=8)
+    ax.axvline(-dr_zeta_wn, color="gray", lw=0.8)
+    ax.text(-dr_zeta_wn, -lim * 0.9, f"zeta wn {dr_zeta_wn} (DR L1)", fontsize=8, rotation=90)
+    ax.axvline(0.0, color="k", lw=0.8)
+    ax.set_xlim(-lim, right)
+    ax.set_ylim(-lim, lim)
+    ax.set_xlabel("real [1/s]")
+    ax.set_ylabel("imaginary [rad/s]")
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    return fig
