@@ -316,28 +316,56 @@ def test_overlapping_components_are_warned_of():
         tl.solve(wing_and_fin(1.5, 0.01), cond, "panel", wake="x")
 
 
-def test_coincident_end_caps_are_refused_by_the_panel_method():
-    # a winglet standing on a wing's tip at the same chordwise count: the wing's tip cap and
-    # the winglet's root cap lie on each other, and the influence matrix is singular (scipy's
-    # "Factor is exactly singular" before this check); the lattice joins them
+def test_surfaces_meeting_end_to_end_are_joined_or_refused_by_the_panel_method():
+    # a winglet standing on a wing's tip as a surface of its own (AVL files are built so): at
+    # equal chordwise counts the two end sections, each laid in the plane bisecting the two
+    # surfaces' directions as one surface's interior section is, coincide node for node and the
+    # two pieces mesh as one closed component. Before, each end section lay square to its own
+    # surface: the two caps crossed along their mean lines and the influence matrix was
+    # singular (scipy's "Factor is exactly singular")
     geometry = parse_avl(avl_flying_wing()[0])
     thick = geometry.model_copy(update={"surfaces": tuple(s.model_copy(update={
         "sections": tuple(sec.model_copy(update={"airfoil": tl.Airfoil.naca4("0010")})
                           for sec in s.sections)}) for s in geometry.surfaces)})
-    cond = tl.FlightCondition(mach=0.1, alpha=0.05, altitude=0.0)
-    with pytest.raises(tl.MeshError, match=r"24 panel\(s\) of different components share "
-                                            r"their centroids .*'wing' and 'winglet_left'"):
-        tl.solve(thick, cond, "panel", n_chord=12, n_span=20)
-    assert tl.solve(thick, cond, "vlm").CL > 0
-    # the same winglets as sections of the wing's own surface (a 90-deg turn) mesh as one
-    # closed surface, which the panel method solves (measured CL 0.3144 against the lattice's
-    # 0.3023 at 4 deg, M 0.1, with these 10 % sections)
+    at_4 = tl.FlightCondition(mach=0.1, alpha=math.radians(4.0), altitude=0.0)
+    joined = tl.solve(thick, at_4, "panel", n_chord=12, n_span=20)
+    assert joined.mesh.component_names == ("winglet_left+wing+winglet_right",)
+    # the same winglets as sections of the wing's own surface (a 90-deg turn), measured:
+    # CL 0.3144 (1,272 panels), the two surfaces joined 0.3170 (2,424 panels), the lattice
+    # 0.3032 / 0.3023
     wing, winglet = thick.surfaces
     bent = thick.model_copy(update={"controls": (), "surfaces": (wing.model_copy(update={
         "sections": wing.sections + winglet.sections[1:], "n_span": 28}),)})
-    at_4 = cond.replace(alpha=math.radians(4.0))
-    assert tl.solve(bent, at_4, "panel").CL == pytest.approx(
-        tl.solve(bent, at_4, "vlm").CL, rel=0.06)
+    assert joined.CL == pytest.approx(tl.solve(bent, at_4, "panel").CL, rel=0.02)
+    assert joined.CL == pytest.approx(joined.loading.CL, rel=0.02)   # pressure against wake
+    # at their own chordwise counts (12 and 8) the ends cannot be joined: refused, saying why
+    with pytest.raises(tl.MeshError, match=r"'wing' and 'winglet_left' meet end to end .* "
+                                            r"12 and 8 chordwise panels a side"):
+        tl.solve(thick, at_4, "panel")
+    assert tl.solve(thick, at_4, "vlm").CL > 0
+
+
+def test_a_wing_of_two_surfaces_meshes_as_one():
+    # a cambered wing built of an inner and an outer SURFACE with a dihedral break at the
+    # joint (the common AVL layout) against the same wing as one surface. Before the end
+    # sections took the joint's bisecting plane, measured: the lattice's CL 0.5272 against
+    # 0.4951 as one surface (AVL 3.40, both in one COMPONENT: 0.4945), the panel method's
+    # caps lay on each other (0.5264, 'overlapping components' warned)
+    def wing(split: bool):
+        af = tl.Airfoil.naca4("2412")
+        root, kink, tip = (tl.Section(leading_edge=le, chord=c, airfoil=af, n_span=8) for le, c
+                           in (((0, 0, 0), 0.3), ((0.05, 0.8, 0), 0.3), ((0.15, 1.5, 0.1), 0.2)))
+        surfaces = ((("inner", (root, kink)), ("outer", (kink, tip))) if split else
+                    (("wing", (root, kink, tip)),))
+        return tl.Aircraft(name="wing", reference=tl.Reference(area=0.9, chord=0.3, span=3.0),
+                           surfaces=tuple(tl.LiftingSurface(name=n, sections=secs, mirrored=True,
+                                                            n_chord=10) for n, secs in surfaces))
+    cond = tl.FlightCondition(speed=20.0, alpha=math.radians(4.0), altitude=0.0)
+    for fidelity in ("vlm", "panel"):
+        one, two = (tl.solve(wing(split), cond, fidelity) for split in (False, True))
+        assert two.CL == pytest.approx(one.CL, rel=1e-3) and \
+            two.Cm == pytest.approx(one.Cm, rel=2e-3)
+    assert two.mesh.component_names == ("outer_left+inner+outer_right",)
 
 
 def test_a_fin_standing_on_the_wake_sheet_is_warned_of():

@@ -141,10 +141,13 @@ def test_control_ends_at_a_winglet_on_its_tip():
                    trailing_legs=False).CL for d in (-2.0, 0.0, 2.0)]
     up, down = cl[2] - cl[1], cl[1] - cl[0]
     assert up == pytest.approx(down, rel=1e-3) and up == pytest.approx(0.0335, abs=2e-4)
-    assert tl.panel_mesh(ac.model_copy(update={"surfaces": tuple(
+    # the panel mesh (both surfaces at 12 chordwise panels, so joined into one closed
+    # component: tests/test_aero.py) stays closed with the elevon deflected 20 deg
+    mesh = tl.panel_mesh(ac.model_copy(update={"surfaces": tuple(
         s.model_copy(update={"sections": tuple(sec.model_copy(update={
             "airfoil": tl.Airfoil.naca4("0010")}) for sec in s.sections)})
-        for s in ac.surfaces)}), deflections={"elevon": math.radians(20)}).n_panels > 0
+        for s in ac.surfaces)}), n_chord=12, deflections={"elevon": math.radians(20)})
+    assert mesh.component_names == ("winglet_left+wing+winglet_right",)   # check() inside
 
 
 @pytest.mark.parametrize("resolution", [(8, 12), (16, 24)])

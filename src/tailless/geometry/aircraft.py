@@ -287,10 +287,27 @@ class Aircraft(FrozenModel):
         leading edge at the same y and z (or its mirror image's), the chords overlapping along
         x (a winglet on a wing tip). A control reaching a junction that does not continue
         there ramps to zero at it (:mod:`~tailless.geometry.stations`)."""
+        return tuple(None if not found else frozenset().union(*(n for n, _ in found))
+                     for found in self._ends_meeting(name))
+
+    def joint_directions(self, name: str) -> tuple[np.ndarray | None, np.ndarray | None]:
+        """At the root and at the tip of surface ``name``, where exactly one other surface's
+        end stands there (:meth:`junctions`): that surface's span direction at the joint
+        (unit, in the y-z plane), pointing as this surface's root-to-tip direction would
+        continue through the joint; else None. A section at a joint is laid in the plane
+        bisecting the two directions, as an interior section of one surface is, so the two
+        surfaces' end sections coincide (:mod:`~tailless.geometry.meshing`)."""
+        return tuple(found[0][1] if len(found) == 1 else None
+                     for found in self._ends_meeting(name))
+
+    def _ends_meeting(self, name: str) -> tuple[list, list]:
+        """For the root and the tip of surface ``name``: (the controls reaching that end, the
+        span direction there in this surface's root-to-tip sense) of each other surface end
+        (or its mirror image's) standing there."""
         surface = self.surface(name)
         le = surface.leading_edges()
         size = max(surface.semispan, max(sec.chord for sec in surface.sections))
-        ends = []   # (leading edge, chord, the controls reaching that end) of other surfaces
+        ends = []   # (leading edge, chord, controls, direction away from the end) of others
         for other in self.surfaces:
             if other.name == name:
                 continue
@@ -298,16 +315,21 @@ class Aircraft(FrozenModel):
             for k, at in ((0, 0.0), (-1, span)):
                 names = frozenset(c.name for c in self.controls if c.surface == other.name
                                   and abs(c.span[0 if k == 0 else 1] - at) <= 1e-9 * span)
-                ends.append((ole[k], other.sections[k].chord, names))
+                away = (ole[1] - ole[0]) if k == 0 else (ole[-2] - ole[-1])
+                away = away * np.array([0.0, 1.0, 1.0])
+                away = away / np.linalg.norm(away)
+                ends.append((ole[k], other.sections[k].chord, names, away))
                 if other.mirrored:
-                    ends.append((other.mirror_image(ole[k]), other.sections[k].chord, names))
+                    ends.append((other.mirror_image(ole[k]), other.sections[k].chord, names,
+                                 away * np.array([1.0, -1.0, 1.0])))
 
-        def meeting(k: int) -> frozenset[str] | None:
+        def meeting(k: int) -> list:
             x, chord = le[k][0], surface.sections[k].chord
-            found = [names for p, c, names in ends
-                     if np.hypot(*(p[1:] - le[k][1:])) <= 1e-6 * size
-                     and p[0] < x + chord and x < p[0] + c]
-            return frozenset().union(*found) if found else None
+            inward = -1.0 if k == 0 else 1.0   # the other surface continues past our tip, or
+            return [(names, inward * away)     # lies inboard of our root
+                    for p, c, names, away in ends
+                    if np.hypot(*(p[1:] - le[k][1:])) <= 1e-6 * size
+                    and p[0] < x + chord and x < p[0] + c]
         return meeting(0), meeting(-1)
 
     def about_cg(self, mass: MassProperties | None = None) -> "Aircraft":

@@ -3,7 +3,9 @@
 Each lifting surface is sampled by :func:`~tailless.geometry.stations.sample_surface`, its
 controls deflected by :mod:`~tailless.geometry.deflect`, and mirrored where asked; a mirrored
 surface whose root lies on its mirror plane becomes one piece across the span, otherwise each
-half is a piece of its own. Every piece of the panel mesh is a closed component: a ring of
+half is a piece of its own; pieces of the panel mesh that continue one another (equal rings
+of nodes at a joint: an inner and an outer wing) become one. Every piece of the panel mesh is
+a closed component: a ring of
 nodes (trailing edge, lower surface to the leading edge, upper surface back) per span station,
 quadrilaterals between stations, and caps (quadrilaterals, triangles at leading and trailing
 edge) at open ends; stations of zero chord collapse to a point and close the surface with
@@ -14,6 +16,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass
+from itertools import combinations, permutations, product
 
 import numpy as np
 from scipy.interpolate import CubicSpline
@@ -54,7 +57,7 @@ def _pieces(aircraft: Aircraft, surface: LiftingSurface, sides: tuple[Side, ...]
     ``lattice``: sampled for a vortex lattice (:func:`~tailless.geometry.stations.
     sample_surface`)."""
     st = sample_surface(surface, aircraft.controls, n_chord, n_span, lattice,
-                        aircraft.junctions(surface.name))
+                        aircraft.junctions(surface.name), aircraft.joint_directions(surface.name))
     chord = (st.vortex_fraction, st.control_fraction)
     undeflected = {s: st.grid(s) for s in sides}
     right = {s: deflect_grid(st, undeflected[s], s, aircraft.controls, halves["right"])
@@ -117,7 +120,67 @@ def panel_mesh(aircraft: Aircraft, n_chord: int | None = None, n_span: int | Non
             n = lower.shape[1] - 1
             rings = np.concatenate([lower[:, ::-1], upper[:, 1:n]], axis=1)
             parts.append((piece.name, rings, n))
+    parts = join_end_to_end(parts)
+    check_unjoined_ends(parts)
     return _assemble(parts, leading_edge_separation, check)
+
+
+def join_end_to_end(parts: list) -> list:
+    """Pieces (name, rings (M, K, 3), n) of which one's end ring is another's, node for node
+    (a surface continuing another: an inner and an outer wing whose sections, airfoils and
+    chordwise panels are equal at the joint), become one piece, named 'a+b': one closed
+    component without the two end caps that would stand face to face there."""
+    parts = list(parts)
+    while True:
+        pairs = ((i, j, _continued(parts[i], parts[j]))
+                 for i, j in permutations(range(len(parts)), 2))
+        found = next(((i, j, joined) for i, j, joined in pairs if joined is not None), None)
+        if found is None:
+            return parts
+        i, j, joined = found
+        parts[i] = joined
+        del parts[j]
+
+
+def check_unjoined_ends(parts: list) -> None:
+    """Refuse pieces left with end rings that share their leading-edge node (surfaces meeting
+    end to end whose sections there differ): their end caps would cross or lie on each other,
+    and the panel method's solution is void or singular there."""
+    for (name_a, ra, n), (name_b, rb, m) in combinations(parts, 2):
+        tol = _pair_tolerance(ra, rb)
+        for ring_a, ring_b in product((ra[0], ra[-1]), (rb[0], rb[-1])):
+            if (np.ptp(ring_a, axis=0).max() <= tol or np.ptp(ring_b, axis=0).max() <= tol
+                    or np.abs(ring_a[n] - ring_b[m]).max() > tol):
+                continue
+            why = (f"{n} and {m} chordwise panels a side" if n != m else
+                   "their sections there differ (chord, twist, airfoil or plane: nodes up to "
+                   f"{np.abs(ring_a - ring_b).max():.3g} m apart)")
+            raise MeshError(f"'{name_a}' and '{name_b}' meet end to end at "
+                            f"{np.round(ring_a[n], 4).tolist()} but cannot be joined: {why}; "
+                            "the panel method joins surfaces only where their end sections are "
+                            "equal node for node (give both the same airfoil, chord and twist "
+                            "there and the same n_chord and chord spacing, or the sections to "
+                            "one surface), or use the vortex lattice (fidelity 'vlm')")
+
+
+def _pair_tolerance(ra: np.ndarray, rb: np.ndarray) -> float:
+    """Nodes of two pieces' rings closer than this [m] are one node."""
+    return _MERGE_TOL * max(np.ptp(ra.reshape(-1, 3), axis=0).max(),
+                            np.ptp(rb.reshape(-1, 3), axis=0).max())
+
+
+def _continued(a, b):
+    """a and b as one piece where an end ring of a is an end ring of b, else None."""
+    (name_a, ra, n), (name_b, rb, m) = a, b
+    if n != m or ra.shape[1] != rb.shape[1]:
+        return None
+    tol = _pair_tolerance(ra, rb)
+    for first, second in ((ra, rb), (ra, rb[::-1]), (ra[::-1], rb)):
+        ring = first[-1]
+        if (np.ptp(ring, axis=0).max() > tol
+                and np.abs(ring - second[0]).max() <= tol):
+            return f"{name_a}+{name_b}", np.concatenate([first, second[1:]]), n
+    return None
 
 
 def vortex_lattice(aircraft: Aircraft, n_chord: int | None = None, n_span: int | None = None,

@@ -31,6 +31,13 @@ the edge of a flying wing's elevon moved its trailing legs 4 mm off the winglet'
 2 mm from the winglet's first control points: Cm_delta was half AVL's, and the response to
 -2 deg twice that to +2 deg. A control the other surface continues (the same name up to the
 junction, as a flap over an inner and an outer wing) is not ramped.
+
+Joints. Each section is laid in the plane normal to its span direction: the surface's own at a
+root or tip, the bisector of the two neighbouring segments at an interior section, and the
+bisector of the two surfaces' directions at a junction with one other surface, so that the two
+end sections coincide (the panel mesh then joins the surfaces into one closed piece). Square to
+each surface's own direction instead, an inner and an outer wing with a dihedral break had
+their cambered end sections apart: the lattice's CL stood 6.6 % above AVL's.
 """
 
 from __future__ import annotations
@@ -215,12 +222,15 @@ class SurfaceStations:
 
 def sample_surface(surface: LiftingSurface, controls: tuple[ControlSurface, ...],
                    n_chord: int | None = None, n_span: int | None = None,
-                   lattice: bool = False, junctions: Junctions = (None, None)
-                   ) -> SurfaceStations:
+                   lattice: bool = False, junctions: Junctions = (None, None),
+                   joint_directions: tuple = (None, None)) -> SurfaceStations:
     """Sample ``surface`` (see module docstring). ``n_chord`` panels per side chordwise and
     ``n_span`` panels over the half span override the surface's own counts; ``lattice``: the
     chordwise nodes of a vortex lattice (AVL's rule) instead of a panel mesh's; ``junctions``:
-    what stands on its root and tip (:meth:`~tailless.geometry.aircraft.Aircraft.junctions`)."""
+    what stands on its root and tip (:meth:`~tailless.geometry.aircraft.Aircraft.junctions`);
+    ``joint_directions``: the span directions of the surfaces continuing it there, if any
+    (:meth:`~tailless.geometry.aircraft.Aircraft.joint_directions`), whose bisector the end
+    section's plane takes."""
     controls = tuple(c for c in controls if c.surface == surface.name)
     s_sec = surface.span_coordinates()
     s_stations, centres = _span_stations(surface, controls, n_span, junctions)
@@ -249,7 +259,9 @@ def sample_surface(surface: LiftingSurface, controls: tuple[ControlSurface, ...]
 
     seg = np.diff(le_sec, axis=0) * np.array([0.0, 1.0, 1.0])
     seg = _unit(seg)
-    sec_dir = _unit(np.vstack([seg[:1], seg[:-1] + seg[1:], seg[-1:]]))
+    root_dir, tip_dir = (seg[0] if joint_directions[0] is None else seg[0] + joint_directions[0],
+                         seg[-1] if joint_directions[1] is None else seg[-1] + joint_directions[1])
+    sec_dir = _unit(np.vstack([root_dir, seg[:-1] + seg[1:], tip_dir]))
     span_dir = _unit(lerp(sec_dir))
     normal_dir = _unit(np.cross(_X, span_dir))
 
