@@ -166,6 +166,25 @@ def test_cambered_wings_against_avl(tmp_path, tip_chord, tip_airfoil):
     assert ours_cm == pytest.approx(avl_cm, rel=1e-2)
 
 
+def test_a_cambered_wing_of_two_surfaces_with_a_dihedral_break_against_avl(tmp_path):
+    # the common AVL layout: an inner and an outer SURFACE (one COMPONENT), NACA 2412, an 8-deg
+    # dihedral break at the joint, alpha 4 deg. Measured (ours / AVL): CL 0.49451 / 0.49450,
+    # Cm -0.08128 / -0.08124; before the end sections took the joint's bisecting plane ours
+    # was 0.51459 (their camber lines stood apart at the joint)
+    section = "SECTION\n{} {} {} {} 0.0\nNACA\n2412\n"
+    surface = "SURFACE\n{}\n10 1.0 8 1.0\nCOMPONENT\n1\nYDUPLICATE\n0.0\n"
+    path = tmp_path / "two.avl"
+    path.write_text("two-piece wing\n0.0\n0 0 0.0\n0.9 0.3 3.0\n0.1 0.0 0.0\n"
+                    + surface.format("inner") + section.format(0, 0, 0, 0.3)
+                    + section.format(0.05, 0.8, 0, 0.3) + surface.format("outer")
+                    + section.format(0.05, 0.8, 0, 0.3) + section.format(0.15, 1.5, 0.1, 0.2))
+    forces = run_avl(path, 4.0, 0.0).get_total_forces()
+    ours = tl.solve(tl.Aircraft.from_file(path), tl.FlightCondition(
+        mach=0.02, alpha=math.radians(4.0), altitude=0.0), "vlm", trailing_legs=False)
+    assert ours.CL == pytest.approx(float(forces["CL"]), rel=3e-3)
+    assert ours.Cm == pytest.approx(float(forces["Cm"]), rel=1e-2)
+
+
 def test_cambered_lattice_converges_at_four_chordwise_panels(tmp_path):
     # with the camber tangent at the control points (a cubic spline through the lattice's
     # chordwise nodes) our CL at 4 chordwise panels is within 0.1 % of AVL's at 40 (measured
