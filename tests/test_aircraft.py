@@ -39,6 +39,25 @@ def test_mirrored_surface_on_wrong_side():
         tl.LiftingSurface(name="w", sections=(sec(-1), sec(-2)), mirrored=True)
 
 
+def test_a_surface_built_towards_minus_y_is_warned_to_be_upside_down():
+    # AVL's convention, which ours follows: a surface's upper side is the x axis crossed with
+    # its root-to-tip direction (AVL 3.40 gives a NACA 2412 left wing so built the lift of an
+    # inverted one: tests/validation/test_avl_reference.py)
+    sections = (tl.Section(leading_edge=(0, 0, 0), chord=1.0),
+                tl.Section(leading_edge=(0.2, -2.0, 0.1), chord=0.6))
+    with pytest.warns(UserWarning, match=r"surface 'left' runs from root to tip towards -y"):
+        tl.LiftingSurface(name="left", sections=sections)
+    import warnings
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")   # a right wing, and a fin built downwards: no warning
+        tl.LiftingSurface(name="right", sections=tuple(
+            sec.model_copy(update={"leading_edge": (sec.leading_edge[0], -sec.leading_edge[1],
+                                                    sec.leading_edge[2])}) for sec in sections))
+        tl.LiftingSurface(name="ventral", sections=(
+            tl.Section(leading_edge=(0, 0, 0), chord=1.0),
+            tl.Section(leading_edge=(0.3, 0.0, -1.0), chord=0.6)))
+
+
 def test_control_on_unknown_surface_and_beyond_span():
     flap = dict(name="f", kind="flap", span=(0.0, 1.0), hinge=(0.7, 0.7))
     with pytest.raises(ValueError, match="does not exist"):

@@ -185,6 +185,28 @@ def test_a_cambered_wing_of_two_surfaces_with_a_dihedral_break_against_avl(tmp_p
     assert ours.Cm == pytest.approx(float(forces["Cm"]), rel=1e-2)
 
 
+def test_a_right_and_a_left_wing_from_one_root_against_avl(tmp_path):
+    # a NACA 2412 right wing and a NACA 0012 left wing, each its own SURFACE built from their
+    # common root (one COMPONENT), alpha 4 deg: the two camber lines part at the root by up to
+    # the camber's height; the lattice's rows there take their mean (so the two surfaces' legs
+    # coincide, as AVL's in its flat lattice). Measured (ours / AVL): CL 0.37259 / 0.37440;
+    # 0.36338 before (AVL itself 0.36158 with the roots 1 mm apart)
+    section = "SECTION\n{} {} {} {} 0.0\nNACA\n{}\n"
+    surface = "SURFACE\n{}\n10 1.0 12 1.0\nCOMPONENT\n1\n"
+    path = tmp_path / "lr.avl"
+    path.write_text("left and right\n0.0\n0 0 0.0\n0.9 0.3 3.0\n0.1 0.0 0.0\n"
+                    + surface.format("right") + section.format(0, 0, 0, 0.3, "2412")
+                    + section.format(0.15, 1.5, 0.1, 0.2, "2412") + surface.format("left")
+                    + section.format(0, 0, 0, 0.3, "0012")
+                    + section.format(0.15, -1.5, 0.1, 0.2, "0012"))
+    forces = run_avl(path, 4.0, 0.0).get_total_forces()
+    with pytest.warns(UserWarning, match="towards -y"):
+        ac = tl.Aircraft.from_file(path)
+    ours = tl.solve(ac, tl.FlightCondition(mach=0.02, alpha=math.radians(4.0), altitude=0.0),
+                    "vlm", trailing_legs=False)
+    assert ours.CL == pytest.approx(float(forces["CL"]), rel=1e-2)
+
+
 def test_cambered_lattice_converges_at_four_chordwise_panels(tmp_path):
     # with the camber tangent at the control points (a cubic spline through the lattice's
     # chordwise nodes) our CL at 4 chordwise panels is within 0.1 % of AVL's at 40 (measured

@@ -8,6 +8,7 @@ angles in radians (degrees in files, as ``<field>_deg``).
 from __future__ import annotations
 
 import math
+import warnings
 from typing import Annotated, Literal
 
 import numpy as np
@@ -124,6 +125,13 @@ class LiftingSurface(FrozenModel):
                              "two surfaces")
         if self.mirrored and np.any(self.leading_edges()[:, 1] < self.mirror_plane_y - 1e-9):
             raise ValueError("a mirrored surface must lie on the +y side of its mirror plane")
+        dy, dz = self.leading_edges()[-1, 1:] - self.leading_edges()[0, 1:]
+        if dy < 0 and abs(dy) > abs(dz):
+            warnings.warn(f"surface '{self.name}' runs from root to tip towards -y: its upper "
+                          "side (the x axis crossed with the root-to-tip direction, as in AVL) "
+                          "faces down, so its airfoils lie upside down and a positive flap "
+                          "deflection raises the trailing edge; for a left wing, build the "
+                          "right one and mirror it (mirrored, AVL's YDUPLICATE)", stacklevel=2)
         return self
 
     def mirror_image(self, points) -> np.ndarray:

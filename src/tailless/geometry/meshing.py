@@ -188,13 +188,46 @@ def vortex_lattice(aircraft: Aircraft, n_chord: int | None = None, n_span: int |
     """The camber-surface lattice of ``aircraft`` (arguments as :func:`panel_mesh`)."""
     check_counts(n_chord, n_span)
     halves = half_deflections(aircraft, check_deflections(aircraft, deflections))
-    out = []
-    for surface in aircraft.surfaces:
-        for piece in _pieces(aircraft, surface, ("camber",), n_chord, n_span, halves,
-                             lattice=True):
-            out.append(LatticeSurface(piece.name, piece.grids["camber"], piece.strip_centre,
-                                      *piece.chord_fractions, piece.camber))
-    return Lattice(tuple(out))
+    pieces = [piece for surface in aircraft.surfaces
+              for piece in _pieces(aircraft, surface, ("camber",), n_chord, n_span, halves,
+                                   lattice=True)]
+    grids = share_joint_rows([piece.grids["camber"] for piece in pieces])
+    return Lattice(tuple(LatticeSurface(piece.name, grid, piece.strip_centre,
+                                        *piece.chord_fractions, piece.camber)
+                         for piece, grid in zip(pieces, grids)))
+
+
+def share_joint_rows(grids: list[np.ndarray]) -> list[np.ndarray]:
+    """Camber grids (M, N + 1, 3) of which an end row meets another's (leading- and
+    trailing-edge nodes together: a surface continuing another) take there the mean of the two
+    rows, each at its own chord fractions, so that the trailing legs laid along them coincide.
+    Apart, two surfaces' legs at a joint of different camber lines (other airfoils, or a left
+    wing built towards -y, whose 'up' is down) part by up to the camber's height: a cambered
+    right wing beside a symmetric left one, the two built from their common root, had CL
+    0.3634 against AVL's 0.3744 (AVL, with a flat lattice, 0.3616 with the roots 1 mm apart)."""
+    grids = [g.copy() for g in grids]
+    for (a, end_a), (b, end_b) in combinations([(g, e) for g in range(len(grids))
+                                                for e in (0, -1)], 2):
+        row_a, row_b = grids[a][end_a], grids[b][end_b]
+        tol = _pair_tolerance(grids[a], grids[b])
+        if (a == b or np.ptp(row_a, axis=0).max() <= tol
+                or np.abs(row_a[[0, -1]] - row_b[[0, -1]]).max() > tol):
+            continue
+        grids[a][end_a] = 0.5 * (row_a + _at_fractions(row_b, _chord_fractions(row_a)))
+        grids[b][end_b] = 0.5 * (row_b + _at_fractions(row_a, _chord_fractions(row_b)))
+    return grids
+
+
+def _chord_fractions(row: np.ndarray) -> np.ndarray:
+    """(K,) each point's position along the row's chord, leading edge 0, trailing edge 1."""
+    chord = row[-1] - row[0]
+    return (row - row[0]) @ chord / (chord @ chord)
+
+
+def _at_fractions(row: np.ndarray, fractions: np.ndarray) -> np.ndarray:
+    """(K', 3) the row's polyline at chord ``fractions`` (K',)."""
+    own = _chord_fractions(row)
+    return np.column_stack([np.interp(fractions, own, row[:, k]) for k in range(3)])
 
 
 def camber_angles(grid: np.ndarray, strip_centre: np.ndarray, control_fraction: np.ndarray
