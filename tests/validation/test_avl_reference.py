@@ -207,6 +207,30 @@ def test_a_right_and_a_left_wing_from_one_root_against_avl(tmp_path):
     assert ours.CL == pytest.approx(float(forces["CL"]), rel=1e-2)
 
 
+def test_a_cambered_flying_wing_with_symmetric_winglets_against_avl(tmp_path):
+    # the flying wing of avl_flying_wing with NACA 2412 sections and NACA 0008 winglets (each
+    # its own SURFACE, one COMPONENT), alpha 4 deg. Measured (ours / AVL): CL 0.45989 /
+    # 0.46565, Cm -0.11752 / -0.12133; before the joint's bisecting plane and shared rows
+    # (the wing's tip section square to the wing, its camber line apart from the winglet's):
+    # 0.48162 and -0.15942 (+31 %). The rest: the tip strips' camber, which our lattice lays
+    # along the bisecting plane and halves at the joint, AVL's normals take in full
+    def with_airfoil(text: str, naca: str) -> str:   # after every SECTION's data line
+        lines = text.splitlines(keepends=True)
+        return "".join(line + (f"NACA\n{naca}\n" if k and lines[k - 1] == "SECTION\n" else "")
+                       for k, line in enumerate(lines))
+    geometry = avl_flying_wing()[0]
+    at = geometry.index("SURFACE\nwinglet")
+    text = with_airfoil(geometry[:at], "2412") + with_airfoil(geometry[at:], "0008")
+    assert text.count("NACA\n2412") == 3 and text.count("NACA\n0008") == 2
+    path = tmp_path / "fw.avl"
+    path.write_text(text)
+    forces = run_avl(path, 4.0, 0.0).get_total_forces()
+    ours = tl.solve(tl.Aircraft.from_file(path), tl.FlightCondition(
+        mach=0.02, alpha=math.radians(4.0), altitude=0.0), "vlm", trailing_legs=False)
+    assert ours.CL == pytest.approx(float(forces["CL"]), rel=0.02)
+    assert ours.Cm == pytest.approx(float(forces["Cm"]), rel=0.05)
+
+
 def test_cambered_lattice_converges_at_four_chordwise_panels(tmp_path):
     # with the camber tangent at the control points (a cubic spline through the lattice's
     # chordwise nodes) our CL at 4 chordwise panels is within 0.1 % of AVL's at 40 (measured
