@@ -79,6 +79,25 @@ def test_panel_lift_gap_warning(ice):
     assert any("Trefftz-plane CL" in w for w in der.notes["warnings"])
 
 
+def test_lift_gap_near_zero_lift_is_scaled_by_the_lift_slope():
+    # a cambered A = 10 wing (NACA 2412, 420 panels) near its zero-lift alpha, -2 deg: the two
+    # lifts -0.0055 and -0.0016, 0.0039 apart (measured; at 2 deg 0.0006 of 0.3525); read
+    # against a fixed 0.05 that was a 7.8 % gap, warned; against the lift of 2 deg at
+    # Helmbold's slope for A = 10 (0.180) it is 2.2 %
+    from tailless.aero.panel.solver import lift_gap_floor
+    af = tl.Airfoil.naca4("2412")
+    wing = tl.LiftingSurface(name="wing", mirrored=True, n_chord=10, n_span=10, sections=(
+        tl.Section(leading_edge=(0, 0, 0), chord=0.3, airfoil=af),
+        tl.Section(leading_edge=(0, 1.5, 0), chord=0.3, airfoil=af)))
+    ac = tl.Aircraft(name="wing", surfaces=(wing,),
+                     reference=tl.Reference(area=0.9, chord=0.3, span=3.0))
+    assert lift_gap_floor(ac.reference) == pytest.approx(
+        2 * math.pi * 10 / (2 + math.sqrt(104)) * math.radians(2), rel=1e-12)
+    res = tl.solve(ac, tl.FlightCondition(speed=20.0, alpha=math.radians(-2.0), altitude=0.0),
+                   "panel")
+    assert abs(res.loading.CL) < 0.01 and res.settings["warnings"] == []
+
+
 def test_panel_wake_along_the_freestream_or_x(ice):
     # at alpha 0 the two wakes coincide; at 20 deg the wake along the freestream (default)
     # carries more lift and a nose-down Cm where the wake along x gave nose-up, and its

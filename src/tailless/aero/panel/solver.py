@@ -254,7 +254,7 @@ class PanelSolver:
         w = self.wake
         loading = span_loading(*self._trefftz_ends, surface["wake_doublet"], w.chord,
                                condition.V, ref)
-        gap = lift_gap(coeffs.CL, loading.CL)
+        gap = lift_gap(coeffs.CL, loading.CL, lift_gap_floor(ref))
         settings = {"panels": self.n_panels, "wake_panels": len(self.wake), "mach": self.mach,
                     "beta": b, "far_field": kernels.FAR_FIELD,
                     "wake": "flat, along " + ", ".join(f"{v + 0.0:.6g}" for v in w.direction),
@@ -280,9 +280,19 @@ class PanelSolver:
         return out
 
 
-def lift_gap(cl: float, cl_trefftz: float) -> float:
-    """(pressure-integrated CL - the wake's CL) / |the wake's CL| (/ 0.05 near zero lift)."""
-    return (cl - cl_trefftz) / max(abs(cl_trefftz), 0.05)
+def lift_gap(cl: float, cl_trefftz: float, floor: float) -> float:
+    """(pressure-integrated CL - the wake's CL) / |the wake's CL|, or / ``floor`` near zero
+    lift (:func:`lift_gap_floor`)."""
+    return (cl - cl_trefftz) / max(abs(cl_trefftz), floor)
+
+
+def lift_gap_floor(reference) -> float:
+    """The lift of 2 deg of alpha at Helmbold's lift slope 2 pi A / (2 + sqrt(A^2 + 4)) of the
+    reference aspect ratio A = b^2 / S: the scale of the lift gap near zero lift, where a
+    cambered wing's two lifts are small (a cambered A = 10 wing near its zero-lift alpha had
+    its 0.0039 gap read as 7.8 % against a fixed 0.05, and warned)."""
+    a = reference.span**2 / reference.area
+    return 2 * math.pi * a / (2 + math.sqrt(a * a + 4)) * math.radians(2.0)
 
 
 def mirror_panels(corners, is_triangle, z0: float) -> np.ndarray:
