@@ -205,6 +205,8 @@ def test_iysym_mirrors_off_plane_surfaces():
     (("SURFACE\nFin", "WINGLET\nFin"), "line 48: unexpected 'WINGLET'"),
     (("rudder 1.0 0.6 0 0 1 1\nSECTION", "rudder 1.0\nSECTION"), "CONTROL: expected"),
     (("0.5 0.0 1.5 0.6 0.0", "0.5 0.0"), "expected 5 numbers"),
+    (("0012\nCONTROL\naileron", "0012\nCLAF\n1.8\nCONTROL\naileron"),
+     r"line 46: CLAF: got 1.8; expected a factor in \(0, 1.5\]"),
     # the model's own check, in the schema's words (not pydantic's dump of the input)
     (("0.5  6.0  0.6  0.6  -1.0", "0.5  1.0  0.1  0.6  -1.0"),
      r"line 12: surface 'Wing': LiftingSurface: section 2 turns back from sections 0 to 1 by "
@@ -213,6 +215,12 @@ def test_iysym_mirrors_off_plane_surfaces():
 def test_errors_name_the_line(edit, message):
     with pytest.raises(FileFormatError, match=message):
         parse_avl(SAMPLE.replace(*edit, 1))
+
+
+def test_claf_is_the_sections_lift_slope_factor():
+    # AVL's CLAF (tested against AVL 3.40 in tests/validation/test_avl_reference.py)
+    ac = parse_avl(SAMPLE.replace("0012\nCONTROL\naileron", "0012\nCLAF\n1.1\nCONTROL\naileron"))
+    assert [sec.lift_slope_factor for sec in ac.surface("Wing").sections] == [1.0, 1.0, 1.1]
 
 
 def test_single_section_surface_and_end_of_file():

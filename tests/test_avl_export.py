@@ -61,6 +61,20 @@ def test_mirrored_controls_round_trip(tmp_path):
         assert getattr(b, name) == pytest.approx(getattr(a, name), rel=1e-4, abs=1e-9), name
 
 
+def test_lift_slope_factors_round_trip(tmp_path):
+    # CLAF is written where it is not 1, at the added sections as the airfoils blend, so the
+    # lattice read back is the same (measured: CL equal to 1e-5)
+    plane = parse_avl(SAMPLE.replace("0012\nCONTROL\naileron", "0012\nCLAF\n1.2\nCONTROL\n"
+                                     "aileron"))
+    path, back = export_and_read(plane, tmp_path)
+    assert "CLAF" in path.read_text()
+    assert back.surface("Wing").sections[-1].lift_slope_factor == pytest.approx(1.2)
+    cond = tl.FlightCondition(speed=30.0, alpha=tl.deg(4.0), altitude=0.0)
+    a, b = (tl.solve(ac, cond, "vlm").CL for ac in (plane, back))
+    assert b == pytest.approx(a, rel=1e-4)
+    assert a > tl.solve(parse_avl(SAMPLE), cond, "vlm").CL    # the factor counts
+
+
 def test_avl_agrees_on_the_exported_ice101(tmp_path):
     # AVL 3.40 (optvl) on our export against our lattice without trailing-leg forces (AVL 3.40's
     # default); measured: CL 0.13353 / 0.13338, CL_alpha 2.0251 / 2.0224, Cl_beta -0.04160 /

@@ -231,6 +231,23 @@ def test_a_cambered_flying_wing_with_symmetric_winglets_against_avl(tmp_path):
     assert ours.Cm == pytest.approx(float(forces["Cm"]), rel=0.05)
 
 
+@pytest.mark.parametrize("root, tip", [(1.1, 1.1), (1.0, 1.2)])
+def test_lift_slope_factors_against_avl(tmp_path, root, tip):
+    # AVL's CLAF moves each strip's control points to sub-point 4i + 1 + 2 CLAF of its chord
+    # (CSPACER), the factor blended between sections by chord as the airfoils are: the cambered
+    # wing of avl_cambered tapered to half its chord, NACA 2412 to 0012, alpha 4 deg. Measured
+    # (ours / AVL): CL 0.42780 / 0.42769 and Cm 0.00710 / 0.00704 at CLAF 1.1 throughout,
+    # 0.41199 / 0.41181 and 0.00054 / 0.00047 from 1.0 to 1.2; CL 0.39440 without the factors
+    # (CLAF was read past with a warning)
+    text = avl_cambered(10, 16, tip_chord=0.5, tip_airfoil="0012")
+    text = text.replace("NACA\n2412\n", f"NACA\n2412\nCLAF\n{root}\n").replace(
+        "NACA\n0012\n", f"NACA\n0012\nCLAF\n{tip}\n")
+    theirs, ours = both(tmp_path, text, 4.0, 0.0)
+    assert ours["CL"] == pytest.approx(theirs["CL"], rel=2e-3)
+    assert ours["Cm"] == pytest.approx(theirs["Cm"], abs=2e-4)
+    assert ours["CL_alpha"] == pytest.approx(theirs["CL_alpha"], rel=2e-3)
+
+
 def test_cambered_lattice_converges_at_four_chordwise_panels(tmp_path):
     # with the camber tangent at the control points (a cubic spline through the lattice's
     # chordwise nodes) our CL at 4 chordwise panels is within 0.1 % of AVL's at 40 (measured

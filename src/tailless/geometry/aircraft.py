@@ -62,7 +62,10 @@ class MassProperties(FrozenModel):
 class Section(FrozenModel):
     """A spanwise section: leading-edge point [m], chord [m] (0 for a pointed tip), twist
     (incidence) [rad] about the spanwise axis through the leading edge, positive nose up, and its
-    airfoil. ``n_span``/``span_spacing`` optionally set the panels to the next section (AVL)."""
+    airfoil. ``n_span``/``span_spacing`` optionally set the panels to the next section (AVL).
+    ``lift_slope_factor``: AVL's CLAF, the section's thin-airfoil lift slope times this in the
+    vortex lattice (its control points move as AVL's do); the panel method, which has the
+    section's thickness, does not use it; above 1.5 the control points would leave their panels."""
 
     leading_edge: Vector3
     chord: NonNegative
@@ -70,6 +73,7 @@ class Section(FrozenModel):
     airfoil: Airfoil = Airfoil.flat()
     n_span: Annotated[int, Field(ge=1)] | None = None
     span_spacing: Annotated[float, Field(ge=-3, le=3)] | None = None
+    lift_slope_factor: Annotated[float, Field(gt=0, le=1.5)] = 1.0
 
     @field_validator("twist")
     @classmethod

@@ -184,8 +184,9 @@ class LatticeSurface:
     for mirrored wings, root to tip otherwise) and i from leading to trailing edge;
     strip_centre (M - 1,): where across each strip its control point and bound-vortex midpoint
     lie (0 at node row j, 1 at j + 1; AVL's rule, :class:`~tailless.geometry.stations.
-    SurfaceStations`); vortex_fraction, control_fraction (N,): where along each chordwise panel
-    (0 at node i, 1 at i + 1) its bound vortex and control point lie (AVL's chordwise rule);
+    SurfaceStations`); vortex_fraction (N,), control_fraction (M - 1, N): where along each
+    chordwise panel (0 at node i, 1 at i + 1) its bound vortex and, strip by strip, its control
+    point lie (AVL's chordwise rule, with the sections' lift-slope factors);
     camber_angle (M - 1, N) [rad]: the camber tangent's turn from each panel's chord at its
     control point, towards the upper side (:func:`~tailless.geometry.meshing.camber_angles`)."""
 
@@ -226,7 +227,7 @@ class Lattice:
     @cached_property
     def control_fractions(self) -> np.ndarray:
         """(P,) each panel's control-point fraction along its chord, panels as :attr:`corners`."""
-        return np.concatenate([np.tile(s.control_fraction, s.shape[0]) for s in self.surfaces])
+        return np.concatenate([s.control_fraction.ravel() for s in self.surfaces])
 
     @cached_property
     def strip_centres(self) -> np.ndarray:

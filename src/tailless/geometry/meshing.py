@@ -46,7 +46,7 @@ class _Piece:
     name: str
     grids: dict  # side -> (M, N + 1, 3)
     strip_centre: np.ndarray  # (M - 1,) as SurfaceStations.strip_centre, in the piece's order
-    chord_fractions: tuple    # (vortex, control) (N,) as SurfaceStations
+    chord_fractions: tuple    # (vortex (N,), control (M - 1, N)) as SurfaceStations
     camber: np.ndarray | None  # (M - 1, N) :func:`camber_angles` for a lattice, else None
 
 
@@ -58,32 +58,35 @@ def _pieces(aircraft: Aircraft, surface: LiftingSurface, sides: tuple[Side, ...]
     sample_surface`)."""
     st = sample_surface(surface, aircraft.controls, n_chord, n_span, lattice,
                         aircraft.junctions(surface.name), aircraft.joint_directions(surface.name))
-    chord = (st.vortex_fraction, st.control_fraction)
+    vortex, control = st.vortex_fraction, st.control_fraction   # (N,), (strips, N)
     undeflected = {s: st.grid(s) for s in sides}
     right = {s: deflect_grid(st, undeflected[s], s, aircraft.controls, halves["right"])
              for s in sides}
     centre = st.strip_centre
 
-    def camber(grid, centres):
+    def camber(grid, centres, controls):
         """The camber's turn at the control points, of the undeflected surface: a deflection
         turns the panels rigidly (:func:`camber_angles`)."""
-        return camber_angles(grid, centres, st.control_fraction) if lattice else None
+        return camber_angles(grid, centres, controls) if lattice else None
     if not surface.mirrored:
-        return [_Piece(surface.name, right, centre, chord,
-                       camber(undeflected.get("camber"), centre))]
+        return [_Piece(surface.name, right, centre, (vortex, control),
+                       camber(undeflected.get("camber"), centre, control))]
     mirrored = surface.mirror_image
     left = {s: mirrored(deflect_grid(st, undeflected[s], s, aircraft.controls, halves["left"]))
             for s in sides}
     if abs(st.leading_edge[0, 1] - surface.mirror_plane_y) < 1e-9:
         joined = {s: _join(left[s], right[s]) for s in sides}
         centres = np.concatenate([1.0 - centre[::-1], centre])
+        controls = np.concatenate([control[::-1], control])
         flat = undeflected.get("camber")
-        return [_Piece(surface.name, joined, centres, chord,
-                       camber(None if flat is None else _join(mirrored(flat), flat), centres))]
-    strips = camber(undeflected.get("camber"), centre)
+        return [_Piece(surface.name, joined, centres, (vortex, controls),
+                       camber(None if flat is None else _join(mirrored(flat), flat), centres,
+                              controls))]
+    strips = camber(undeflected.get("camber"), centre, control)
     return [_Piece(f"{surface.name}_left", {s: g[::-1] for s, g in left.items()},
-                   1.0 - centre[::-1], chord, None if strips is None else strips[::-1]),
-            _Piece(f"{surface.name}_right", right, centre, chord, strips)]
+                   1.0 - centre[::-1], (vortex, control[::-1]),
+                   None if strips is None else strips[::-1]),
+            _Piece(f"{surface.name}_right", right, centre, (vortex, control), strips)]
 
 
 def _join(left: np.ndarray, right: np.ndarray) -> np.ndarray:
@@ -234,7 +237,8 @@ def camber_angles(grid: np.ndarray, strip_centre: np.ndarray, control_fraction: 
                   ) -> np.ndarray:
     """(M - 1, N) [rad]: how far the camber line's tangent at each panel's control point turns
     from the panel's chord (positive towards the upper side), from the chordwise line of nodes
-    (M, N + 1, 3) at each strip's centre, through a cubic spline. A panel's own normal is that
+    (M, N + 1, 3) at each strip's centre, through a cubic spline, at the control points'
+    ``control_fraction`` (M - 1, N) of their panels. A panel's own normal is that
     of its chord, the mean slope over the panel; the tangent at the control point is what
     thin-airfoil theory asks (AVL's normals): with the chord's slope a NACA 2412 strip's
     camber lift was 10 % low at 10 chordwise panels, converging at first order."""
@@ -256,7 +260,7 @@ def camber_angles(grid: np.ndarray, strip_centre: np.ndarray, control_fraction: 
         xi, eta = (line - line[0]) @ e_c, (line - line[0]) @ e_n
         if np.any(np.diff(xi) <= 0.0):
             continue
-        x_cp = xi[:-1] + control_fraction * np.diff(xi)
+        x_cp = xi[:-1] + control_fraction[j] * np.diff(xi)
         tangent = CubicSpline(xi, eta).derivative()(x_cp)
         out[j] = np.arctan(tangent) - np.arctan((across @ e_n) / (across @ e_c))
     return out

@@ -26,30 +26,38 @@ def spaced(n: int, parameter: float = 1.0) -> np.ndarray:
     return x
 
 
-def lattice_chord_points(n: int, parameter: float = 1.0
+def lattice_chord_points(n: int, parameter: float = 1.0, lift_slope_factor=1.0
                          ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """AVL's chordwise rule for a vortex lattice of n panels (its CSPACER, AVL 3.40): the chord
     is cut into 4n sub-steps of equal, cosine or sine spacing (blended by ``parameter`` as in
     :func:`spaced`) and panel i has its leading node, bound vortex and control point at the
-    sub-points 4i, 4i + 1 and 4i + 3. Cosine steps are equal steps pi / (4n + 2) in the angle
-    theta of x = (1 - cos theta) / 2 starting one step in; in 2-D these make the lift and
-    moment of a flat plate, inclined or pitching, exact at any n >= 2 (the pitching plate's
-    moment about c/4 is -pi/8 = -0.3927; the quarter and three-quarter points of cosine-spaced
-    panels give -0.2945 / -0.3555 / -0.3828 at n = 2 / 4 / 8). Sine steps are
-    (pi / 2) / (4n + 1) in x = 1 - cos theta (or sin theta for negative parameters).
-    Returns (nodes (n + 1,) from 0 to 1, vortices (n,), control points (n,)) as chord fractions.
+    sub-points 4i, 4i + 1 and 4i + 1 + 2 CLAF (4i + 3 for AVL's default CLAF 1). Cosine steps
+    are equal steps pi / (4n + 2) in the angle theta of x = (1 - cos theta) / 2 starting one
+    step in; in 2-D these make the lift and moment of a flat plate, inclined or pitching, exact
+    at any n >= 2 (the pitching plate's moment about c/4 is -pi/8 = -0.3927; the quarter and
+    three-quarter points of cosine-spaced panels give -0.2945 / -0.3555 / -0.3828 at n = 2 / 4
+    / 8). Sine steps are (pi / 2) / (4n + 1) in x = 1 - cos theta (or sin theta for negative
+    parameters).
+    ``lift_slope_factor``: AVL's CLAF (a number, or an array of them, one per strip), which
+    scales the lift slope: in 2-D a vortex with its control point a distance d behind gives
+    c_l = 4 pi (d / c) alpha, 2 pi at AVL's d = c / 2. Returns (nodes (n + 1,) from 0 to 1,
+    vortices (n,), control points (n,), or (..., n) for an array of factors) as chord
+    fractions.
     """
     _check(n, parameter)
     i = np.arange(int(n), dtype=float)
-    sub = np.stack([4 * i, 4 * i + 1, 4 * i + 3])  # node, vortex, control point of each panel
-    equal = sub / (4 * n)
-    cosine = 0.5 * (1.0 - np.cos((sub + 1) * np.pi / (4 * n + 2)))
-    step = 0.5 * np.pi / (4 * n + 1)
-    sine = 1.0 - np.cos((sub + 1) * step) if parameter >= 0 else np.sin(sub * step)
-    x = _blend(parameter, equal, cosine, sine)
-    nodes = np.append(x[0], 1.0)
+    factor = np.asarray(lift_slope_factor, dtype=float)[..., None]
+
+    def at(sub):
+        """Chord fractions of sub-points ``sub`` (any shape)."""
+        equal = sub / (4 * n)
+        cosine = 0.5 * (1.0 - np.cos((sub + 1) * np.pi / (4 * n + 2)))
+        step = 0.5 * np.pi / (4 * n + 1)
+        sine = 1.0 - np.cos((sub + 1) * step) if parameter >= 0 else np.sin(sub * step)
+        return _blend(parameter, equal, cosine, sine)
+    nodes = np.append(at(4 * i), 1.0)
     nodes[0] = 0.0
-    return nodes, x[1], x[2]
+    return nodes, at(4 * i + 1), at(4 * i + 1 + 2 * factor)
 
 
 def is_count(n, minimum: int = 1) -> bool:

@@ -143,11 +143,12 @@ class SurfaceStations:
     strip_centre: (M - 1,) where across each strip (0 at its first station, 1 at its next) the
     vortex lattice puts its control point and bound-vortex midpoint: AVL's rule, the odd points
     of the same spacing with twice the panels (0.5 for equal spacing; the angular mid-point for
-    cosine spacing, which makes the lattice converge fast along the span); vortex_fraction,
-    control_fraction: (N,) where in each chordwise panel (0 at its leading node, 1 at its
-    trailing one) the vortex lattice puts its bound vortex and control point (AVL's chordwise
-    rule, :func:`~tailless.geometry.spacing.lattice_chord_points`, for a lattice; 0.25 and 0.75
-    for a panel mesh, which has no use for them). Hinge lines move nodes, not these fractions.
+    cosine spacing, which makes the lattice converge fast along the span); vortex_fraction
+    (N,), control_fraction (M - 1, N): where in each chordwise panel (0 at its leading node, 1
+    at its trailing one) the vortex lattice puts its bound vortex and, strip by strip (the
+    sections' lift-slope factors move them), its control point (AVL's chordwise rule,
+    :func:`~tailless.geometry.spacing.lattice_chord_points`, for a lattice; 0.25 and 0.75 for
+    a panel mesh, which has no use for them). Hinge lines move nodes, not these fractions.
     """
 
     surface: LiftingSurface
@@ -267,12 +268,17 @@ def sample_surface(surface: LiftingSurface, controls: tuple[ControlSurface, ...]
 
     n = n_chord or surface.n_chord
     if lattice:
-        base, vortex, control = lattice_chord_points(n, surface.chord_spacing)
+        # AVL's CLAF blends between sections as the airfoils do, and is taken at the strips'
+        # centres
+        factors = np.array([sec.lift_slope_factor for sec in surface.sections])
+        at_stations = (1 - airfoil_weight) * factors[k] + airfoil_weight * factors[k + 1]
+        at_strips = (1 - centres) * at_stations[:-1] + centres * at_stations[1:]
+        base, vortex, control = lattice_chord_points(n, surface.chord_spacing, at_strips)
         width = np.diff(base)
         fractions = ((vortex - base[:-1]) / width, (control - base[:-1]) / width)
     else:
         base = spaced(n, surface.chord_spacing)
-        fractions = (np.full(n, 0.25), np.full(n, 0.75))
+        fractions = (np.full(n, 0.25), np.full((len(s_stations) - 1, n), 0.75))
     stations = SurfaceStations(surface, s_stations, lerp(le_sec), station_chord, station_twist,
                                span_dir, normal_dir, np.tile(base, (len(s_stations), 1)), k,
                                airfoil_weight, centres, *fractions, junctions)

@@ -19,8 +19,9 @@ control's name, as in AVL. The hinge axis is the hinge line; AVL's positive defl
 right-hand rotation about the hinge vector (the hinge line, root to tip, when XYZhvec = 0), so
 the gain's sign is set to give that same rotation under tailless's working-direction
 convention. AVL puts no limits on deflections; imported controls get +-90 deg. BODY blocks
-(slender bodies) and the keywords NOWAKE, NOALBE, NOLOAD, CDCL, CLAF, DESIGN, BFILE are read
-past with a warning: they do not change the geometry tailless meshes. The mass properties
+(slender bodies) and the keywords NOWAKE, NOALBE, NOLOAD, CDCL, DESIGN, BFILE are read past
+with a warning: they do not change the geometry tailless meshes. CLAF becomes the section's
+lift-slope factor (the vortex lattice's, as AVL's). The mass properties
 come from an AVL mass file (:mod:`.avl_mass`), the one named or the ``.mass`` file of the same
 name beside the ``.avl`` file, as AVL finds it.
 """
@@ -42,9 +43,9 @@ from ..airfoils import Airfoil
 from .avl_mass import read_avl_mass
 from .text import read_text, strip_comment
 
-_IGNORED = {"NOWA", "NOAL", "NOLO", "CDCL", "CLAF", "DESI", "BFIL"}
+_IGNORED = {"NOWA", "NOAL", "NOLO", "CDCL", "DESI", "BFIL"}
 _KEYWORDS = {"SURF", "COMP", "INDE", "YDUP", "SCAL", "TRAN", "ANGL", "SECT", "NACA", "AIRF",
-             "AFIL", "CONT", "BODY"} | _IGNORED
+             "AFIL", "CONT", "CLAF", "BODY"} | _IGNORED
 
 
 @dataclass
@@ -63,6 +64,7 @@ class _RawSection:
     values: list[float]
     line: int
     airfoil: Airfoil = field(default_factory=Airfoil.flat)
+    claf: float = 1.0
     controls: list[tuple[str, float, float, tuple[float, float, float], float]] = \
         field(default_factory=list)
 
@@ -259,7 +261,7 @@ def _surface_keyword(key, line, reader, current, source, base_dir) -> None:
     elif key == "SECT":
         vals = reader.numbers(5, "Xle Yle Zle Chord Ainc [Nspan Sspace]", optional=2)
         current.sections.append(_RawSection(vals, line.number))
-    elif key in ("NACA", "AIRF", "AFIL", "CONT"):
+    elif key in ("NACA", "AIRF", "AFIL", "CONT", "CLAF"):
         if section is None:
             raise FileFormatError(f"{source}: line {line.number}: {line.tokens[0]} before any "
                                   f"SECTION of surface '{current.name}'")
@@ -287,6 +289,12 @@ def _surface_keyword(key, line, reader, current, source, base_dir) -> None:
         elif key == "AFIL":
             name = " ".join(reader.next("airfoil file name").tokens)
             section.airfoil = Airfoil.from_file(base_dir / name)
+        elif key == "CLAF":
+            section.claf = reader.numbers(1, "CLAF (dCL/da factor)")[0]
+            if not 0.0 < section.claf <= 1.5:
+                raise FileFormatError(f"{source}: line {reader.lines[reader.pos - 1].number}: "
+                                      f"CLAF: got {section.claf:g}; expected a factor in (0, 1.5] "
+                                      "(above 1.5 AVL's control points leave their panels)")
         else:
             nxt = reader.next("control: name gain Xhinge XYZhvec SgnDup")
             try:
@@ -299,7 +307,7 @@ def _surface_keyword(key, line, reader, current, source, base_dir) -> None:
     elif key in _IGNORED:
         warnings.warn(f"{source}: line {line.number}: {line.tokens[0]} is not modelled; ignored",
                       stacklevel=2)
-        if key in ("CDCL", "CLAF", "DESI"):
+        if key in ("CDCL", "DESI"):
             reader.pos += 1
 
 
@@ -327,7 +335,7 @@ def _build_surface(s: _RawSurface, ysym: bool, source: str, length: float):
         sections.append(Section(leading_edge=(length * (x * sx + tx), length * (y * sy + ty),
                                               length * (z * sz + tz)),
                                 chord=length * chord * sx, twist=math.radians(ainc + s.angle),
-                                airfoil=sec.airfoil, **extra))
+                                airfoil=sec.airfoil, lift_slope_factor=sec.claf, **extra))
     in_plane = all(abs(sec.leading_edge[1]) < 1e-12 for sec in sections)
     mirrored = s.ydup is not None or (ysym and not in_plane)
     plane = length * s.ydup if s.ydup is not None else 0.0   # AVL: not translated, not scaled

@@ -5,7 +5,8 @@ Written: the header (title; Mach; iYsym 0, iZsym, Zsym; Sref Cref Bref; Xref Yre
 SURFACE per surface (Nchord Cspace; all in COMPONENT 1, see :func:`_surface`), a SECTION at every
 section, control edge and blend-zone edge of our own spanwise sampling with that interval's Nspan
 Sspace (so AVL lays the same strips as our lattice), NACA or inline AIRFOIL coordinates (a section
-inserted between two different airfoils gets their blend), and CONTROL lines. A mirrored surface
+inserted between two different airfoils gets their blend), CLAF where a section's lift-slope
+factor is not 1, and CONTROL lines. A mirrored surface
 whose controls all act on both sides is written once with YDUPLICATE (SgnDup = the duplicate sign);
 one with one-sided controls (the ICE 101's elevons) as two SURFACEs, the left half listed from tip
 to root so that its hinge vectors point along +y like the right half's (AVL deflects positively
@@ -107,6 +108,7 @@ def _surface(st: SurfaceStations, intervals: list, controls: list[ControlSurface
                   f"{le[0]:.9g} {le[1]:.9g} {le[2]:.9g} {st.chord[j]:.9g} "
                   f"{math.degrees(st.twist[j]):.9g} {n} {spacing:g}"]
         lines += _airfoil(_station_airfoil(st, j))
+        lines += _lift_slope_factor(st, j)
         lines += [_control_line(c, hinges[c.name], j, half) for c in controls
                   if _acts(c, half) and c.span[0] - 1e-9 <= st.s[j] <= c.span[1] + 1e-9]
     return lines
@@ -130,6 +132,15 @@ def _station_airfoil(st: SurfaceStations, j: int) -> Airfoil:
     lower = np.column_stack([x, st.section_z(j, x, "lower")])[1:]
     return Airfoil(kind="coordinates", points=tuple(map(tuple, np.vstack([upper, lower]))),
                    name=f"{a.name} / {b.name} blend")
+
+
+def _lift_slope_factor(st: SurfaceStations, j: int) -> list[str]:
+    """CLAF at station j where it is not 1: its section's, or the blend of two as the airfoils
+    blend."""
+    sections, k, f = st.surface.sections, st.section[j], st.weight[j]
+    factor = (1 - f) * sections[k].lift_slope_factor + \
+        f * sections[min(k + 1, len(sections) - 1)].lift_slope_factor
+    return [] if abs(factor - 1.0) < 1e-12 else ["CLAF", f"{factor:.9g}"]
 
 
 def _airfoil(airfoil: Airfoil) -> list[str]:
