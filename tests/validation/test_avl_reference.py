@@ -185,6 +185,37 @@ def test_a_cambered_wing_of_two_surfaces_with_a_dihedral_break_against_avl(tmp_p
     assert ours.Cm == pytest.approx(float(forces["Cm"]), rel=1e-2)
 
 
+@pytest.mark.parametrize("tip_z", [0.0, 0.1])
+def test_a_flap_continued_over_two_surfaces_against_avl(tmp_path, tip_z):
+    # the inner and outer wing of the test above (flat, or with its 8-deg dihedral break), a
+    # flap aft of 75 % chord on both (one control), 10 deg: each surface turns it about its own
+    # hinge line, and the joint's rows (the panel mesh's ring) take the mean of the two turns.
+    # Measured, lattice / AVL: CL 0.95500 / 0.95608 flat, 0.94550 / 0.96045 with the break
+    # (our flap turns the geometry, AVL tilts normals: 3 % apart in the increment there); the
+    # panel method 0.97686 / 0.98335 (before, the deflected ends did not meet: refused)
+    flap = "CONTROL\nflap 1.0 0.75 0.0 0.0 0.0 1.0\n"
+    section = "SECTION\n{} {} {} {} 0.0\nNACA\n2412\n" + flap
+    surface = "SURFACE\n{}\n10 1.0 8 1.0\nCOMPONENT\n1\nYDUPLICATE\n0.0\n"
+    path = tmp_path / "two.avl"
+    path.write_text("two-piece wing\n0.0\n0 0 0.0\n0.9 0.3 3.0\n0.1 0.0 0.0\n"
+                    + surface.format("inner") + section.format(0, 0, 0, 0.3)
+                    + section.format(0.05, 0.8, 0, 0.3) + surface.format("outer")
+                    + section.format(0.05, 0.8, 0, 0.3)
+                    + section.format(0.15, 1.5, tip_z, 0.2))
+    avl = run_avl(path, 4.0, 0.0)
+    avl.set_control_deflection("flap", 10.0)
+    avl.execute_run()
+    ac = tl.Aircraft.from_file(path)
+    cond = tl.FlightCondition(mach=0.02, alpha=math.radians(4.0), altitude=0.0,
+                              deflections={"flap": math.radians(10.0)})
+    lattice = tl.solve(ac, cond, "vlm", trailing_legs=False)
+    assert lattice.CL == pytest.approx(float(avl.get_total_forces()["CL"]),
+                                       rel=2e-3 if tip_z == 0 else 0.02)
+    panel = tl.solve(ac, cond, "panel")
+    assert panel.mesh.component_names == ("outer_left+inner+outer_right",)
+    assert panel.CL == pytest.approx(lattice.CL, rel=0.05)
+
+
 def test_a_right_and_a_left_wing_from_one_root_against_avl(tmp_path):
     # a NACA 2412 right wing and a NACA 0012 left wing, each its own SURFACE built from their
     # common root (one COMPONENT), alpha 4 deg: the two camber lines part at the root by up to

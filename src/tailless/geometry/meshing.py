@@ -45,6 +45,7 @@ def check_counts(n_chord, n_span) -> None:
 class _Piece:
     name: str
     grids: dict  # side -> (M, N + 1, 3)
+    rest: dict   # the same grids undeflected (where pieces join is read from these)
     strip_centre: np.ndarray  # (M - 1,) as SurfaceStations.strip_centre, in the piece's order
     chord_fractions: tuple    # (vortex (N,), control (M - 1, N)) as SurfaceStations
     camber: np.ndarray | None  # (M - 1, N) :func:`camber_angles` for a lattice, else None
@@ -69,24 +70,25 @@ def _pieces(aircraft: Aircraft, surface: LiftingSurface, sides: tuple[Side, ...]
         turns the panels rigidly (:func:`camber_angles`)."""
         return camber_angles(grid, centres, controls) if lattice else None
     if not surface.mirrored:
-        return [_Piece(surface.name, right, centre, (vortex, control),
+        return [_Piece(surface.name, right, undeflected, centre, (vortex, control),
                        camber(undeflected.get("camber"), centre, control))]
     mirrored = surface.mirror_image
     left = {s: mirrored(deflect_grid(st, undeflected[s], s, aircraft.controls, halves["left"]))
             for s in sides}
+    left_rest = {s: mirrored(g) for s, g in undeflected.items()}
     if abs(st.leading_edge[0, 1] - surface.mirror_plane_y) < 1e-9:
         joined = {s: _join(left[s], right[s]) for s in sides}
+        rest = {s: _join(left_rest[s], undeflected[s]) for s in sides}
         centres = np.concatenate([1.0 - centre[::-1], centre])
         controls = np.concatenate([control[::-1], control])
-        flat = undeflected.get("camber")
-        return [_Piece(surface.name, joined, centres, (vortex, controls),
-                       camber(None if flat is None else _join(mirrored(flat), flat), centres,
-                              controls))]
+        return [_Piece(surface.name, joined, rest, centres, (vortex, controls),
+                       camber(rest.get("camber"), centres, controls))]
     strips = camber(undeflected.get("camber"), centre, control)
     return [_Piece(f"{surface.name}_left", {s: g[::-1] for s, g in left.items()},
-                   1.0 - centre[::-1], (vortex, control[::-1]),
-                   None if strips is None else strips[::-1]),
-            _Piece(f"{surface.name}_right", right, centre, (vortex, control), strips)]
+                   {s: g[::-1] for s, g in left_rest.items()}, 1.0 - centre[::-1],
+                   (vortex, control[::-1]), None if strips is None else strips[::-1]),
+            _Piece(f"{surface.name}_right", right, undeflected, centre, (vortex, control),
+                   strips)]
 
 
 def _join(left: np.ndarray, right: np.ndarray) -> np.ndarray:
@@ -119,20 +121,37 @@ def panel_mesh(aircraft: Aircraft, n_chord: int | None = None, n_span: int | Non
     parts = []
     for surface in aircraft.surfaces:
         for piece in _pieces(aircraft, surface, ("upper", "lower"), n_chord, n_span, halves):
-            lower, upper = piece.grids["lower"], piece.grids["upper"]
-            n = lower.shape[1] - 1
-            rings = np.concatenate([lower[:, ::-1], upper[:, 1:n]], axis=1)
-            parts.append((piece.name, rings, n))
+            n = piece.grids["lower"].shape[1] - 1
+            parts.append(_Part(piece.name, _rings(piece.grids, n), _rings(piece.rest, n), n))
     parts = join_end_to_end(parts)
     check_unjoined_ends(parts)
     return _assemble(parts, leading_edge_separation, check)
 
 
-def join_end_to_end(parts: list) -> list:
-    """Pieces (name, rings (M, K, 3), n) of which one's end ring is another's, node for node
-    (a surface continuing another: an inner and an outer wing whose sections, airfoils and
-    chordwise panels are equal at the joint), become one piece, named 'a+b': one closed
-    component without the two end caps that would stand face to face there."""
+@dataclass(frozen=True)
+class _Part:
+    """One closed piece of the panel mesh: rings (M, 2N, 3) of nodes per span station
+    (trailing edge, lower surface to the leading edge, upper surface back), the same
+    undeflected, and N, the leading edge's index in a ring."""
+
+    name: str
+    rings: np.ndarray
+    rest: np.ndarray
+    n: int
+
+
+def _rings(grids: dict, n: int) -> np.ndarray:
+    """A piece's upper and lower grids (M, N + 1, 3) as rings (M, 2N, 3)."""
+    return np.concatenate([grids["lower"][:, ::-1], grids["upper"][:, 1:n]], axis=1)
+
+
+def join_end_to_end(parts: list[_Part]) -> list[_Part]:
+    """Pieces of which one's end ring is another's, node for node, undeflected (a surface
+    continuing another: an inner and an outer wing whose sections, airfoils and chordwise
+    panels are equal at the joint), become one piece, named 'a+b': one closed component
+    without the two end caps that would stand face to face there. Deflected, the joint's ring
+    is the mean of the two (a flap continued over a dihedral break turns about two hinge
+    axes)."""
     parts = list(parts)
     while True:
         pairs = ((i, j, _continued(parts[i], parts[j]))
@@ -145,21 +164,21 @@ def join_end_to_end(parts: list) -> list:
         del parts[j]
 
 
-def check_unjoined_ends(parts: list) -> None:
+def check_unjoined_ends(parts: list[_Part]) -> None:
     """Refuse pieces left with end rings that share their leading-edge node (surfaces meeting
     end to end whose sections there differ): their end caps would cross or lie on each other,
     and the panel method's solution is void or singular there."""
-    for (name_a, ra, n), (name_b, rb, m) in combinations(parts, 2):
-        tol = _pair_tolerance(ra, rb)
-        for ring_a, ring_b in product((ra[0], ra[-1]), (rb[0], rb[-1])):
+    for a, b in combinations(parts, 2):
+        tol = _pair_tolerance(a.rest, b.rest)
+        for ring_a, ring_b in product((a.rest[0], a.rest[-1]), (b.rest[0], b.rest[-1])):
             if (np.ptp(ring_a, axis=0).max() <= tol or np.ptp(ring_b, axis=0).max() <= tol
-                    or np.abs(ring_a[n] - ring_b[m]).max() > tol):
+                    or np.abs(ring_a[a.n] - ring_b[b.n]).max() > tol):
                 continue
-            why = (f"{n} and {m} chordwise panels a side" if n != m else
+            why = (f"{a.n} and {b.n} chordwise panels a side" if a.n != b.n else
                    "their sections there differ (chord, twist, airfoil or plane: nodes up to "
                    f"{np.abs(ring_a - ring_b).max():.3g} m apart)")
-            raise MeshError(f"'{name_a}' and '{name_b}' meet end to end at "
-                            f"{np.round(ring_a[n], 4).tolist()} but cannot be joined: {why}; "
+            raise MeshError(f"'{a.name}' and '{b.name}' meet end to end at "
+                            f"{np.round(ring_a[a.n], 4).tolist()} but cannot be joined: {why}; "
                             "the panel method joins surfaces only where their end sections are "
                             "equal node for node (give both the same airfoil, chord and twist "
                             "there and the same n_chord and chord spacing, or the sections to "
@@ -172,17 +191,18 @@ def _pair_tolerance(ra: np.ndarray, rb: np.ndarray) -> float:
                             np.ptp(rb.reshape(-1, 3), axis=0).max())
 
 
-def _continued(a, b):
+def _continued(a: _Part, b: _Part) -> _Part | None:
     """a and b as one piece where an end ring of a is an end ring of b, else None."""
-    (name_a, ra, n), (name_b, rb, m) = a, b
-    if n != m or ra.shape[1] != rb.shape[1]:
+    if a.n != b.n or a.rest.shape[1] != b.rest.shape[1]:
         return None
-    tol = _pair_tolerance(ra, rb)
-    for first, second in ((ra, rb), (ra, rb[::-1]), (ra[::-1], rb)):
-        ring = first[-1]
-        if (np.ptp(ring, axis=0).max() > tol
-                and np.abs(ring - second[0]).max() <= tol):
-            return f"{name_a}+{name_b}", np.concatenate([first, second[1:]]), n
+    tol = _pair_tolerance(a.rest, b.rest)
+    for step_a, step_b in ((1, 1), (1, -1), (-1, 1)):   # which ends meet: tip-root, tip-tip,
+        first, second = a.rest[::step_a], b.rest[::step_b]              # root-root
+        if np.ptp(first[-1], axis=0).max() > tol and np.abs(first[-1] - second[0]).max() <= tol:
+            one, two = a.rings[::step_a], b.rings[::step_b]
+            seam = 0.5 * (one[-1] + two[0])
+            return _Part(f"{a.name}+{b.name}", np.concatenate([one[:-1], seam[None], two[1:]]),
+                         np.concatenate([first, second[1:]]), a.n)
     return None
 
 
@@ -194,16 +214,19 @@ def vortex_lattice(aircraft: Aircraft, n_chord: int | None = None, n_span: int |
     pieces = [piece for surface in aircraft.surfaces
               for piece in _pieces(aircraft, surface, ("camber",), n_chord, n_span, halves,
                                    lattice=True)]
-    grids = share_joint_rows([piece.grids["camber"] for piece in pieces])
+    grids = share_joint_rows([piece.grids["camber"] for piece in pieces],
+                             [piece.rest["camber"] for piece in pieces])
     return Lattice(tuple(LatticeSurface(piece.name, grid, piece.strip_centre,
                                         *piece.chord_fractions, piece.camber)
                          for piece, grid in zip(pieces, grids)))
 
 
-def share_joint_rows(grids: list[np.ndarray]) -> list[np.ndarray]:
-    """Camber grids (M, N + 1, 3) of which an end row meets another's (leading- and
-    trailing-edge nodes together: a surface continuing another) take there the mean of the two
-    rows, each at its own chord fractions, so that the trailing legs laid along them coincide.
+def share_joint_rows(grids: list[np.ndarray], rests: list[np.ndarray]) -> list[np.ndarray]:
+    """Camber grids (M, N + 1, 3) of which an end row meets another's, undeflected (``rests``:
+    leading- and trailing-edge nodes together, a surface continuing another), take there the
+    mean of the two rows, each at its own chord fractions, so that the trailing legs laid along
+    them coincide, deflected too (a flap continued over a dihedral break turns about two hinge
+    axes).
     Apart, two surfaces' legs at a joint of different camber lines (other airfoils, or a left
     wing built towards -y, whose 'up' is down) part by up to the camber's height: a cambered
     right wing beside a symmetric left one, the two built from their common root, had CL
@@ -211,11 +234,12 @@ def share_joint_rows(grids: list[np.ndarray]) -> list[np.ndarray]:
     grids = [g.copy() for g in grids]
     for (a, end_a), (b, end_b) in combinations([(g, e) for g in range(len(grids))
                                                 for e in (0, -1)], 2):
-        row_a, row_b = grids[a][end_a], grids[b][end_b]
-        tol = _pair_tolerance(grids[a], grids[b])
-        if (a == b or np.ptp(row_a, axis=0).max() <= tol
-                or np.abs(row_a[[0, -1]] - row_b[[0, -1]]).max() > tol):
+        rest_a, rest_b = rests[a][end_a], rests[b][end_b]
+        tol = _pair_tolerance(rests[a], rests[b])
+        if (a == b or np.ptp(rest_a, axis=0).max() <= tol
+                or np.abs(rest_a[[0, -1]] - rest_b[[0, -1]]).max() > tol):
             continue
+        row_a, row_b = grids[a][end_a], grids[b][end_b]
         grids[a][end_a] = 0.5 * (row_a + _at_fractions(row_b, _chord_fractions(row_a)))
         grids[b][end_b] = 0.5 * (row_b + _at_fractions(row_a, _chord_fractions(row_b)))
     return grids
@@ -312,10 +336,11 @@ def merge_nodes(nodes: np.ndarray, quads: np.ndarray):
     return merged, panels[keep], np.flatnonzero(keep), label
 
 
-def _assemble(parts, leading_edge_separation: bool, check: bool) -> SurfaceMesh:
+def _assemble(parts: list[_Part], leading_edge_separation: bool, check: bool) -> SurfaceMesh:
     nodes_all, panels_all, comp_all, wake, sep = [], [], [], [], []
     offset_nodes = offset_panels = 0
-    for c, (_name, rings, n) in enumerate(parts):
+    for c, part in enumerate(parts):
+        rings, n = part.rings, part.n
         nodes, quads = ring_panels(rings, caps=True)
         nodes, panels, kept, label = merge_nodes(nodes, quads)
         panels = orient_outward(nodes, panels)
@@ -335,7 +360,7 @@ def _assemble(parts, leading_edge_separation: bool, check: bool) -> SurfaceMesh:
         offset_nodes += len(nodes)
         offset_panels += len(panels)
     mesh = SurfaceMesh(np.concatenate(nodes_all), np.concatenate(panels_all),
-                       np.concatenate(comp_all), tuple(p[0] for p in parts),
+                       np.concatenate(comp_all), tuple(p.name for p in parts),
                        _concat_edges(wake), _concat_edges(sep))
     return mesh.check() if check else mesh
 
