@@ -230,7 +230,8 @@ def share_joint_rows(grids: list[np.ndarray], rests: list[np.ndarray]) -> list[n
     Apart, two surfaces' legs at a joint of different camber lines (other airfoils, or a left
     wing built towards -y, whose 'up' is down) part by up to the camber's height: a cambered
     right wing beside a symmetric left one, the two built from their common root, had CL
-    0.3634 against AVL's 0.3744 (AVL, with a flat lattice, 0.3616 with the roots 1 mm apart)."""
+    0.3634 against AVL's 0.3744 (AVL, with a flat lattice, 0.3616 with the roots 1 mm apart);
+    shared, 0.3751."""
     grids = [g.copy() for g in grids]
     for (a, end_a), (b, end_b) in combinations([(g, e) for g in range(len(grids))
                                                 for e in (0, -1)], 2):
@@ -239,7 +240,7 @@ def share_joint_rows(grids: list[np.ndarray], rests: list[np.ndarray]) -> list[n
         if (a == b or np.ptp(rest_a, axis=0).max() <= tol
                 or np.abs(rest_a[[0, -1]] - rest_b[[0, -1]]).max() > tol):
             continue
-        row_a, row_b = grids[a][end_a], grids[b][end_b]
+        row_a, row_b = grids[a][end_a].copy(), grids[b][end_b].copy()
         grids[a][end_a] = 0.5 * (row_a + _at_fractions(row_b, _chord_fractions(row_a)))
         grids[b][end_b] = 0.5 * (row_b + _at_fractions(row_a, _chord_fractions(row_b)))
     return grids
