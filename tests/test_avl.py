@@ -217,6 +217,19 @@ def test_errors_name_the_line(edit, message):
         parse_avl(SAMPLE.replace(*edit, 1))
 
 
+def test_a_control_is_cut_where_its_hinge_line_bends():
+    # the SAMPLE's flap runs over the root and middle sections (one straight stretch); listed
+    # on the tip too, its hinge line bends at the middle section (the chord tapers from 1.0 to
+    # 0.6 there and the leading edge sweeps): two parts, each straight, meeting there
+    flap = {c.span: c.hinge for c in parse_avl(SAMPLE).controls if c.name == "flap"}
+    assert len(flap) == 1
+    bent = SAMPLE.replace("0012\nCONTROL\naileron", "0012\nCONTROL\nflap  1.0  0.7  0. 0. 0.  1"
+                          "\nCONTROL\naileron")
+    parts = [c for c in parse_avl(bent).controls if c.name == "flap"]
+    assert len(parts) == 2 and parts[0].span[1] == pytest.approx(parts[1].span[0])
+    assert all(c.hinge == (0.7, 0.7) for c in parts)
+
+
 def test_claf_is_the_sections_lift_slope_factor():
     # AVL's CLAF (tested against AVL 3.40 in tests/validation/test_avl_reference.py)
     ac = parse_avl(SAMPLE.replace("0012\nCONTROL\naileron", "0012\nCLAF\n1.1\nCONTROL\naileron"))

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import tailless as tl
-from tailless.geometry.stations import BLEND_FRACTION, control_weight
+from tailless.geometry.stations import BLEND_FRACTION, continued_ends, control_weight
 from tailless.geometry.io.avl import parse_avl
 from tests.conftest import rectangular_wing
 from tests.validation.wings import avl_flying_wing
@@ -119,6 +119,24 @@ def test_blend_zone_ramps_to_zero():
     assert blend.sum() >= 2 and np.all((dz[blend] < 0) & (dz[blend] > full))
     w = control_weight(ac.controls[0], np.array([0.5 - half, 0.5, 0.5 + half, 1.0]), 2.0)
     assert np.allclose(w, [0.0, 0.5, 1.0, 1.0])
+
+
+def test_two_parts_of_one_control_meet_without_a_blend_zone():
+    # one flap in two parts (an AVL CONTROL over three sections whose hinge line bends): no
+    # blend zone at the edge they share, each station turned once, by the part starting there
+    parts = [tl.ControlSurface(name="c", kind="flap", surface="wing", span=span, hinge=hinge,
+                               limits=(-1.0, 1.0))
+             for span, hinge in (((0.5, 1.0), (0.7, 0.7)), ((1.0, 1.5), (0.7, 0.8)))]
+    ac = rectangular_wing(controls=parts, n_chord=10, n_span=16)
+    assert continued_ends(parts[0], parts) == (False, True)
+    assert continued_ends(parts[1], parts) == (True, False)
+    s = np.array([0.9, 1.0 - 1e-6, 1.0, 1.0 + 1e-6])
+    assert np.allclose(control_weight(parts[0], s, 2.0, continued=(False, True)), [1, 1, 0, 0])
+    assert np.allclose(control_weight(parts[1], s, 2.0, continued=(True, False)), [0, 0, 1, 1])
+    g = tl.vortex_lattice(ac, deflections={"c": D}).surfaces[0].grid
+    y, dz = g[:, -1, 1], g[:, -1, 2]
+    near = (y > 1.0 - BLEND_FRACTION) & (y < 1.0 + BLEND_FRACTION)   # the shared edge
+    assert near.any() and np.allclose(dz[near], -0.3 * math.sin(D), rtol=0.05)
 
 
 def test_control_ends_at_a_winglet_on_its_tip():

@@ -190,9 +190,8 @@ def test_a_flap_continued_over_two_surfaces_against_avl(tmp_path, tip_z):
     # the inner and outer wing of the test above (flat, or with its 8-deg dihedral break), a
     # flap aft of 75 % chord on both (one control), 10 deg: each surface turns it about its own
     # hinge line, and the joint's rows (the panel mesh's ring) take the mean of the two turns.
-    # Measured, lattice / AVL: CL 0.95500 / 0.95608 flat, 0.94550 / 0.96045 with the break
-    # (our flap turns the geometry, AVL tilts normals: 3 % apart in the increment there); the
-    # panel method 0.97686 / 0.98335 (before, the deflected ends did not meet: refused)
+    # Measured, lattice / AVL: CL 0.95432 / 0.95608 flat, 0.95994 / 0.96045 with the break;
+    # the panel method 0.97686 / 0.98335 (before, the deflected ends did not meet: refused)
     flap = "CONTROL\nflap 1.0 0.75 0.0 0.0 0.0 1.0\n"
     section = "SECTION\n{} {} {} {} 0.0\nNACA\n2412\n" + flap
     surface = "SURFACE\n{}\n10 1.0 8 1.0\nCOMPONENT\n1\nYDUPLICATE\n0.0\n"
@@ -209,18 +208,40 @@ def test_a_flap_continued_over_two_surfaces_against_avl(tmp_path, tip_z):
     cond = tl.FlightCondition(mach=0.02, alpha=math.radians(4.0), altitude=0.0,
                               deflections={"flap": math.radians(10.0)})
     lattice = tl.solve(ac, cond, "vlm", trailing_legs=False)
-    assert lattice.CL == pytest.approx(float(avl.get_total_forces()["CL"]),
-                                       rel=2e-3 if tip_z == 0 else 0.02)
+    assert lattice.CL == pytest.approx(float(avl.get_total_forces()["CL"]), rel=3e-3)
     panel = tl.solve(ac, cond, "panel")
     assert panel.mesh.component_names == ("outer_left+inner+outer_right",)
     assert panel.CL == pytest.approx(lattice.CL, rel=0.05)
+
+
+def test_a_flap_over_a_crank_against_avl(tmp_path):
+    # the flat two-piece wing above as one SURFACE, the flap over its three sections: its hinge
+    # line (75 % chord) bends at the crank. AVL turns each section interval about its own hinge
+    # line; our import made one straight axis from root to tip, which gave the flap more chord
+    # at the crank: measured CL 0.97061 against AVL's 0.95643 at 10 deg; cut into two parts,
+    # 0.95471
+    flap = "CONTROL\nflap 1.0 0.75 0.0 0.0 0.0 1.0\n"
+    sections = "".join(f"SECTION\n{x} {y} 0.0 {c} 0.0\nNACA\n2412\n{flap}"
+                       for x, y, c in ((0, 0, 0.3), (0.05, 0.8, 0.3), (0.15, 1.5, 0.2)))
+    path = tmp_path / "crank.avl"
+    path.write_text("cranked wing\n0.0\n0 0 0.0\n0.9 0.3 3.0\n0.1 0.0 0.0\nSURFACE\nwing\n"
+                    "10 1.0 16 1.0\nYDUPLICATE\n0.0\n" + sections)
+    avl = run_avl(path, 4.0, 0.0)
+    avl.set_control_deflection("flap", 10.0)
+    avl.execute_run()
+    ac = tl.Aircraft.from_file(path)
+    assert len(ac.controls) == 2
+    ours = tl.solve(ac, tl.FlightCondition(mach=0.02, alpha=math.radians(4.0), altitude=0.0,
+                                           deflections={"flap": math.radians(10.0)}),
+                    "vlm", trailing_legs=False)
+    assert ours.CL == pytest.approx(float(avl.get_total_forces()["CL"]), rel=3e-3)
 
 
 def test_a_right_and_a_left_wing_from_one_root_against_avl(tmp_path):
     # a NACA 2412 right wing and a NACA 0012 left wing, each its own SURFACE built from their
     # common root (one COMPONENT), alpha 4 deg: the two camber lines part at the root by up to
     # the camber's height; the lattice's rows there take their mean (so the two surfaces' legs
-    # coincide, as AVL's in its flat lattice). Measured (ours / AVL): CL 0.37259 / 0.37440;
+    # coincide, as AVL's in its flat lattice). Measured (ours / AVL): CL 0.37506 / 0.37440;
     # 0.36338 before (AVL itself 0.36158 with the roots 1 mm apart)
     section = "SECTION\n{} {} {} {} 0.0\nNACA\n{}\n"
     surface = "SURFACE\n{}\n10 1.0 12 1.0\nCOMPONENT\n1\n"
@@ -235,13 +256,13 @@ def test_a_right_and_a_left_wing_from_one_root_against_avl(tmp_path):
         ac = tl.Aircraft.from_file(path)
     ours = tl.solve(ac, tl.FlightCondition(mach=0.02, alpha=math.radians(4.0), altitude=0.0),
                     "vlm", trailing_legs=False)
-    assert ours.CL == pytest.approx(float(forces["CL"]), rel=1e-2)
+    assert ours.CL == pytest.approx(float(forces["CL"]), rel=3e-3)
 
 
 def test_a_cambered_flying_wing_with_symmetric_winglets_against_avl(tmp_path):
     # the flying wing of avl_flying_wing with NACA 2412 sections and NACA 0008 winglets (each
-    # its own SURFACE, one COMPONENT), alpha 4 deg. Measured (ours / AVL): CL 0.45989 /
-    # 0.46565, Cm -0.11752 / -0.12133; before the joint's bisecting plane and shared rows
+    # its own SURFACE, one COMPONENT), alpha 4 deg. Measured (ours / AVL): CL 0.46147 /
+    # 0.46565, Cm -0.11818 / -0.12133; before the joint's bisecting plane and shared rows
     # (the wing's tip section square to the wing, its camber line apart from the winglet's):
     # 0.48162 and -0.15942 (+31 %). The rest: the tip strips' camber, which our lattice lays
     # along the bisecting plane and halves at the joint, AVL's normals take in full

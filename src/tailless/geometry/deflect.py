@@ -23,7 +23,7 @@ import numpy as np
 from ..errors import InputError
 from ..units import to_deg
 from .aircraft import Aircraft, ControlSurface
-from .stations import Side, SurfaceStations, control_weight, ramped_ends, rotate
+from .stations import Side, SurfaceStations, rotate
 
 _ROTATION_SIGN = {"flap": 1.0, "all_moving_tip": 1.0, "leading_edge_flap": -1.0, "spoiler": -1.0}
 _TOL = 1e-9
@@ -79,8 +79,7 @@ def deflect_grid(stations: SurfaceStations, grid: np.ndarray, side: Side,
         ends, hinge = stations.hinge_axis(control)
         axis = (ends[1] - ends[0]) / np.linalg.norm(ends[1] - ends[0])
         theta = _ROTATION_SIGN[control.kind] * angle
-        weight = control_weight(control, stations.s, stations.surface.semispan,
-                                ramped_ends(control, stations.junctions))
+        weight = stations.control_weight(control)
         for j in np.flatnonzero(weight > 0):
             moving = _moving_nodes(control, stations.xc[j], hinge[j])
             if moving.any():

@@ -30,7 +30,10 @@ ends at zero on the junction, so the two surfaces stay joined. Deflected to the 
 the edge of a flying wing's elevon moved its trailing legs 4 mm off the winglet's root, 1 to
 2 mm from the winglet's first control points: Cm_delta was half AVL's, and the response to
 -2 deg twice that to +2 deg. A control the other surface continues (the same name up to the
-junction, as a flap over an inner and an outer wing) is not ramped.
+junction, as a flap over an inner and an outer wing) is not ramped, nor is an edge where
+another part of the same control continues it (:func:`continued_ends`: an AVL control whose
+hinge line bends is one part per straight stretch); the station there takes the later part's
+turn.
 
 Joints. Each section is laid in the plane normal to its span direction: the surface's own at a
 root or tip, the bisector of the two neighbouring segments at an interior section, and the
@@ -72,43 +75,55 @@ def ramped_ends(control: ControlSurface, junctions: Junctions) -> Joined:
     return tuple(end is not None and control.name not in end for end in junctions)
 
 
-def blend_zones(control: ControlSurface, semispan: float, joined: Joined = (False, False)
-                ) -> list[tuple[float, float, float]]:
+def continued_ends(control: ControlSurface, controls) -> Joined:
+    """Whether another part of the same control on the same surface and side continues
+    ``control`` from its start and from its end (an AVL CONTROL listed on three sections is
+    two parts, one per section interval, each with its own straight hinge line)."""
+    others = [c for c in controls if c is not control and c.name == control.name
+              and c.surface == control.surface and c.sides & control.sides]
+    return (any(abs(c.span[1] - control.span[0]) <= _TOL for c in others),
+            any(abs(c.span[0] - control.span[1]) <= _TOL for c in others))
+
+
+def blend_zones(control: ControlSurface, semispan: float, joined: Joined = (False, False),
+                continued: Joined = (False, False)) -> list[tuple[float, float, float]]:
     """The (start, end) span intervals [m] of a control's blend zones and the share of the
-    zone's stations each side of its edge holds (1/2 centred, 1 at a joined end; module
-    docstring)."""
+    zone's stations each side of its edge holds (1/2 centred, 1 at a joined end; none at an
+    end another part continues; module docstring)."""
     width = BLEND_FRACTION * semispan
     s0, s1 = control.span
     zones = []
-    if s0 > _TOL:
+    if s0 > _TOL and not continued[0]:
         zones.append((max(0.0, s0 - 0.5 * width), s0 + 0.5 * width, 0.5))
-    elif joined[0]:
+    elif joined[0] and not continued[0]:
         zones.append((s0, min(s1, s0 + width), 1.0))
-    if s1 < semispan - _TOL:
+    if s1 < semispan - _TOL and not continued[1]:
         zones.append((s1 - 0.5 * width, min(semispan, s1 + 0.5 * width), 0.5))
-    elif joined[1]:
+    elif joined[1] and not continued[1]:
         zones.append((max(s0, s1 - width), s1, 1.0))
     return zones
 
 
 def control_weight(control: ControlSurface, s: np.ndarray, semispan: float,
-                   joined: Joined = (False, False)) -> np.ndarray:
+                   joined: Joined = (False, False), continued: Joined = (False, False)
+                   ) -> np.ndarray:
     """Fraction of the deflection applied at span coordinates ``s``: 1 on the control span
     away from its side edges, a cosine ramp from 1 to 0 across the blend zone centred on each
     interior side edge (1/2 at the edge) and inside a joined root or tip (0 there), 0
-    elsewhere."""
+    elsewhere; at an end another part continues (``continued``), 1 up to the edge, which
+    belongs to the part that starts there."""
     s = np.asarray(s, dtype=float)
     s0, s1 = control.span
     width = BLEND_FRACTION * semispan
-    w = ((s >= s0 - _TOL) & (s <= s1 + _TOL)).astype(float)
-    if s0 > _TOL:
+    w = ((s >= s0 - _TOL) & ((s < s1 - _TOL) if continued[1] else (s <= s1 + _TOL))).astype(float)
+    if s0 > _TOL and not continued[0]:
         w = np.where(np.abs(s - s0) < 0.5 * width, _ramp((s - s0) / width + 0.5), w)
-    elif joined[0]:
+    elif joined[0] and not continued[0]:
         w = np.where(s - s0 < width, np.minimum(w, _ramp((s - s0) / width)), w)
-    if s1 < semispan - _TOL:
+    if s1 < semispan - _TOL and not continued[1]:
         w = np.where(np.abs(s - s1) < 0.5 * width, np.minimum(w, _ramp((s1 - s) / width + 0.5)),
                      w)
-    elif joined[1]:
+    elif joined[1] and not continued[1]:
         w = np.where(s1 - s < width, np.minimum(w, _ramp((s1 - s) / width)), w)
     return w
 
@@ -165,6 +180,7 @@ class SurfaceStations:
     vortex_fraction: np.ndarray
     control_fraction: np.ndarray
     junctions: Junctions = (None, None)
+    controls: tuple = ()   # the surface's control parts
 
     @property
     def n_stations(self) -> int:
@@ -193,6 +209,13 @@ class SurfaceStations:
         """All nodes (M, N + 1, 3) [m] of one side, undeflected."""
         return np.stack([self.points(j, self.xc[j], side) for j in range(self.n_stations)])
 
+    def control_weight(self, control: ControlSurface) -> np.ndarray:
+        """(M,) the fraction of ``control``'s deflection each station takes
+        (:func:`control_weight`, with this surface's junctions and the control's other parts)."""
+        return control_weight(control, self.s, self.surface.semispan,
+                              ramped_ends(control, self.junctions),
+                              continued_ends(control, self.controls))
+
     def hinge_axis(self, control: ControlSurface) -> tuple[np.ndarray, np.ndarray]:
         """End points (2, 3) of a control's hinge axis [m] in this half's frame, and a function of
         the station index giving the hinge chord fraction there (NaN outside the control span)."""
@@ -205,8 +228,7 @@ class SurfaceStations:
         zones; the axis line extended into the latter), NaN elsewhere."""
         s0, s1 = control.span
         out = np.full(self.n_stations, np.nan)
-        inside = control_weight(control, self.s, self.surface.semispan,
-                                ramped_ends(control, self.junctions)) > 0
+        inside = self.control_weight(control) > 0
         t = (self.s[inside] - s0) / (s1 - s0)
         x_axis = ends[0, 0] + t * (ends[1, 0] - ends[0, 0])
         c = self.chord[inside] * np.cos(self.twist[inside])
@@ -281,7 +303,7 @@ def sample_surface(surface: LiftingSurface, controls: tuple[ControlSurface, ...]
         fractions = (np.full(n, 0.25), np.full((len(s_stations) - 1, n), 0.75))
     stations = SurfaceStations(surface, s_stations, lerp(le_sec), station_chord, station_twist,
                                span_dir, normal_dir, np.tile(base, (len(s_stations), 1)), k,
-                               airfoil_weight, centres, *fractions, junctions)
+                               airfoil_weight, centres, *fractions, junctions, controls)
     _snap_hinges(stations, controls)
     return stations
 
@@ -321,7 +343,8 @@ def span_intervals(surface: LiftingSurface, controls, n_span=None,
              if surface.span_nodes == "whole" else None)
     # a centred zone is cut in two by its edge: each half gets half the zone's stations
     zones = [(a, b, int(np.ceil(share * blend_panels(c)))) for c in controls
-             for a, b, share in blend_zones(c, semispan, ramped_ends(c, junctions))]
+             for a, b, share in blend_zones(c, semispan, ramped_ends(c, junctions),
+                                            continued_ends(c, controls))]
     edges = [e for c in controls for e in c.span] + [e for z in zones for e in z[:2]]
     breaks = np.unique(np.concatenate([s_sec, np.clip(edges, 0, semispan)]))
     breaks = breaks[np.concatenate([[True], np.diff(breaks) > _TOL])]

@@ -12,7 +12,8 @@ without an airfoil is flat.
 
 Mapping to the tailless model. iYsym = 1 mirrors every surface not lying in the plane y = 0
 (iYsym = -1, antisymmetric flow, is refused). iZsym/Zsym are kept on the Aircraft. A control
-listed on consecutive sections becomes one control part spanning them, a flap for Xhinge > 0,
+listed on consecutive sections becomes one control part spanning them (one per stretch whose
+hinge line is straight: AVL turns each section interval about its own), a flap for Xhinge > 0,
 a leading-edge flap for Xhinge < 0 (hinge at |Xhinge|), an all-moving tip hinged at the
 leading edge for Xhinge = 0 on every section of the run; parts on several surfaces share the
 control's name, as in AVL. The hinge axis is the hinge line; AVL's positive deflection is the
@@ -372,22 +373,45 @@ def _controls(s: _RawSurface, surface: LiftingSurface, source: str) -> list[Cont
                               f"'{s.name}' spans nothing; ignored", stacklevel=2)
                 k += 1
                 continue
-            first, last = present[start], present[k]
-            _, gain, xh0, hvec, sgn = first
-            xh1 = last[2]
             if all(present[m][2] == 0.0 for m in range(start, k + 1)):
                 kind = "all_moving_tip"          # the whole chord moves (our AVL export's AMT)
+                pieces = [(start, k)]
             else:
-                kind = "flap" if xh0 >= 0 else "leading_edge_flap"
-            line_dir = le[k] - le[start]
-            hv = np.asarray(hvec, dtype=float)
-            sense = 1.0 if not hv.any() or float(hv @ line_dir) >= 0 else -1.0
-            # tailless rotates a leading-edge flap by -delta (LE down); AVL by +delta
-            gain = gain * sense * (-1.0 if kind == "leading_edge_flap" else 1.0)
-            parts.append(ControlSurface(
-                name=name, kind=kind, surface=surface.name, span=(span[start], span[k]),
-                hinge=(abs(xh0), abs(xh1)), side="both" if surface.mirrored else "right",
-                duplicate_sign=1 if sgn >= 0 else -1, gain=gain,
-                limits=(-math.pi / 2, math.pi / 2)))
+                kind = "flap" if present[start][2] >= 0 else "leading_edge_flap"
+                pieces = _straight_hinge_runs(present, surface, start, k)
+            for a, b in pieces:
+                _, gain, xh0, hvec, sgn = present[a]
+                hv = np.asarray(hvec, dtype=float)
+                sense = 1.0 if not hv.any() or float(hv @ (le[b] - le[a])) >= 0 else -1.0
+                # tailless rotates a leading-edge flap by -delta (LE down); AVL by +delta
+                gain = gain * sense * (-1.0 if kind == "leading_edge_flap" else 1.0)
+                parts.append(ControlSurface(
+                    name=name, kind=kind, surface=surface.name, span=(span[a], span[b]),
+                    hinge=(abs(xh0), abs(present[b][2])),
+                    side="both" if surface.mirrored else "right",
+                    duplicate_sign=1 if sgn >= 0 else -1, gain=gain,
+                    limits=(-math.pi / 2, math.pi / 2)))
             k += 1
     return parts
+
+
+def _straight_hinge_runs(present: list, surface: LiftingSurface, start: int, end: int
+                         ) -> list[tuple[int, int]]:
+    """Sections start..end of a control's run cut where its hinge line bends: (first, last)
+    section of each stretch whose hinge points (the leading edge plus |Xhinge| chord along x,
+    AVL's hinge line) are in line. AVL turns each section interval about its own hinge line; one
+    straight axis from end to end gave a flap over a crank in the trailing edge more chord at
+    the crank (CL +1.6 % at 10 deg)."""
+    le = surface.leading_edges()
+    points = {m: le[m] + [abs(present[m][2]) * surface.sections[m].chord, 0.0, 0.0]
+              for m in range(start, end + 1)}
+    size = max(1e-12, float(np.ptp(np.array(list(points.values())), axis=0).max()))
+    out, a = [], start
+    for b in range(start + 2, end + 1):
+        line = points[b] - points[a]
+        offsets = np.array([points[m] - points[a] for m in range(a + 1, b)])
+        off_line = np.linalg.norm(np.cross(offsets, line), axis=1) / np.linalg.norm(line)
+        if off_line.max() > 1e-6 * size:
+            out.append((a, b - 1))
+            a = b - 1
+    return out + [(a, end)]
