@@ -411,8 +411,9 @@ def test_a_wing_in_two_translated_surfaces_against_avl(tmp_path):
     # across the junction. AVL mirrors about y = Ydupl as given (we had translated the plane
     # with the surface: the outer wing's mirror image lay on the inner wing), and a control
     # the next surface continues is not ramped at the junction. Measured, ours / AVL: CL
-    # 0.34008 / 0.34000 at 4 deg; with the flap at 5 deg 0.59676 / 0.60587 (our flap turns
-    # the geometry, AVL tilts normals: 3.4 % apart in the increment at 8 chordwise panels)
+    # 0.34008 / 0.34000 at 4 deg; with the flap at 5 deg 0.60753 / 0.60587 (0.59676 before
+    # the joint's sections took its bisecting plane and its rows their mean: the two
+    # surfaces' legs there had stood apart)
     path = tmp_path / "two.avl"
     flap = "CONTROL\nflap 1.0 0.7 0 0 0 1\n"
     path.write_text(
@@ -424,7 +425,7 @@ def test_a_wing_in_two_translated_surfaces_against_avl(tmp_path):
     ac = tl.Aircraft.from_file(path)
     assert [s.mirror_plane_y for s in ac.surfaces] == [0.0, 0.0]
     assert ac.junctions("inner") == (None, frozenset({"flap"}))
-    for deflection, tolerance in ((0.0, 1e-3), (5.0, 0.02)):
+    for deflection, tolerance in ((0.0, 1e-3), (5.0, 5e-3)):
         avl = run_avl(path, 4.0, 0.0)
         avl.set_control_deflection("flap", deflection)
         avl.execute_run()
