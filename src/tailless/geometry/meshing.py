@@ -3,9 +3,8 @@
 Each lifting surface is sampled by :func:`~tailless.geometry.stations.sample_surface`, its
 controls deflected by :mod:`~tailless.geometry.deflect`, and mirrored where asked; a mirrored
 surface whose root lies on its mirror plane becomes one piece across the span, otherwise each
-half is a piece of its own; pieces of the panel mesh that continue one another (equal rings
-of nodes at a joint: an inner and an outer wing) become one. Every piece of the panel mesh is
-a closed component: a ring of
+half is a piece of its own; pieces that continue one another meet as :mod:`.joints` says.
+Every piece of the panel mesh is a closed component: a ring of
 nodes (trailing edge, lower surface to the leading edge, upper surface back) per span station,
 quadrilaterals between stations, and caps (quadrilaterals, triangles at leading and trailing
 edge) at open ends; stations of zero chord collapse to a point and close the surface with
@@ -16,7 +15,6 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass
-from itertools import combinations, permutations, product
 
 import numpy as np
 from scipy.interpolate import CubicSpline
@@ -27,6 +25,7 @@ from scipy.spatial import cKDTree
 from ..errors import InputError, MeshError
 from .aircraft import Aircraft, LiftingSurface
 from .deflect import check_deflections, deflect_grid, half_deflections
+from .joints import Part, check_unjoined_ends, join_end_to_end, share_joint_rows
 from .mesh import EdgeSet, Lattice, LatticeSurface, SurfaceMesh
 from .spacing import is_count
 from .stations import Side, sample_surface
@@ -98,6 +97,11 @@ def _join(left: np.ndarray, right: np.ndarray) -> np.ndarray:
     return np.concatenate([left[:0:-1], root[None], right[1:]])
 
 
+def _rings(grids: dict, n: int) -> np.ndarray:
+    """A piece's upper and lower grids (M, N + 1, 3) as rings (M, 2N, 3)."""
+    return np.concatenate([grids["lower"][:, ::-1], grids["upper"][:, 1:n]], axis=1)
+
+
 def panel_mesh(aircraft: Aircraft, n_chord: int | None = None, n_span: int | None = None,
                deflections: Mapping[str, float] | None = None,
                leading_edge_separation: bool = False, check: bool = True) -> SurfaceMesh:
@@ -122,88 +126,10 @@ def panel_mesh(aircraft: Aircraft, n_chord: int | None = None, n_span: int | Non
     for surface in aircraft.surfaces:
         for piece in _pieces(aircraft, surface, ("upper", "lower"), n_chord, n_span, halves):
             n = piece.grids["lower"].shape[1] - 1
-            parts.append(_Part(piece.name, _rings(piece.grids, n), _rings(piece.rest, n), n))
+            parts.append(Part(piece.name, _rings(piece.grids, n), _rings(piece.rest, n), n))
     parts = join_end_to_end(parts)
     check_unjoined_ends(parts)
     return _assemble(parts, leading_edge_separation, check)
-
-
-@dataclass(frozen=True)
-class _Part:
-    """One closed piece of the panel mesh: rings (M, 2N, 3) of nodes per span station
-    (trailing edge, lower surface to the leading edge, upper surface back), the same
-    undeflected, and N, the leading edge's index in a ring."""
-
-    name: str
-    rings: np.ndarray
-    rest: np.ndarray
-    n: int
-
-
-def _rings(grids: dict, n: int) -> np.ndarray:
-    """A piece's upper and lower grids (M, N + 1, 3) as rings (M, 2N, 3)."""
-    return np.concatenate([grids["lower"][:, ::-1], grids["upper"][:, 1:n]], axis=1)
-
-
-def join_end_to_end(parts: list[_Part]) -> list[_Part]:
-    """Pieces of which one's end ring is another's, node for node, undeflected (a surface
-    continuing another: an inner and an outer wing whose sections, airfoils and chordwise
-    panels are equal at the joint), become one piece, named 'a+b': one closed component
-    without the two end caps that would stand face to face there. Deflected, the joint's ring
-    is the mean of the two (a flap continued over a dihedral break turns about two hinge
-    axes)."""
-    parts = list(parts)
-    while True:
-        pairs = ((i, j, _continued(parts[i], parts[j]))
-                 for i, j in permutations(range(len(parts)), 2))
-        found = next(((i, j, joined) for i, j, joined in pairs if joined is not None), None)
-        if found is None:
-            return parts
-        i, j, joined = found
-        parts[i] = joined
-        del parts[j]
-
-
-def check_unjoined_ends(parts: list[_Part]) -> None:
-    """Refuse pieces left with end rings that share their leading-edge node (surfaces meeting
-    end to end whose sections there differ): their end caps would cross or lie on each other,
-    and the panel method's solution is void or singular there."""
-    for a, b in combinations(parts, 2):
-        tol = _pair_tolerance(a.rest, b.rest)
-        for ring_a, ring_b in product((a.rest[0], a.rest[-1]), (b.rest[0], b.rest[-1])):
-            if (np.ptp(ring_a, axis=0).max() <= tol or np.ptp(ring_b, axis=0).max() <= tol
-                    or np.abs(ring_a[a.n] - ring_b[b.n]).max() > tol):
-                continue
-            why = (f"{a.n} and {b.n} chordwise panels a side" if a.n != b.n else
-                   "their sections there differ (chord, twist, airfoil or plane: nodes up to "
-                   f"{np.abs(ring_a - ring_b).max():.3g} m apart)")
-            raise MeshError(f"'{a.name}' and '{b.name}' meet end to end at "
-                            f"{np.round(ring_a[a.n], 4).tolist()} but cannot be joined: {why}; "
-                            "the panel method joins surfaces only where their end sections are "
-                            "equal node for node (give both the same airfoil, chord and twist "
-                            "there and the same n_chord and chord spacing, or the sections to "
-                            "one surface), or use the vortex lattice (fidelity 'vlm')")
-
-
-def _pair_tolerance(ra: np.ndarray, rb: np.ndarray) -> float:
-    """Nodes of two pieces' rings closer than this [m] are one node."""
-    return _MERGE_TOL * max(np.ptp(ra.reshape(-1, 3), axis=0).max(),
-                            np.ptp(rb.reshape(-1, 3), axis=0).max())
-
-
-def _continued(a: _Part, b: _Part) -> _Part | None:
-    """a and b as one piece where an end ring of a is an end ring of b, else None."""
-    if a.n != b.n or a.rest.shape[1] != b.rest.shape[1]:
-        return None
-    tol = _pair_tolerance(a.rest, b.rest)
-    for step_a, step_b in ((1, 1), (1, -1), (-1, 1)):   # which ends meet: tip-root, tip-tip,
-        first, second = a.rest[::step_a], b.rest[::step_b]              # root-root
-        if np.ptp(first[-1], axis=0).max() > tol and np.abs(first[-1] - second[0]).max() <= tol:
-            one, two = a.rings[::step_a], b.rings[::step_b]
-            seam = 0.5 * (one[-1] + two[0])
-            return _Part(f"{a.name}+{b.name}", np.concatenate([one[:-1], seam[None], two[1:]]),
-                         np.concatenate([first, second[1:]]), a.n)
-    return None
 
 
 def vortex_lattice(aircraft: Aircraft, n_chord: int | None = None, n_span: int | None = None,
@@ -219,43 +145,6 @@ def vortex_lattice(aircraft: Aircraft, n_chord: int | None = None, n_span: int |
     return Lattice(tuple(LatticeSurface(piece.name, grid, piece.strip_centre,
                                         *piece.chord_fractions, piece.camber)
                          for piece, grid in zip(pieces, grids)))
-
-
-def share_joint_rows(grids: list[np.ndarray], rests: list[np.ndarray]) -> list[np.ndarray]:
-    """Camber grids (M, N + 1, 3) of which an end row meets another's, undeflected (``rests``:
-    leading- and trailing-edge nodes together, a surface continuing another), take there the
-    mean of the two rows, each at its own chord fractions, so that the trailing legs laid along
-    them coincide, deflected too (a flap continued over a dihedral break turns about two hinge
-    axes).
-    Apart, two surfaces' legs at a joint of different camber lines (other airfoils, or a left
-    wing built towards -y, whose 'up' is down) part by up to the camber's height: a cambered
-    right wing beside a symmetric left one, the two built from their common root, had CL
-    0.3634 against AVL's 0.3744 (AVL, with a flat lattice, 0.3616 with the roots 1 mm apart);
-    shared, 0.3751."""
-    grids = [g.copy() for g in grids]
-    for (a, end_a), (b, end_b) in combinations([(g, e) for g in range(len(grids))
-                                                for e in (0, -1)], 2):
-        rest_a, rest_b = rests[a][end_a], rests[b][end_b]
-        tol = _pair_tolerance(rests[a], rests[b])
-        if (a == b or np.ptp(rest_a, axis=0).max() <= tol
-                or np.abs(rest_a[[0, -1]] - rest_b[[0, -1]]).max() > tol):
-            continue
-        row_a, row_b = grids[a][end_a].copy(), grids[b][end_b].copy()
-        grids[a][end_a] = 0.5 * (row_a + _at_fractions(row_b, _chord_fractions(row_a)))
-        grids[b][end_b] = 0.5 * (row_b + _at_fractions(row_a, _chord_fractions(row_b)))
-    return grids
-
-
-def _chord_fractions(row: np.ndarray) -> np.ndarray:
-    """(K,) each point's position along the row's chord, leading edge 0, trailing edge 1."""
-    chord = row[-1] - row[0]
-    return (row - row[0]) @ chord / (chord @ chord)
-
-
-def _at_fractions(row: np.ndarray, fractions: np.ndarray) -> np.ndarray:
-    """(K', 3) the row's polyline at chord ``fractions`` (K',)."""
-    own = _chord_fractions(row)
-    return np.column_stack([np.interp(fractions, own, row[:, k]) for k in range(3)])
 
 
 def camber_angles(grid: np.ndarray, strip_centre: np.ndarray, control_fraction: np.ndarray
@@ -337,7 +226,7 @@ def merge_nodes(nodes: np.ndarray, quads: np.ndarray):
     return merged, panels[keep], np.flatnonzero(keep), label
 
 
-def _assemble(parts: list[_Part], leading_edge_separation: bool, check: bool) -> SurfaceMesh:
+def _assemble(parts: list[Part], leading_edge_separation: bool, check: bool) -> SurfaceMesh:
     nodes_all, panels_all, comp_all, wake, sep = [], [], [], [], []
     offset_nodes = offset_panels = 0
     for c, part in enumerate(parts):
