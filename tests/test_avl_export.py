@@ -61,6 +61,24 @@ def test_mirrored_controls_round_trip(tmp_path):
         assert getattr(b, name) == pytest.approx(getattr(a, name), rel=1e-4, abs=1e-9), name
 
 
+def test_a_control_in_two_parts_round_trips(tmp_path):
+    # a flap over three sections whose hinge line bends is two parts of one control; the
+    # export writes one CONTROL line per section with each part's own hinge (it had taken one
+    # part's hinge line for both and written two lines at the shared section: CL 0.9346
+    # against 0.9547 at 10 deg, measured)
+    flap = "CONTROL\nflap 1.0 0.75 0.0 0.0 0.0 1.0\n"
+    sections = "".join(f"SECTION\n{x} {y} 0.0 {c} 0.0\nNACA\n2412\n{flap}"
+                       for x, y, c in ((0, 0, 0.3), (0.05, 0.8, 0.3), (0.15, 1.5, 0.2)))
+    plane = parse_avl("cranked wing\n0.0\n0 0 0.0\n0.9 0.3 3.0\n0.1 0.0 0.0\nSURFACE\nwing\n"
+                      "10 1.0 16 1.0\nYDUPLICATE\n0.0\n" + sections)
+    path, back = export_and_read(plane, tmp_path)
+    assert len(plane.controls) == len(back.controls) == 2
+    cond = tl.FlightCondition(speed=20.0, alpha=tl.deg(4.0), altitude=0.0,
+                              deflections={"flap": tl.deg(10.0)})
+    a, b = (tl.solve(ac, cond, "vlm").CL for ac in (plane, back))
+    assert b == pytest.approx(a, rel=1e-6)
+
+
 def test_lift_slope_factors_round_trip(tmp_path):
     # CLAF is written where it is not 1, at the added sections as the airfoils blend, so the
     # lattice read back is the same (measured: CL equal to 1e-5)

@@ -93,7 +93,7 @@ def _surface(st: SurfaceStations, intervals: list, controls: list[ControlSurface
              "COMPONENT", "1"]
     if half == "both":
         lines += ["YDUPLICATE", f"{surface.mirror_plane_y:.9g}"]
-    hinges = {c.name: _hinge_line(st, c) for c in controls}
+    hinges = [_hinge_line(st, c) for c in controls]
     rows = []
     for k, j in enumerate(ends):
         le = surface.mirror_image(st.leading_edge[j]) if half == "left" else st.leading_edge[j]
@@ -109,8 +109,11 @@ def _surface(st: SurfaceStations, intervals: list, controls: list[ControlSurface
                   f"{math.degrees(st.twist[j]):.9g} {n} {spacing:g}"]
         lines += _airfoil(_station_airfoil(st, j))
         lines += _lift_slope_factor(st, j)
-        lines += [_control_line(c, hinges[c.name], j, half) for c in controls
-                  if _acts(c, half) and c.span[0] - 1e-9 <= st.s[j] <= c.span[1] + 1e-9]
+        here = {}   # one CONTROL line per control: parts of one meet at a shared section
+        for c, hinge in zip(controls, hinges):
+            if _acts(c, half) and c.span[0] - 1e-9 <= st.s[j] <= c.span[1] + 1e-9:
+                here.setdefault(c.name, _control_line(c, hinge, j, half))
+        lines += list(here.values())
     return lines
 
 
