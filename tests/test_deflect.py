@@ -140,14 +140,19 @@ def test_two_parts_of_one_control_meet_without_a_blend_zone():
 
 
 def test_control_ends_at_a_winglet_on_its_tip():
-    # an elevon to the tip of a flying wing whose winglet stands there: the tip is joined, the
-    # deflection ramps to zero inside the control's span, so the wing's tip stays on the
-    # winglet's root. Deflected to the tip, the edge's trailing legs had moved 4 mm off the
-    # winglet's root, near its first control points: CL rose 0.0266 at +2 deg and fell 0.0554
-    # at -2 deg (AVL 3.40 on the same file: +-0.0341); now +-0.0335, linear to 1e-3
+    # an elevon to the tip of a flying wing whose winglet stands there. Deflected to the tip
+    # with nothing done at the joint, the edge's trailing legs had moved 4 mm off the winglet's
+    # root, near its first control points: CL rose 0.0266 at +2 deg and fell 0.0554 at -2 deg
+    # (AVL 3.40 on the same file: +0.03412 / -0.03409). A ramp to zero inside the control's
+    # span at the junction kept the tip on the winglet's root: +-0.0335, linear to 1e-3. Where
+    # the two end sections match (same leading edge and chord), as here, the lattice now
+    # shares the two rows instead and needs no ramp: measured +0.03449 / -0.03436; with the
+    # winglet's root twisted 2 deg +0.03469 / -0.03458 (AVL +0.03417 / -0.03414; ramped and
+    # apart, as before, 0.0312). The panel mesh and unmatched junctions keep the ramp
     ac = parse_avl(avl_flying_wing()[0])
     assert ac.junctions("wing") == (None, frozenset()) and \
         ac.junctions("winglet") == (frozenset({"elevon"}), None)
+    assert ac.matched_ends("wing") == (False, True)
     assert tl.ice101().junctions("wing") == (None, None)
     elevon, semispan = ac.controls[0], ac.surface("wing").semispan
     width = BLEND_FRACTION * semispan
@@ -155,10 +160,26 @@ def test_control_ends_at_a_winglet_on_its_tip():
                        semispan, joined=(False, True))
     assert np.allclose(w, [1.0, 0.5, 0.0])
     cond = tl.FlightCondition(mach=0.05, alpha=math.radians(3.85), altitude=0.0)
-    cl = [tl.solve(ac, cond.replace(deflections={"elevon": math.radians(d)}), "vlm",
-                   trailing_legs=False).CL for d in (-2.0, 0.0, 2.0)]
-    up, down = cl[2] - cl[1], cl[1] - cl[0]
-    assert up == pytest.approx(down, rel=1e-3) and up == pytest.approx(0.0335, abs=2e-4)
+
+    def elevon_lift(aircraft):
+        cl = [tl.solve(aircraft, cond.replace(deflections={"elevon": math.radians(d)}), "vlm",
+                       trailing_legs=False).CL for d in (-2.0, 0.0, 2.0)]
+        return cl[2] - cl[1], cl[1] - cl[0]
+
+    def winglet_root(**change):
+        wing, winglet = ac.surfaces
+        root = winglet.sections[0].model_copy(update=change)
+        return ac.model_copy(update={"surfaces": (wing, winglet.model_copy(
+            update={"sections": (root,) + winglet.sections[1:]}))})
+    for plane, avl in ((ac, 0.03412), (winglet_root(twist=math.radians(2.0)), 0.03417)):
+        up, down = elevon_lift(plane)
+        assert up == pytest.approx(down, rel=5e-3) and up == pytest.approx(avl, rel=0.02)
+    # the winglet's root chord 0.4 m against the tip's 0.5 m: unmatched, ramped (measured
+    # +-0.03303 against AVL's +0.03346 / -0.03344)
+    short = winglet_root(chord=0.4)
+    assert short.matched_ends("wing") == (False, False)
+    up, down = elevon_lift(short)
+    assert up == pytest.approx(down, rel=1e-3) and up == pytest.approx(0.03346, rel=0.02)
     # the panel mesh (both surfaces at 12 chordwise panels, so joined into one closed
     # component: tests/test_aero.py) stays closed with the elevon deflected 20 deg
     mesh = tl.panel_mesh(ac.model_copy(update={"surfaces": tuple(

@@ -337,10 +337,11 @@ def test_modes_against_avl_eigenmodes(tmp_path):
     not: AVL's roll mode -29.4 1/s against our -39.1, which AVL's apparent roll inertia
     0.040 kg m^2 (a quarter of Ixx) accounts for (-29.45 with it).
 
-    Measured, AVL / ours: short period -1.9873 +- 19.0307i / -1.9977 +- 19.1038i, Dutch roll
-    -0.1030 +- 4.1005i / -0.1051 +- 4.0449i, roll -2.2474 / -2.2594, phugoid -0.00096 +-
-    0.09224i / -0.00086 +- 0.09227i; trim alpha 4.213 / 4.223 deg, elevon -4.74 / -4.90 deg
-    (ours ramps to zero at the winglet, :mod:`tailless.geometry.stations`)."""
+    Measured, AVL / ours: short period -1.9873 +- 19.0307i / -1.9819 +- 18.9539i, Dutch roll
+    -0.1030 +- 4.1005i / -0.0951 +- 4.0281i, roll -2.2474 / -2.2527, phugoid -0.00096 +-
+    0.09224i / -0.00086 +- 0.0923i; trim alpha 4.213 / 4.212 deg, elevon -4.74 / -4.69 deg
+    (-4.90 when ours ramped the elevon to zero at the winglet; now the lattice gives the two
+    matching end rows their mean, :mod:`tailless.geometry.joints`)."""
     import numpy as np
     import optvl
 

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 import warnings
+from dataclasses import dataclass
 from typing import Annotated, Literal
 
 import numpy as np
@@ -232,6 +233,17 @@ class ControlSurface(FrozenModel):
         return self
 
 
+@dataclass(frozen=True)
+class _End:
+    """Another surface's end standing at one of a surface's ends: the controls it carries up
+    to there, its span direction there in the first surface's root-to-tip sense, and whether
+    its section there has the same leading edge and chord."""
+
+    controls: frozenset
+    direction: np.ndarray
+    matched: bool
+
+
 class Aircraft(FrozenModel):
     """A complete aircraft: reference values, lifting surfaces, controls, optional mass.
 
@@ -299,7 +311,7 @@ class Aircraft(FrozenModel):
         leading edge at the same y and z (or its mirror image's), the chords overlapping along
         x (a winglet on a wing tip). A control reaching a junction that does not continue
         there ramps to zero at it (:mod:`~tailless.geometry.stations`)."""
-        return tuple(None if not found else frozenset().union(*(n for n, _ in found))
+        return tuple(None if not found else frozenset().union(*(end.controls for end in found))
                      for found in self._ends_meeting(name))
 
     def joint_directions(self, name: str) -> tuple[np.ndarray | None, np.ndarray | None]:
@@ -308,18 +320,24 @@ class Aircraft(FrozenModel):
         (unit, in the y-z plane), pointing as this surface's root-to-tip direction would
         continue through the joint; else None. A section at a joint is laid in the plane
         bisecting the two directions, as an interior section of one surface is, so the two
-        surfaces' end sections coincide (:mod:`~tailless.geometry.meshing`)."""
-        return tuple(found[0][1] if len(found) == 1 else None
+        surfaces' end sections coincide (:mod:`~tailless.geometry.joints`)."""
+        return tuple(found[0].direction if len(found) == 1 else None
                      for found in self._ends_meeting(name))
 
-    def _ends_meeting(self, name: str) -> tuple[list, list]:
-        """For the root and the tip of surface ``name``: (the controls reaching that end, the
-        span direction there in this surface's root-to-tip sense) of each other surface end
-        (or its mirror image's) standing there."""
+    def matched_ends(self, name: str) -> tuple[bool, bool]:
+        """At the root and at the tip of surface ``name``: whether exactly one other surface's
+        end stands there with the same leading edge and chord, so that the lattice can give
+        the two end rows, laid in the joint's plane, their mean (:mod:`~tailless.geometry.
+        joints`), and a control needs no ramp there."""
+        return tuple(len(found) == 1 and found[0].matched for found in self._ends_meeting(name))
+
+    def _ends_meeting(self, name: str) -> tuple[list[_End], list[_End]]:
+        """For the root and the tip of surface ``name``: each other surface end (or its mirror
+        image's) standing there (:meth:`junctions`)."""
         surface = self.surface(name)
         le = surface.leading_edges()
         size = max(surface.semispan, max(sec.chord for sec in surface.sections))
-        ends = []   # (leading edge, chord, controls, direction away from the end) of others
+        ends = []   # (leading edge, section, controls, direction away from the end) of others
         for other in self.surfaces:
             if other.name == name:
                 continue
@@ -330,18 +348,20 @@ class Aircraft(FrozenModel):
                 away = (ole[1] - ole[0]) if k == 0 else (ole[-2] - ole[-1])
                 away = away * np.array([0.0, 1.0, 1.0])
                 away = away / np.linalg.norm(away)
-                ends.append((ole[k], other.sections[k].chord, names, away))
+                ends.append((ole[k], other.sections[k], names, away))
                 if other.mirrored:
-                    ends.append((other.mirror_image(ole[k]), other.sections[k].chord, names,
+                    ends.append((other.mirror_image(ole[k]), other.sections[k], names,
                                  away * np.array([1.0, -1.0, 1.0])))
 
-        def meeting(k: int) -> list:
-            x, chord = le[k][0], surface.sections[k].chord
+        def meeting(k: int) -> list[_End]:
+            own = surface.sections[k]
             inward = -1.0 if k == 0 else 1.0   # the other surface continues past our tip, or
-            return [(names, inward * away)     # lies inboard of our root
-                    for p, c, names, away in ends
+            return [_End(names, inward * away,  # lies inboard of our root
+                         abs(p[0] - le[k][0]) <= 1e-6 * size
+                         and abs(sec.chord - own.chord) <= 1e-6 * size)
+                    for p, sec, names, away in ends
                     if np.hypot(*(p[1:] - le[k][1:])) <= 1e-6 * size
-                    and p[0] < x + chord and x < p[0] + c]
+                    and p[0] < le[k][0] + own.chord and le[k][0] < p[0] + sec.chord]
         return meeting(0), meeting(-1)
 
     def about_cg(self, mass: MassProperties | None = None) -> "Aircraft":

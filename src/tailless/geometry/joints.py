@@ -97,10 +97,10 @@ def _continued(a: Part, b: Part) -> Part | None:
 
 def share_joint_rows(grids: list[np.ndarray], rests: list[np.ndarray]) -> list[np.ndarray]:
     """Camber grids (M, N + 1, 3) of which an end row meets another's, undeflected (``rests``:
-    leading- and trailing-edge nodes together, a surface continuing another), take there the
-    mean of the two rows, each at its own chord fractions, so that the trailing legs laid along
-    them coincide, deflected too (a flap continued over a dihedral break turns about two hinge
-    axes).
+    the leading-edge nodes together and the chords equal, a surface continuing another), take
+    there the mean of the two rows, each at its own chord fractions, so that the trailing legs
+    laid along them coincide, deflected too (a flap continued over a dihedral break turns about
+    two hinge axes) and where the two sections' twists differ.
     Apart, two surfaces' legs at a joint of different camber lines (other airfoils, or a left
     wing built towards -y, whose 'up' is down) part by up to the camber's height: a cambered
     right wing beside a symmetric left one, the two built from their common root, had CL
@@ -111,8 +111,9 @@ def share_joint_rows(grids: list[np.ndarray], rests: list[np.ndarray]) -> list[n
                                                 for e in (0, -1)], 2):
         rest_a, rest_b = rests[a][end_a], rests[b][end_b]
         tol = _pair_tolerance(rests[a], rests[b])
+        chords = [np.linalg.norm(r[-1] - r[0]) for r in (rest_a, rest_b)]
         if (a == b or np.ptp(rest_a, axis=0).max() <= tol
-                or np.abs(rest_a[[0, -1]] - rest_b[[0, -1]]).max() > tol):
+                or np.abs(rest_a[0] - rest_b[0]).max() > tol or abs(chords[0] - chords[1]) > tol):
             continue
         row_a, row_b = grids[a][end_a].copy(), grids[b][end_b].copy()
         grids[a][end_a] = 0.5 * (row_a + _at_fractions(row_b, _chord_fractions(row_a)))

@@ -56,8 +56,12 @@ def _pieces(aircraft: Aircraft, surface: LiftingSurface, sides: tuple[Side, ...]
     """The contiguous pieces of one surface, each as grids (M, N + 1, 3) per side;
     ``lattice``: sampled for a vortex lattice (:func:`~tailless.geometry.stations.
     sample_surface`)."""
-    st = sample_surface(surface, aircraft.controls, n_chord, n_span, lattice,
-                        aircraft.junctions(surface.name), aircraft.joint_directions(surface.name))
+    junctions = aircraft.junctions(surface.name)
+    if lattice:   # where the rows at a joint are shared, a control needs no ramp there
+        junctions = tuple(None if matched else end
+                          for end, matched in zip(junctions, aircraft.matched_ends(surface.name)))
+    st = sample_surface(surface, aircraft.controls, n_chord, n_span, lattice, junctions,
+                        aircraft.joint_directions(surface.name))
     vortex, control = st.vortex_fraction, st.control_fraction   # (N,), (strips, N)
     undeflected = {s: st.grid(s) for s in sides}
     right = {s: deflect_grid(st, undeflected[s], s, aircraft.controls, halves["right"])

@@ -29,8 +29,11 @@ too, but with nothing beyond it: there the zone lies inside the control's span a
 ends at zero on the junction, so the two surfaces stay joined. Deflected to the tip instead,
 the edge of a flying wing's elevon moved its trailing legs 4 mm off the winglet's root, 1 to
 2 mm from the winglet's first control points: Cm_delta was half AVL's, and the response to
--2 deg twice that to +2 deg. A control the other surface continues (the same name up to the
-junction, as a flap over an inner and an outer wing) is not ramped, nor is an edge where
+-2 deg twice that to +2 deg. (The vortex lattice ramps only where the two end sections
+differ in leading edge or chord; where they match it gives the two end rows their mean,
+:mod:`~tailless.geometry.joints`, and the elevon's lift stays within 1.1 % of AVL's.) A control
+the other surface continues (the same name up to the junction, as a flap over an inner and an
+outer wing) is not ramped, nor is an edge where
 another part of the same control continues it (:func:`continued_ends`: an AVL control whose
 hinge line bends is one part per straight stretch); the station there takes the later part's
 turn.
