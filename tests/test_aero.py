@@ -370,20 +370,29 @@ def test_a_wing_of_two_surfaces_meshes_as_one():
     # sections took the joint's bisecting plane, measured: the lattice's CL 0.5272 against
     # 0.4951 as one surface (AVL 3.40, both in one COMPONENT: 0.4945), the panel method's
     # caps lay on each other (0.5264, 'overlapping components' warned)
-    def wing(split: bool):
+    # With the same strips in both (8 per section interval) the two are the same to rounding.
+    # A steeply raised, swept outer panel (43 deg) also had the default wake along x, not the
+    # freestream: its mirror pair's trailing edge was interpolated across the gap between its
+    # halves, and the inner wing's root found behind it
+    from tailless.aero.panel.wake import surface_in_wake
+
+    def wing(split: bool, kink=(0.05, 0.8, 0.0), tip=(0.15, 1.5, 0.1), chords=(0.3, 0.3, 0.2)):
         af = tl.Airfoil.naca4("2412")
         root, kink, tip = (tl.Section(leading_edge=le, chord=c, airfoil=af, n_span=8) for le, c
-                           in (((0, 0, 0), 0.3), ((0.05, 0.8, 0), 0.3), ((0.15, 1.5, 0.1), 0.2)))
+                           in zip(((0, 0, 0), kink, tip), chords))
         surfaces = ((("inner", (root, kink)), ("outer", (kink, tip))) if split else
                     (("wing", (root, kink, tip)),))
         return tl.Aircraft(name="wing", reference=tl.Reference(area=0.9, chord=0.3, span=3.0),
                            surfaces=tuple(tl.LiftingSurface(name=n, sections=secs, mirrored=True,
                                                             n_chord=10) for n, secs in surfaces))
     cond = tl.FlightCondition(speed=20.0, alpha=math.radians(4.0), altitude=0.0)
-    for fidelity in ("vlm", "panel"):
-        one, two = (tl.solve(wing(split), cond, fidelity) for split in (False, True))
-        assert two.CL == pytest.approx(one.CL, rel=1e-3) and \
-            two.Cm == pytest.approx(one.Cm, rel=2e-3)
+    for shape in ({}, {"kink": (0.26, 1.89, 0.02), "tip": (2.27, 2.53, 0.6),
+                       "chords": (1.2, 0.65, 0.3)}):
+        assert surface_in_wake(wing(True, **shape)) is None
+        for fidelity in ("vlm", "panel"):
+            one, two = (tl.solve(wing(split, **shape), cond, fidelity) for split in (False, True))
+            assert two.CL == pytest.approx(one.CL, rel=1e-9) and \
+                two.Cm == pytest.approx(one.Cm, rel=1e-9)
     assert two.mesh.component_names == ("outer_left+inner+outer_right",)
 
 

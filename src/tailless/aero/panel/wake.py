@@ -100,25 +100,30 @@ def surface_in_wake(aircraft: Aircraft, reach: float = WAKE_REACH) -> tuple[str,
     trailing edge behind another's trailing edge, inside its span, within ``reach`` [rad] above
     or below it (a tail or fin behind a wing, a wing behind a canard): a wake along the
     freestream would pass through it at some alpha up to ``reach``. None if there is none."""
-    def edges(surface):
-        """Its sections' leading and trailing edges (the chord along x), mirror image too."""
+    def pieces(surface):
+        """Its sections' (leading edges, trailing edges) (the chord along x) per contiguous
+        piece: a mirrored surface's two halves are one piece where its root lies on the mirror
+        plane, two otherwise (a trailing edge is not interpolated across the gap between)."""
         le = surface.leading_edges()
         te = le + np.array([[sec.chord, 0.0, 0.0] for sec in surface.sections])
-        if surface.mirrored:
-            le, te = (np.vstack([p, surface.mirror_image(p)]) for p in (le, te))
-        return le, te
-    edge_points = {s.name: edges(s) for s in aircraft.surfaces}
+        if not surface.mirrored:
+            return [(le, te)]
+        halves = [(le, te), (surface.mirror_image(le), surface.mirror_image(te))]
+        if abs(le[0, 1] - surface.mirror_plane_y) < 1e-9:
+            return [tuple(np.vstack(pair) for pair in zip(*halves))]
+        return halves
+    edge_points = {s.name: pieces(s) for s in aircraft.surfaces}
     for a in aircraft.surfaces:
-        te = edge_points[a.name][1]
-        te = te[np.argsort(te[:, 1])]
-        tol = 1e-9 * max(np.ptp(te[:, 1]), 1.0)
-        for b in aircraft.surfaces:
-            if b is a:
-                continue
-            p = np.vstack(edge_points[b.name])
-            inside = (p[:, 1] > te[0, 1] + tol) & (p[:, 1] < te[-1, 1] - tol)
-            behind = p[:, 0] - np.interp(p[:, 1], te[:, 1], te[:, 0])
-            rise = np.abs(p[:, 2] - np.interp(p[:, 1], te[:, 1], te[:, 2]))
-            if np.any(inside & (behind > tol) & (rise <= behind * math.tan(reach))):
-                return a.name, b.name
+        for _, te in edge_points[a.name]:
+            te = te[np.argsort(te[:, 1])]
+            tol = 1e-9 * max(np.ptp(te[:, 1]), 1.0)
+            for b in aircraft.surfaces:
+                if b is a:
+                    continue
+                p = np.vstack([np.vstack(piece) for piece in edge_points[b.name]])
+                inside = (p[:, 1] > te[0, 1] + tol) & (p[:, 1] < te[-1, 1] - tol)
+                behind = p[:, 0] - np.interp(p[:, 1], te[:, 1], te[:, 0])
+                rise = np.abs(p[:, 2] - np.interp(p[:, 1], te[:, 1], te[:, 2]))
+                if np.any(inside & (behind > tol) & (rise <= behind * math.tan(reach))):
+                    return a.name, b.name
     return None
