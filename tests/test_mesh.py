@@ -214,3 +214,60 @@ def test_whole_span_nodes_need_a_node_per_section():
                                            r"sections .*give it more \(n_span\)"):
         tl.vortex_lattice(ac)
     assert tl.vortex_lattice(ac, n_span=40).surfaces[0].shape[0] == 40
+
+
+def _tapered_wing_with(controls, shift=(0.0, 0.0, 0.0)):
+    """A swept, tapered, twisted wing with a kink section at 1.2 m, NACA 2412, moved by
+    ``shift`` [m] (moment reference and mirror plane with it)."""
+    af = tl.Airfoil.naca4("2412")
+    dx, dy, dz = shift
+    sections = tuple(tl.Section(leading_edge=(x + dx, y + dy, z + dz), chord=c,
+                                twist=math.radians(t), airfoil=af)
+                     for x, y, z, c, t in ((0, 0, 0, 1.2, 1.0), (0.5, 1.2, 0.06, 0.8, -1.0),
+                                           (1.1, 2.5, 0.2, 0.4, -3.0)))
+    wing = tl.LiftingSurface(name="wing", sections=sections, mirrored=True, mirror_plane_y=dy,
+                             n_chord=10, n_span=16)
+    return tl.Aircraft(name="tapered", surfaces=(wing,), controls=tuple(controls),
+                       reference=tl.Reference(area=3.0, chord=0.8, span=5.0,
+                                              point=(0.4 + dx, dy, dz)))
+
+
+def test_a_moved_aircraft_gives_the_same_coefficients():
+    # two controls meeting at a station, their hinge fractions equal up to the rounding of
+    # absolute coordinates: a moved aircraft (in a random trial) had kept the two lines apart
+    # there, a chordwise panel of zero chord (CL 7e-5 and Cm 1.5e-4 apart); now one node
+    from tailless.geometry.stations import sample_surface
+    parts = [tl.ControlSurface(name=name, kind="flap", surface="wing", span=span,
+                               hinge=hinge, side="both", duplicate_sign=sign)
+             for name, span, hinge, sign in (("flap", (0.3, 1.7), (0.75, 0.75), 1),
+                                             ("aileron", (1.7, 2.5), (0.75 + 1e-13, 0.75), -1))]
+    st = sample_surface(_tapered_wing_with(parts).surface("wing"), tuple(parts), lattice=True)
+    assert np.diff(st.xc, axis=1).min() > 1e-3
+    cond = tl.FlightCondition(speed=30.0, alpha=math.radians(5.0), beta=math.radians(3.0),
+                              p=0.3, r=-0.2, altitude=0.0,
+                              deflections={"flap": math.radians(10), "aileron": math.radians(5)})
+    for shift in ((-1.45, -0.32, 1.26), (3.0, 7.0, -2.0)):
+        for fidelity in ("vlm", "panel"):
+            a, b = (tl.solve(_tapered_wing_with(parts, s), cond, fidelity)
+                    for s in ((0.0, 0.0, 0.0), shift))
+            for name in ("CL", "CY", "Cl", "Cm", "Cn"):
+                assert getattr(b, name) == pytest.approx(getattr(a, name), rel=1e-9,
+                                                         abs=1e-11), (fidelity, name)
+
+
+def test_span_breaks_within_a_micron_of_a_section_are_the_section():
+    # a flap whose blend zone ends 1e-8 m from the kink section (as an exported AVL file puts
+    # a section on every blend-zone edge): that interval had been given strips of its own, of
+    # 1e-8 m, and the lattice was singular (CL -51 for 0.97)
+    from tailless.geometry.stations import BLEND_FRACTION, sample_surface
+    plane = _tapered_wing_with([])
+    kink = plane.surface("wing").span_coordinates()[1]
+    start = kink + 0.5 * BLEND_FRACTION * plane.surface("wing").semispan + 1e-8
+    flap = tl.ControlSurface(name="flap", kind="flap", surface="wing", span=(start, 2.2),
+                             hinge=(0.75, 0.75), side="both")
+    st = sample_surface(plane.surface("wing"), (flap,), lattice=True)
+    assert np.diff(st.s).min() > 1e-3
+    cond = tl.FlightCondition(speed=30.0, alpha=math.radians(4.0), altitude=0.0)
+    with_flap = plane.model_copy(update={"controls": (flap,)})
+    assert tl.solve(with_flap, cond, "vlm").CL == pytest.approx(
+        tl.solve(plane, cond, "vlm").CL, rel=0.01)

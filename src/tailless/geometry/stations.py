@@ -61,6 +61,8 @@ Side = Literal["camber", "upper", "lower"]
 _X = np.array([1.0, 0.0, 0.0])
 BLEND_FRACTION = 0.04   # blend-zone width / semispan at each interior control side edge
 _TOL = 1e-9
+BREAK_TOL = 1e-6   # span breaks closer than this times the half span are one
+HINGE_TOL = 1e-9   # hinge lines at a station closer than this chord fraction are one
 
 
 def blend_panels(control: ControlSurface) -> int:
@@ -349,8 +351,15 @@ def span_intervals(surface: LiftingSurface, controls, n_span=None,
              for a, b, share in blend_zones(c, semispan, ramped_ends(c, junctions),
                                             continued_ends(c, controls))]
     edges = [e for c in controls for e in c.span] + [e for z in zones for e in z[:2]]
-    breaks = np.unique(np.concatenate([s_sec, np.clip(edges, 0, semispan)]))
-    breaks = breaks[np.concatenate([[True], np.diff(breaks) > _TOL])]
+    # an edge within BREAK_TOL of a section or of an edge already taken is that one (a
+    # blend-zone edge 1e-8 m from a section, as an exported file has them, had made an
+    # interval of that length with three strips in it: a singular lattice)
+    tol = BREAK_TOL * semispan
+    breaks = list(s_sec)
+    for e in np.clip(edges, 0.0, semispan):
+        if min(abs(e - b) for b in breaks) > tol:
+            breaks.append(float(e))
+    breaks = np.sort(breaks)
     total = n_span or surface.n_span
     out = []
     for a, b in zip(breaks[:-1], breaks[1:]):
@@ -369,7 +378,7 @@ def span_intervals(surface: LiftingSurface, controls, n_span=None,
         spacing = surface.span_spacing
         if whole is None and sec.span_spacing is not None:
             spacing = sec.span_spacing
-        in_zone = [m for za, zb, m in zones if za - _TOL <= a and b <= zb + _TOL]
+        in_zone = [m for za, zb, m in zones if za - tol <= a and b <= zb + tol]
         if in_zone:
             n, spacing, fractions = max(n, *in_zone), 0.0, None
         out.append((float(a), float(b), n, float(spacing), fractions))
@@ -420,7 +429,11 @@ def _snap_hinges(stations: SurfaceStations, controls) -> None:
     for j, lines in enumerate(required):
         if not lines:
             continue
-        lines = sorted(dict(lines).items())
+        # lines at one fraction (two controls meeting at a station, their hinge fractions
+        # apart by rounding) are one node: kept apart, they made a panel of zero chord
+        lines = sorted(lines)
+        lines = [line for k, line in enumerate(lines)
+                 if k == 0 or line[0] - lines[k - 1][0] > HINGE_TOL]
         if len(lines) > n - 1:
             raise MeshError(f"surface '{stations.surface.name}': {len(lines)} hinge lines cross "
                             f"span {stations.s[j]:.4g} m but there are only {n} chordwise panels; "
