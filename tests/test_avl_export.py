@@ -79,6 +79,27 @@ def test_a_control_in_two_parts_round_trips(tmp_path):
     assert b == pytest.approx(a, rel=1e-6)
 
 
+def test_a_straight_hinge_on_a_twisted_wing_stays_one_part(tmp_path):
+    # the export writes Xhinge as our hinge fraction of the chord's x extent; the import read
+    # the hinge points as |Xhinge| chord along x, so on twisted sections a straight hinge line
+    # seemed to bend (by chord (1 - cos twist)) and came back cut into parts, each with blend
+    # zones of its own: the lattice changed
+    af = tl.Airfoil.naca4("2412")
+    wing = tl.LiftingSurface(name="wing", mirrored=True, n_chord=10, n_span=12, sections=tuple(
+        tl.Section(leading_edge=(x, y, 0.0), chord=c, twist=math.radians(t), airfoil=af)
+        for x, y, c, t in ((0.0, 0.0, 1.0, 2.0), (0.6, 2.0, 0.5, -3.0))))
+    flap = tl.ControlSurface(name="flap", kind="flap", surface="wing", span=(0.4, 1.6),
+                             hinge=(0.7, 0.75), side="both", limits=(-1.5, 1.5))
+    plane = tl.Aircraft(name="twisted", surfaces=(wing,), controls=(flap,),
+                        reference=tl.Reference(area=3.0, chord=0.75, span=4.0))
+    _, back = export_and_read(plane, tmp_path)
+    assert len(back.controls) == 1
+    cond = tl.FlightCondition(speed=20.0, alpha=tl.deg(4.0), altitude=0.0,
+                              deflections={"flap": tl.deg(10.0)})
+    a, b = (tl.solve(ac, cond, "vlm").CL for ac in (plane, back))
+    assert b == pytest.approx(a, rel=1e-4)
+
+
 def test_lift_slope_factors_round_trip(tmp_path):
     # CLAF is written where it is not 1, at the added sections as the airfoils blend, so the
     # lattice read back is the same (measured: CL equal to 1e-5)

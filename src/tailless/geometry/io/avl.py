@@ -398,12 +398,14 @@ def _controls(s: _RawSurface, surface: LiftingSurface, source: str) -> list[Cont
 def _straight_hinge_runs(present: list, surface: LiftingSurface, start: int, end: int
                          ) -> list[tuple[int, int]]:
     """Sections start..end of a control's run cut where its hinge line bends: (first, last)
-    section of each stretch whose hinge points (the leading edge plus |Xhinge| chord along x,
-    AVL's hinge line) are in line. AVL turns each section interval about its own hinge line; one
+    section of each stretch whose hinge points (the leading edge plus |Xhinge| of the chord's
+    x extent, as a control's hinge fraction is read, :class:`~tailless.geometry.aircraft.
+    ControlSurface`) are in line. AVL turns each section interval about its own hinge line; one
     straight axis from end to end gave a flap over a crank in the trailing edge more chord at
     the crank (CL +1.6 % at 10 deg)."""
     le = surface.leading_edges()
-    points = {m: le[m] + [abs(present[m][2]) * surface.sections[m].chord, 0.0, 0.0]
+    points = {m: le[m] + [abs(present[m][2]) * surface.sections[m].chord
+                          * math.cos(surface.sections[m].twist), 0.0, 0.0]
               for m in range(start, end + 1)}
     size = max(1e-12, float(np.ptp(np.array(list(points.values())), axis=0).max()))
     out, a = [], start
