@@ -56,10 +56,8 @@ def _pieces(aircraft: Aircraft, surface: LiftingSurface, sides: tuple[Side, ...]
     """The contiguous pieces of one surface, each as grids (M, N + 1, 3) per side;
     ``lattice``: sampled for a vortex lattice (:func:`~tailless.geometry.stations.
     sample_surface`)."""
-    junctions = aircraft.junctions(surface.name)
-    if lattice:   # where the rows at a joint are shared, a control needs no ramp there
-        junctions = tuple(None if matched else end
-                          for end, matched in zip(junctions, aircraft.matched_ends(surface.name)))
+    junctions = (lattice_junctions(aircraft, surface.name) if lattice else
+                 aircraft.junctions(surface.name))
     st = sample_surface(surface, aircraft.controls, n_chord, n_span, lattice, junctions,
                         aircraft.joint_directions(surface.name))
     vortex, control = st.vortex_fraction, st.control_fraction   # (N,), (strips, N)
@@ -92,6 +90,14 @@ def _pieces(aircraft: Aircraft, surface: LiftingSurface, sides: tuple[Side, ...]
                    (vortex, control[::-1]), None if strips is None else strips[::-1]),
             _Piece(f"{surface.name}_right", right, undeflected, centre, (vortex, control),
                    strips)]
+
+
+def lattice_junctions(aircraft: Aircraft, name: str) -> tuple:
+    """:meth:`~tailless.geometry.aircraft.Aircraft.junctions` of surface ``name`` as the
+    vortex lattice takes them: where the rows at a joint are shared (matched ends), none, so
+    that a control needs no ramp there."""
+    return tuple(None if matched else end for end, matched in
+                 zip(aircraft.junctions(name), aircraft.matched_ends(name)))
 
 
 def _join(left: np.ndarray, right: np.ndarray) -> np.ndarray:

@@ -423,7 +423,13 @@ def _snap_hinges(stations: SurfaceStations, controls) -> None:
                                 f"surface '{stations.surface.name}', outside the section")
             if not len(rows):
                 continue
-            index = int(np.argmin(np.abs(base - np.median(frac[rows]))))
+            # the line's node: nearest its fraction at a junction it reaches (so that the
+            # surface continuing it there puts its node on the same index, and the two end
+            # rings are one), else nearest its median fraction
+            at_joint = [j for j, end in ((0, stations.junctions[0]), (-1, stations.junctions[1]))
+                        if end is not None and not np.isnan(frac[j])]
+            aim = frac[at_joint[0]] if at_joint else np.median(frac[rows])
+            index = int(np.argmin(np.abs(base - aim)))
             for j in rows:
                 required[j].append((float(frac[j]), index))
     for j, lines in enumerate(required):

@@ -28,6 +28,7 @@ import numpy as np
 
 from ..aircraft import Aircraft, ControlSurface
 from ..airfoils import Airfoil
+from ..meshing import lattice_junctions
 from ..stations import SurfaceStations, sample_surface, span_intervals
 from .avl_mass import avl_mass_text
 
@@ -51,7 +52,7 @@ def avl_text(aircraft: Aircraft) -> str:
         one_sided = any(c.side != "both" for c in controls)
         # our lattice's stations and their intervals (spoiler edges among them), which the
         # SECTIONs reproduce
-        junctions = aircraft.junctions(surface.name)
+        junctions = lattice_junctions(aircraft, surface.name)
         stations = sample_surface(surface, aircraft.controls, junctions=junctions)
         intervals = span_intervals(surface, tuple(c for c in aircraft.controls
                                                   if c.surface == surface.name),
