@@ -396,6 +396,26 @@ def test_a_wing_of_two_surfaces_meshes_as_one():
     assert two.mesh.component_names == ("outer_left+inner+outer_right",)
 
 
+def test_a_flap_over_two_surfaces_with_a_tapering_hinge_meshes_closed():
+    # the flap's hinge at 70 % of the inner wing's root chord, 75 % at the joint and on over
+    # the outer wing: each surface had put the hinge line on the node nearest its own median
+    # fraction, other nodes at the joint, and the two end rings could not be joined (refused)
+    af = tl.Airfoil.naca4("0012")
+    root, kink, tip = (tl.Section(leading_edge=le, chord=c, airfoil=af, n_span=8) for le, c in
+                       (((0, 0, 0), 1.2), ((0.3, 1.5, 0.05), 0.8), ((0.8, 3.0, 0.2), 0.4)))
+    surfaces = tuple(tl.LiftingSurface(name=n, sections=secs, mirrored=True, n_chord=10)
+                     for n, secs in (("inner", (root, kink)), ("outer", (kink, tip))))
+    flaps = tuple(tl.ControlSurface(name="flap", kind="flap", surface=n, span=span,
+                                    hinge=hinge, side="both")
+                  for n, span, hinge in (("inner", (0.3, surfaces[0].semispan), (0.7, 0.75)),
+                                         ("outer", (0.0, 1.0), (0.75, 0.75))))
+    plane = tl.Aircraft(name="two", surfaces=surfaces, controls=flaps,
+                        reference=tl.Reference(area=3.6, chord=0.6, span=6.0))
+    for angle in (0.0, 10.0):
+        mesh = tl.panel_mesh(plane, deflections={"flap": math.radians(angle)})
+        assert mesh.component_names == ("outer_left+inner+outer_right",)
+
+
 def test_a_fin_standing_on_the_wake_sheet_is_warned_of():
     # the wing's wake along x lines the root cap of a fin standing on the wing's plane behind
     # it: measured CL 0.172 and CY_beta -0.54, against 0.2115 and -0.30 with the fin 0.01 m up

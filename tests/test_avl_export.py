@@ -100,6 +100,22 @@ def test_a_straight_hinge_on_a_twisted_wing_stays_one_part(tmp_path):
     assert b == pytest.approx(a, rel=1e-4)
 
 
+def test_an_elevon_at_a_winglet_round_trips(tmp_path):
+    # the export lays its SECTIONs at the stations of our lattice, which at a matched joint
+    # (the winglet on the wing tip) has no ramp for the elevon reaching it; the export had
+    # sampled the panel mesh's stations, with the ramp's blend zone, and the lattice read back
+    # had other strips
+    from tests.validation.wings import avl_flying_wing
+    plane = parse_avl(avl_flying_wing()[0])
+    _, back = export_and_read(plane, tmp_path)
+    cond = tl.FlightCondition(speed=30.0, alpha=tl.deg(4.0), altitude=0.0,
+                              deflections={"elevon": tl.deg(5.0)})
+    lattices = [tl.vortex_lattice(ac) for ac in (plane, back)]
+    assert [s.shape for s in lattices[0].surfaces] == [s.shape for s in lattices[1].surfaces]
+    a, b = (tl.solve(ac, cond, "vlm") for ac in (plane, back))
+    assert b.CL == pytest.approx(a.CL, rel=1e-4) and b.Cm == pytest.approx(a.Cm, rel=1e-4)
+
+
 def test_lift_slope_factors_round_trip(tmp_path):
     # CLAF is written where it is not 1, at the added sections as the airfoils blend, so the
     # lattice read back is the same (measured: CL equal to 1e-5)
