@@ -261,11 +261,11 @@ def test_a_right_and_a_left_wing_from_one_root_against_avl(tmp_path):
 
 def test_a_cambered_flying_wing_with_symmetric_winglets_against_avl(tmp_path):
     # the flying wing of avl_flying_wing with NACA 2412 sections and NACA 0008 winglets (each
-    # its own SURFACE, one COMPONENT), alpha 4 deg. Measured (ours / AVL): CL 0.46147 /
-    # 0.46565, Cm -0.11818 / -0.12133; before the joint's bisecting plane and shared rows
+    # its own SURFACE, one COMPONENT), alpha 4 deg. Measured (ours / AVL): CL 0.46558 /
+    # 0.46565, Cm -0.12146 / -0.12133; before the joint's bisecting plane and shared rows
     # (the wing's tip section square to the wing, its camber line apart from the winglet's):
-    # 0.48162 and -0.15942 (+31 %). The rest: the tip strips' camber, which our lattice lays
-    # along the bisecting plane and halves at the joint, AVL's normals take in full
+    # 0.48162 and -0.15942 (+31 %); with them, but the lattice's section planes turning from
+    # the wing's to the joint's across the whole outer interval, 0.46147 and -0.11818
     def with_airfoil(text: str, naca: str) -> str:   # after every SECTION's data line
         lines = text.splitlines(keepends=True)
         return "".join(line + (f"NACA\n{naca}\n" if k and lines[k - 1] == "SECTION\n" else "")
@@ -279,8 +279,8 @@ def test_a_cambered_flying_wing_with_symmetric_winglets_against_avl(tmp_path):
     forces = run_avl(path, 4.0, 0.0).get_total_forces()
     ours = tl.solve(tl.Aircraft.from_file(path), tl.FlightCondition(
         mach=0.02, alpha=math.radians(4.0), altitude=0.0), "vlm", trailing_legs=False)
-    assert ours.CL == pytest.approx(float(forces["CL"]), rel=0.02)
-    assert ours.Cm == pytest.approx(float(forces["Cm"]), rel=0.05)
+    assert ours.CL == pytest.approx(float(forces["CL"]), rel=2e-3)
+    assert ours.Cm == pytest.approx(float(forces["Cm"]), rel=5e-3)
 
 
 @pytest.mark.parametrize("root, tip", [(1.1, 1.1), (1.0, 1.2)])

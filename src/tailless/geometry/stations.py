@@ -43,7 +43,12 @@ root or tip, the bisector of the two neighbouring segments at an interior sectio
 bisector of the two surfaces' directions at a junction with one other surface, so that the two
 end sections coincide (the panel mesh then joins the surfaces into one closed piece). Square to
 each surface's own direction instead, an inner and an outer wing with a dihedral break had
-their cambered end sections apart: the lattice's CL stood 6.6 % above AVL's.
+their cambered end sections apart: the lattice's CL stood 6.6 % above AVL's. Between sections
+the lattice's stations lie square to their interval (the bisector only at the section itself);
+the panel mesh's turn from one section's plane to the next across the interval, so that a
+thick surface turning 90 deg into a winglet stays unfolded. Turning across the interval too, a
+cambered wing's lattice with a winglet at its tip had CL 0.9 % and Cm 2.6 % below AVL's (0.02 %
+and 0.1 % square).
 """
 
 from __future__ import annotations
@@ -290,7 +295,11 @@ def sample_surface(surface: LiftingSurface, controls: tuple[ControlSurface, ...]
     root_dir, tip_dir = (seg[0] if joint_directions[0] is None else seg[0] + joint_directions[0],
                          seg[-1] if joint_directions[1] is None else seg[-1] + joint_directions[1])
     sec_dir = _unit(np.vstack([root_dir, seg[:-1] + seg[1:], tip_dir]))
-    span_dir = _unit(lerp(sec_dir))
+    if lattice:   # square to its interval inside it, and only at a section the bisector
+        span_dir = np.where((f <= _TOL)[:, None], sec_dir[k],
+                            np.where((f >= 1 - _TOL)[:, None], sec_dir[k + 1], seg[k]))
+    else:         # turning from one section's plane to the next across the interval
+        span_dir = _unit(lerp(sec_dir))
     normal_dir = _unit(np.cross(_X, span_dir))
 
     n = n_chord or surface.n_chord
