@@ -221,6 +221,13 @@ def test_eigenvalue_map_frames_every_root_with_the_categorys_bounds():
     assert {"zeta 0.3 (SP L1)", "zeta 0.08 (DR L1)", "zeta wn 0.15 (DR L1)"} <= set(labels)
 
 
+def test_report_cells_say_what_is_missing():
+    # an infeasible trim (no pitch control) has no alpha: its cells read "-", not "nan"
+    from tailless.report.study_report import _fmt
+    assert [_fmt(v) for v in (float("nan"), math.inf, 0.1234567, "x")] == \
+        ["-", "inf", "0.123457", "x"]
+
+
 def test_report_in_headless_chromium(report):
     browser = shutil.which("chromium") or shutil.which("chromium-browser")
     if browser is None:

@@ -93,9 +93,13 @@ class Report:
 
 
 def _fmt(v) -> str:
+    """A table cell: floats to 6 digits, "inf" for infinities, "-" for a value that does not
+    exist (NaN: an infeasible trim's alpha)."""
     if isinstance(v, float):
         if math.isinf(v):
             return "inf"
+        if math.isnan(v):
+            return "-"
         return f"{v:.6g}"
     return str(v)
 
