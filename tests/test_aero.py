@@ -350,8 +350,8 @@ def test_surfaces_meeting_end_to_end_are_joined_or_refused_by_the_panel_method()
     joined = tl.solve(thick, at_4, "panel", n_chord=12, n_span=20)
     assert joined.mesh.component_names == ("winglet_left+wing+winglet_right",)
     # the same winglets as sections of the wing's own surface (a 90-deg turn), measured:
-    # CL 0.3144 (1,272 panels), the two surfaces joined 0.3170 (2,424 panels), the lattice
-    # 0.3032 / 0.3023
+    # CL 0.3160 (1,272 panels), the two surfaces joined 0.3185 (2,424 panels), the lattice
+    # 0.3026 / 0.3023
     wing, winglet = thick.surfaces
     bent = thick.model_copy(update={"controls": (), "surfaces": (wing.model_copy(update={
         "sections": wing.sections + winglet.sections[1:], "n_span": 28}),)})

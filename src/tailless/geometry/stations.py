@@ -45,10 +45,11 @@ end sections coincide (the panel mesh then joins the surfaces into one closed pi
 each surface's own direction instead, an inner and an outer wing with a dihedral break had
 their cambered end sections apart: the lattice's CL stood 6.6 % above AVL's. Between sections
 the lattice's stations lie square to their interval (the bisector only at the section itself);
-the panel mesh's turn from one section's plane to the next across the interval, so that a
-thick surface turning 90 deg into a winglet stays unfolded. Turning across the interval too, a
-cambered wing's lattice with a winglet at its tip had CL 0.9 % and Cm 2.6 % below AVL's (0.02 %
-and 0.1 % square).
+the panel mesh's turn from the interval's plane to a section's within one chord of it (half
+the interval at most), so that a thick surface turning 90 deg into a winglet stays unfolded.
+Turning across the whole interval, a cambered wing's lattice with a winglet at its tip had CL
+0.9 % and Cm 2.6 % below AVL's (0.02 % and 0.1 % square), and an AVL round trip (which adds
+sections) changed the panel mesh: 22 % in small lateral coefficients on random wings, 5 % now.
 """
 
 from __future__ import annotations
@@ -298,8 +299,14 @@ def sample_surface(surface: LiftingSurface, controls: tuple[ControlSurface, ...]
     if lattice:   # square to its interval inside it, and only at a section the bisector
         span_dir = np.where((f <= _TOL)[:, None], sec_dir[k],
                             np.where((f >= 1 - _TOL)[:, None], sec_dir[k + 1], seg[k]))
-    else:         # turning from one section's plane to the next across the interval
-        span_dir = _unit(lerp(sec_dir))
+    else:   # from the interval's own plane to a section's within a chord of it (docstring)
+        length = np.diff(s_sec)[k]
+        reach = [np.minimum(0.5 * length, chords[k + e]) for e in (0, 1)]
+        near = [f * length, (1 - f) * length]
+        w0, w1 = (np.where(r > _TOL, np.clip(1 - d / np.maximum(r, _TOL), 0, 1), d <= _TOL)
+                  for r, d in zip(reach, near))
+        span_dir = _unit(seg[k] + w0[:, None] * (sec_dir[k] - seg[k])
+                         + w1[:, None] * (sec_dir[k + 1] - seg[k]))
     normal_dir = _unit(np.cross(_X, span_dir))
 
     n = n_chord or surface.n_chord
