@@ -296,25 +296,21 @@ def sample_surface(surface: LiftingSurface, controls: tuple[ControlSurface, ...]
     root_dir, tip_dir = (seg[0] if joint_directions[0] is None else seg[0] + joint_directions[0],
                          seg[-1] if joint_directions[1] is None else seg[-1] + joint_directions[1])
     sec_dir = _unit(np.vstack([root_dir, seg[:-1] + seg[1:], tip_dir]))
-    if lattice:   # square to its interval inside it, and only at a section the bisector
-        span_dir = np.where((f <= _TOL)[:, None], sec_dir[k],
-                            np.where((f >= 1 - _TOL)[:, None], sec_dir[k + 1], seg[k]))
-    else:   # from the interval's own plane to a section's within a chord of it (docstring)
-        length = np.diff(s_sec)[k]
-        reach = [np.minimum(0.5 * length, chords[k + e]) for e in (0, 1)]
-        near = [f * length, (1 - f) * length]
-        w0, w1 = (np.where(r > _TOL, np.clip(1 - d / np.maximum(r, _TOL), 0, 1), d <= _TOL)
-                  for r, d in zip(reach, near))
-        span_dir = _unit(seg[k] + w0[:, None] * (sec_dir[k] - seg[k])
-                         + w1[:, None] * (sec_dir[k + 1] - seg[k]))
+    # from the interval's own plane to a section's within ``reach`` of it (module docstring):
+    # a chord (half the interval at most) for the panel mesh, none for the lattice
+    length = np.diff(s_sec)[k]
+    reach = [np.zeros_like(length) if lattice else np.minimum(0.5 * length, chords[k + e])
+             for e in (0, 1)]
+    w0, w1 = (np.where(r > _TOL, np.clip(1 - d / np.maximum(r, _TOL), 0, 1), d <= _TOL)
+              for r, d in zip(reach, (f * length, (1 - f) * length)))
+    span_dir = _unit(seg[k] + w0[:, None] * (sec_dir[k] - seg[k])
+                     + w1[:, None] * (sec_dir[k + 1] - seg[k]))
     normal_dir = _unit(np.cross(_X, span_dir))
 
     n = n_chord or surface.n_chord
     if lattice:
-        # AVL's CLAF blends between sections as the airfoils do, and is taken at the strips'
-        # centres
-        factors = np.array([sec.lift_slope_factor for sec in surface.sections])
-        at_stations = (1 - airfoil_weight) * factors[k] + airfoil_weight * factors[k + 1]
+        # AVL's CLAF, taken at the strips' centres
+        at_stations = lift_slope_factors(surface, k, airfoil_weight)
         at_strips = (1 - centres) * at_stations[:-1] + centres * at_stations[1:]
         base, vortex, control = lattice_chord_points(n, surface.chord_spacing, at_strips)
         width = np.diff(base)
@@ -327,6 +323,16 @@ def sample_surface(surface: LiftingSurface, controls: tuple[ControlSurface, ...]
                                airfoil_weight, centres, *fractions, junctions, controls)
     _snap_hinges(stations, controls)
     return stations
+
+
+def lift_slope_factors(surface: LiftingSurface, section: np.ndarray, weight: np.ndarray
+                       ) -> np.ndarray:
+    """(M,) the sections' lift-slope factors (AVL's CLAF) at stations of ``section`` index and
+    next-section ``weight`` (:class:`SurfaceStations`), blended as the airfoils are (AVL
+    weights them by chord likewise)."""
+    factors = np.array([sec.lift_slope_factor for sec in surface.sections])
+    return (1 - weight) * factors[section] + weight * factors[np.minimum(section + 1,
+                                                                         len(factors) - 1)]
 
 
 def whole_span_layout(surface: LiftingSurface, n: int) -> list[tuple[int, np.ndarray]]:

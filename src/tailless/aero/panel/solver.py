@@ -287,8 +287,9 @@ def lift_gap(cl: float, cl_trefftz: float, floor: float) -> float:
 
 
 def lift_gap_floor(reference) -> float:
-    """The lift of 2 deg of alpha at Helmbold's lift slope 2 pi A / (2 + sqrt(A^2 + 4)) of the
-    reference aspect ratio A = b^2 / S: the scale of the lift gap near zero lift, where a
+    """The lift of 2 deg of alpha (a scale chosen here) at Helmbold's lift slope
+    2 pi A / (2 + sqrt(A^2 + 4)) (DESIGN.md sec. 4) of the reference aspect ratio A = b^2 / S:
+    the scale of the lift gap near zero lift, where a
     cambered wing's two lifts are small (a cambered A = 10 wing near its zero-lift alpha had
     its 0.0039 gap read as 7.8 % against a fixed 0.05, and warned)."""
     a = reference.span**2 / reference.area

@@ -113,6 +113,8 @@ def surface_in_wake(aircraft: Aircraft, reach: float = WAKE_REACH) -> tuple[str,
             return [tuple(np.vstack(pair) for pair in zip(*halves))]
         return halves
     edge_points = {s.name: pieces(s) for s in aircraft.surfaces}
+    all_points = {name: np.vstack([np.vstack(piece) for piece in parts])
+                  for name, parts in edge_points.items()}
     for a in aircraft.surfaces:
         for _, te in edge_points[a.name]:
             te = te[np.argsort(te[:, 1])]
@@ -120,7 +122,7 @@ def surface_in_wake(aircraft: Aircraft, reach: float = WAKE_REACH) -> tuple[str,
             for b in aircraft.surfaces:
                 if b is a:
                     continue
-                p = np.vstack([np.vstack(piece) for piece in edge_points[b.name]])
+                p = all_points[b.name]
                 inside = (p[:, 1] > te[0, 1] + tol) & (p[:, 1] < te[-1, 1] - tol)
                 behind = p[:, 0] - np.interp(p[:, 1], te[:, 1], te[:, 0])
                 rise = np.abs(p[:, 2] - np.interp(p[:, 1], te[:, 1], te[:, 2]))

@@ -29,7 +29,8 @@ import numpy as np
 from ..aircraft import Aircraft, ControlSurface
 from ..airfoils import Airfoil
 from ..meshing import lattice_junctions
-from ..stations import SurfaceStations, sample_surface, span_intervals
+from ..stations import (SurfaceStations, lift_slope_factors, sample_surface,
+                        span_intervals)
 from .avl_mass import avl_mass_text
 
 _COORDINATES = 0.5 * (1.0 - np.cos(np.linspace(0.0, math.pi, 41)))   # blended-airfoil x/c
@@ -139,11 +140,9 @@ def _station_airfoil(st: SurfaceStations, j: int) -> Airfoil:
 
 
 def _lift_slope_factor(st: SurfaceStations, j: int) -> list[str]:
-    """CLAF at station j where it is not 1: its section's, or the blend of two as the airfoils
-    blend."""
-    sections, k, f = st.surface.sections, st.section[j], st.weight[j]
-    factor = (1 - f) * sections[k].lift_slope_factor + \
-        f * sections[min(k + 1, len(sections) - 1)].lift_slope_factor
+    """CLAF at station j where it is not 1: its section's, or the blend of two as the lattice
+    blends it (:func:`~tailless.geometry.stations.lift_slope_factors`)."""
+    factor = float(lift_slope_factors(st.surface, st.section[j:j + 1], st.weight[j:j + 1])[0])
     return [] if abs(factor - 1.0) < 1e-12 else ["CLAF", f"{factor:.9g}"]
 
 
