@@ -40,7 +40,7 @@ def avl_figures(path: Path, trailing_legs: bool = False):
 
 
 def run_ours(path: Path, trailing_legs: bool = False):
-    ac = tl.Aircraft.from_file(path)
+    ac = tl.load_aircraft(path)
     der = tl.derivatives(ac, tl.FlightCondition(mach=0.02, alpha=math.radians(4.0),
                                                 altitude=0.0),
                          "vlm", controls=(), trailing_legs=trailing_legs)

@@ -9,7 +9,7 @@ import pytest
 
 import tailless as tl
 from tailless.aero.panel.wake import surface_in_wake
-from tailless.geometry.io.avl import parse_avl
+from tailless.io.avl import parse_avl
 from tests.conftest import rectangular_wing
 from tests.validation.wings import avl_flying_wing, avl_wing_and_tail
 

@@ -45,10 +45,10 @@ def test_selig_and_lednicer_files_reproduce_the_section(tmp_path):
                   "\n".join(f"{x:.8f} {y:.8f}" for x, y in lo))
     x = np.linspace(0.02, 0.98, 49)
     for path in (f1, f2):
-        read = tl.Airfoil.from_file(path)
+        read = tl.load_airfoil(path)
         assert np.max(np.abs(read.camber(x) - af.camber(x))) < 2e-4
         assert np.max(np.abs(read.half_thickness(x) - af.half_thickness(x))) < 2e-4
-    assert tl.Airfoil.from_file(f1).name == "NACA 2412 test"
+    assert tl.load_airfoil(f1).name == "NACA 2412 test"
 
 
 def test_bad_airfoil_inputs(tmp_path):
@@ -57,13 +57,13 @@ def test_bad_airfoil_inputs(tmp_path):
     bad = tmp_path / "bad.dat"
     bad.write_text("name\n1 0\n0.5 0.1\n")
     with pytest.raises(FileFormatError, match="at least 5"):
-        tl.Airfoil.from_file(bad)
+        tl.load_airfoil(bad)
     with pytest.raises(FileFormatError, match="cannot read"):
-        tl.Airfoil.from_file(tmp_path / "missing.dat")
+        tl.load_airfoil(tmp_path / "missing.dat")
     zigzag = tmp_path / "zigzag.dat"
     zigzag.write_text("z\n1 0\n0.2 0.05\n0.6 0.06\n0 0\n0.5 -0.05\n1 0\n")
     with pytest.raises(FileFormatError, match="monotonic"):
-        tl.Airfoil.from_file(zigzag)
+        tl.load_airfoil(zigzag)
 
 
 def test_string_shorthand():

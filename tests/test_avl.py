@@ -9,7 +9,7 @@ import pytest
 
 import tailless as tl
 from tailless.errors import FileFormatError, MeshError
-from tailless.geometry.io.avl import parse_avl
+from tailless.io.avl import parse_avl
 
 SAMPLE = """Test plane   # the title keeps its hash
 #Mach
@@ -168,7 +168,7 @@ AIRFOIL
 """
     path = tmp_path / "foils.avl"
     path.write_text(text)
-    ac = tl.Aircraft.from_file(path)
+    ac = tl.load_aircraft(path)
     a0, a1 = (s.airfoil for s in ac.surfaces[0].sections)
     assert a0.kind == a1.kind == "coordinates"
     for a in (a0, a1):

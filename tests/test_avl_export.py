@@ -7,8 +7,8 @@ import warnings
 import pytest
 
 import tailless as tl
-from tailless.geometry.io.avl import parse_avl
-from tailless.geometry.io.avl_export import avl_text
+from tailless.io.avl import parse_avl
+from tailless.io.avl_export import avl_text
 from tests.test_avl import SAMPLE
 from tests.validation.wings import run_avl
 
@@ -19,8 +19,8 @@ def export_and_read(aircraft, tmp_path):
     path = tmp_path / "exported.avl"
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")      # spoilers are left out, with a warning
-        aircraft.to_file(path)
-    return path, tl.Aircraft.from_file(path)
+        tl.save_aircraft(aircraft, path)
+    return path, tl.load_aircraft(path)
 
 
 def test_ice101_round_trip(tmp_path):

@@ -9,7 +9,7 @@ import pytest
 
 import tailless as tl
 from tailless.errors import FileFormatError
-from tailless.geometry.io.avl_mass import parse_avl_mass
+from tailless.io.avl_mass import parse_avl_mass
 from tests.test_avl import SAMPLE
 
 TWO_ITEMS = """# two point masses and a body of its own inertia
@@ -76,36 +76,36 @@ def test_mass_file_beside_the_avl_file_and_its_length_unit(tmp_path):
     (tmp_path / "plane.avl").write_text(SAMPLE)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")   # the sample's fin is a second component
-        bare = tl.Aircraft.from_file(tmp_path / "plane.avl")
+        bare = tl.load_aircraft(tmp_path / "plane.avl")
         assert bare.mass is None
         (tmp_path / "plane.mass").write_text(TWO_ITEMS)
-        beside = tl.Aircraft.from_file(tmp_path / "plane.avl")
+        beside = tl.load_aircraft(tmp_path / "plane.avl")
         assert beside.mass == parse_avl_mass(TWO_ITEMS)[0]
         # a file in feet: AVL scales the .avl lengths by Lunit too
         (tmp_path / "feet.mass").write_text(TWO_ITEMS.replace("Lunit = 1.0 m",
                                                               "Lunit = 0.3048 m"))
-        feet = tl.Aircraft.from_file(tmp_path / "plane.avl", mass=tmp_path / "feet.mass")
+        feet = tl.load_aircraft(tmp_path / "plane.avl", mass=tmp_path / "feet.mass")
     assert feet.reference.area == pytest.approx(0.3048**2 * bare.reference.area, rel=1e-12)
     assert feet.reference.point[0] == pytest.approx(0.3048 * bare.reference.point[0])
     assert feet.surfaces[0].semispan == pytest.approx(0.3048 * bare.surfaces[0].semispan)
     assert feet.mass.cg[0] == pytest.approx(1.5 * 0.3048, rel=1e-12)
     assert feet.controls[0].span[1] == pytest.approx(0.3048 * bare.controls[0].span[1])
     with pytest.raises(FileFormatError, match="missing.mass: cannot read"):
-        tl.Aircraft.from_file(tmp_path / "plane.avl", mass=tmp_path / "missing.mass")
+        tl.load_aircraft(tmp_path / "plane.avl", mass=tmp_path / "missing.mass")
 
 
 def test_export_writes_the_mass_file_avl_reads_back(tmp_path):
     ice = tl.ice101()
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")   # the spoilers have no AVL counterpart
-        ice.to_file(tmp_path / "ice.avl")
-        back = tl.Aircraft.from_file(tmp_path / "ice.avl")
+        tl.save_aircraft(ice, tmp_path / "ice.avl")
+        back = tl.load_aircraft(tmp_path / "ice.avl")
     for name in ("mass", "Ixx", "Iyy", "Izz", "Ixz"):
         assert getattr(back.mass, name) == pytest.approx(getattr(ice.mass, name), rel=1e-8)
     assert back.mass.cg == pytest.approx(ice.mass.cg, abs=1e-8)
     # a YAML aircraft takes the mass of an AVL mass file as given, in SI
     yaml_path = tmp_path / "ice.yaml"
-    ice.to_file(yaml_path)
-    assert tl.Aircraft.from_file(yaml_path, mass=tmp_path / "ice.mass").mass.mass == \
+    tl.save_aircraft(ice, yaml_path)
+    assert tl.load_aircraft(yaml_path, mass=tmp_path / "ice.mass").mass.mass == \
         pytest.approx(ice.mass.mass, rel=1e-8)
     assert math.isclose(back.reference.area, ice.reference.area, rel_tol=1e-8)

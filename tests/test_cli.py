@@ -99,7 +99,7 @@ def test_trim_and_modes_at_the_trim(tmp_path):
     slow = runner.invoke(app, ["trim", "--mach", "0.1", "--panels", "300"])
     assert slow.exit_code == 1 and "no trim at V" in slow.output
     bare = tmp_path / "bare.yaml"
-    ice.model_copy(update={"mass": None}).to_file(bare)
+    tl.save_aircraft(ice.model_copy(update={"mass": None}), bare)
     refused = runner.invoke(app, ["trim", "--aircraft", str(bare)])
     assert refused.exit_code == 2 and "no mass properties" in refused.output
     result = runner.invoke(app, ["trim", "--pitch", "elevon_left=one", "--panels", "300"])
@@ -149,7 +149,7 @@ def test_convert_to_avl(tmp_path):
     assert result.exit_code == 0, result.output
     assert "warning: AVL export: spoiler 'ssd_right' has no AVL counterpart" in result.output
     assert f"wrote {tmp_path / 'ice101.mass'} (the mass properties)" in result.output
-    back = tl.Aircraft.from_file(target)
+    back = tl.load_aircraft(target)
     assert {c.name for c in back.controls} == {"elevon_left", "elevon_right", "amt_left",
                                                "amt_right", "dlef_left", "dlef_right"}
     assert back.mass.mass == pytest.approx(tl.ice101().mass.mass, rel=1e-8)

@@ -9,7 +9,7 @@ import pytest
 
 import tailless as tl
 from tailless.geometry.stations import BLEND_FRACTION, continued_ends, control_weight
-from tailless.geometry.io.avl import parse_avl
+from tailless.io.avl import parse_avl
 from tests.conftest import rectangular_wing
 from tests.validation.wings import avl_flying_wing
 

@@ -10,7 +10,7 @@ from typer.testing import CliRunner
 
 import tailless as tl
 from tailless.cli import app
-from tailless.geometry.io.export import write_mesh
+from tailless.io.mesh_files import write_mesh
 
 runner = CliRunner()
 
@@ -91,7 +91,7 @@ def test_cli_convert_avl_to_yaml(tmp_path):
     avl.write_text(SAMPLE)
     result = runner.invoke(app, ["convert", str(avl), str(tmp_path / "plane.yaml")])
     assert result.exit_code == 0, result.output
-    assert tl.Aircraft.from_file(tmp_path / "plane.yaml") == tl.Aircraft.from_file(avl)
+    assert tl.load_aircraft(tmp_path / "plane.yaml") == tl.load_aircraft(avl)
 
 
 def test_cli_schema():

@@ -20,8 +20,8 @@ def _flat_numbers(obj):
 @pytest.mark.parametrize("ext", ["yaml", "toml", "json"])
 def test_round_trip(tmp_path, ext, ice):
     path = tmp_path / f"ice.{ext}"
-    ice.to_file(path)
-    back = tl.Aircraft.from_file(path)
+    tl.save_aircraft(ice, path)
+    back = tl.load_aircraft(path)
     assert back == ice  # degrees written to 12 decimals round-trip exactly for these angles
 
 
@@ -29,8 +29,8 @@ def test_round_trip_arbitrary_radians(tmp_path, rect_factory):
     ac = rect_factory()
     wing = ac.surfaces[0].model_copy(update={"dihedral": 0.1234567})
     ac = ac.model_copy(update={"surfaces": (wing,)})
-    ac.to_file(tmp_path / "a.yaml")
-    back = tl.Aircraft.from_file(tmp_path / "a.yaml")
+    tl.save_aircraft(ac, tmp_path / "a.yaml")
+    back = tl.load_aircraft(tmp_path / "a.yaml")
     assert back.surfaces[0].dihedral == pytest.approx(0.1234567, rel=1e-12)
     a = [v for v in _flat_numbers(ac.to_file_dict()) if isinstance(v, float)]
     b = [v for v in _flat_numbers(back.to_file_dict()) if isinstance(v, float)]
@@ -39,7 +39,7 @@ def test_round_trip_arbitrary_radians(tmp_path, rect_factory):
 
 def test_file_written_in_degrees(tmp_path, ice):
     path = tmp_path / "ice.yaml"
-    ice.to_file(path)
+    tl.save_aircraft(ice, path)
     text = path.read_text()
     assert "limits_deg: [0.0, 60.0]" in text and "schema_version: 1" in text
 
@@ -55,7 +55,7 @@ surfaces:
       - {leading_edge: [0, 1, 0], chord: abc}
 """)
     with pytest.raises(SchemaError) as err:
-        tl.Aircraft.from_file(path)
+        tl.load_aircraft(path)
     msg = str(err.value)
     assert str(path) in msg
     assert "reference.area: got -5; Input should be greater than 0" in msg
@@ -68,34 +68,34 @@ def test_syntax_errors_give_the_line(tmp_path):
     y = tmp_path / "bad.yaml"
     y.write_text("reference: {area: 1\nsurfaces: [\n")
     with pytest.raises(FileFormatError, match=r"line \d+, column \d+"):
-        tl.Aircraft.from_file(y)
+        tl.load_aircraft(y)
     t = tmp_path / "bad.toml"
     t.write_text("reference = {area = }\n")
     with pytest.raises(FileFormatError, match="not valid TOML"):
-        tl.Aircraft.from_file(t)
+        tl.load_aircraft(t)
     j = tmp_path / "bad.json"
     j.write_text("{\"reference\": }")
     with pytest.raises(FileFormatError, match="line 1"):
-        tl.Aircraft.from_file(j)
+        tl.load_aircraft(j)
 
 
 def test_other_file_errors(tmp_path, ice):
     with pytest.raises(FileFormatError, match="unknown aircraft file type"):
-        tl.Aircraft.from_file(tmp_path / "a.step")
+        tl.load_aircraft(tmp_path / "a.step")
     with pytest.raises(FileFormatError, match="cannot read"):
-        tl.Aircraft.from_file(tmp_path / "missing.yaml")
+        tl.load_aircraft(tmp_path / "missing.yaml")
     with pytest.raises(FileFormatError, match="cannot save"):
-        ice.to_file(tmp_path / "a.step")
+        tl.save_aircraft(ice, tmp_path / "a.step")
     (tmp_path / "list.yaml").write_text("- 1\n- 2\n")
     with pytest.raises(SchemaError, match="expected a mapping"):
-        tl.Aircraft.from_file(tmp_path / "list.yaml")
+        tl.load_aircraft(tmp_path / "list.yaml")
     (tmp_path / "v.yaml").write_text("schema_version: 7\n")
     with pytest.raises(SchemaError, match="schema_version: got 7"):
-        tl.Aircraft.from_file(tmp_path / "v.yaml")
+        tl.load_aircraft(tmp_path / "v.yaml")
 
 
 def test_schema_lists_the_fields():
-    schema = tl.geometry.io.files.aircraft_schema()
+    schema = tl.io.files.aircraft_schema()
     assert set(schema["required"]) == {"reference", "surfaces"}
     assert "ControlSurface" in schema["$defs"]
 
@@ -118,6 +118,6 @@ airfoil = "NACA 0012"
 leading_edge = [0.0, 1.0, 0.0]
 chord = 1.0
 """)
-    ac = tl.Aircraft.from_file(path)
+    ac = tl.load_aircraft(path)
     assert ac.surfaces[0].sections[0].twist == pytest.approx(math.radians(2.0))
     assert ac.surfaces[0].sections[0].airfoil.naca == "0012"

@@ -254,7 +254,7 @@ def test_report_in_headless_chromium(report):
 
 def test_study_of_a_users_aircraft(tmp_path):
     """An AVL aircraft with mass: its symmetric flap trims it; no ICE controls needed."""
-    from tailless.geometry.io.avl import parse_avl
+    from tailless.io.avl import parse_avl
     from tailless.report.study_report import write_study_report
     from tailless.study.run import run_study
     from tests.test_avl import SAMPLE

@@ -3,7 +3,7 @@
 The public API (DESIGN.md section 3) as it exists today::
 
     import tailless as tl
-    ac = tl.ice101()                      # or tl.Aircraft.from_file("my.yaml" | "my.avl")
+    ac = tl.ice101()                      # or tl.load_aircraft("my.yaml" | "my.avl")
     mesh = tl.panel_mesh(ac, deflections={"amt_right": tl.deg(30)})
     lattice = tl.vortex_lattice(ac)
     fc = tl.FlightCondition(mach=0.3, alpha=tl.deg(3.76), density=1.10557, temperature=287.371)
@@ -33,9 +33,10 @@ from .geometry.mesh import EdgeSet, Lattice, LatticeSurface, SurfaceMesh
 from .geometry.meshing import panel_mesh, vortex_lattice
 from .geometry.primitives import ellipsoid, sphere
 from .geometry.reconstruct import ConstrainedPolynomial, fit_constrained_polynomial
+from .io.airfoil_file import load_airfoil
+from .io.files import load_aircraft, save_aircraft
 from .units import deg, to_deg
-
-__version__ = "0.1.0"
+from .version import __version__
 
 __all__ = [
     "AeroResult", "Coefficients", "FlightCondition", "isa", "solve",
@@ -46,6 +47,7 @@ __all__ = [
     "FileFormatError", "InputError", "Lattice", "LatticeSurface", "LiftingSurface",
     "MassProperties", "MeshError", "Reference", "SchemaError", "Section", "SurfaceMesh",
     "TaillessError", "body_to_geometry", "deg", "ellipsoid", "fit_constrained_polynomial",
-    "geometry_to_body", "ice101", "panel_mesh", "sphere", "to_deg", "vector_geometry_to_body",
-    "vortex_lattice", "__version__",
+    "geometry_to_body", "ice101", "load_aircraft", "load_airfoil", "panel_mesh",
+    "save_aircraft", "sphere", "to_deg", "vector_geometry_to_body", "vortex_lattice",
+    "__version__",
 ]

@@ -28,8 +28,8 @@ from .conditions import FlightCondition
 from .errors import InputError, TaillessError
 from .geometry.aircraft import Aircraft
 from .geometry.ice101 import ice101
-from .geometry.io.export import write_mesh
-from .geometry.io.files import aircraft_schema, save_aircraft
+from .io.mesh_files import write_mesh
+from .io.files import aircraft_schema, load_aircraft, save_aircraft
 from .geometry.meshing import panel_mesh, vortex_lattice
 from .schema import validation_problems
 from .tables import write_csv
@@ -101,7 +101,7 @@ def load(spec: str) -> Aircraft:
         raise typer.BadParameter(f"'{spec}' is neither a built-in aircraft "
                                  f"({', '.join(BUILT_IN)}) nor an existing file",
                                  param_hint="--aircraft")
-    return Aircraft.from_file(path)
+    return load_aircraft(path)
 
 
 def named_values(items: list[str], option: str, form: str, default: float | None = None

@@ -32,7 +32,7 @@ def both(tmp_path, text, alpha_deg, mach, trailing_legs=False):
     forces = avl.get_total_forces()
     theirs = {"CL": float(forces["CL"]), "CDi": float(forces["CDff"]), "Cm": float(forces["Cm"])}
     theirs.update({k: float(avl.get_stab_derivs()[v]) for k, v in AVL_DERIVATIVES.items()})
-    ours = tl.derivatives(tl.Aircraft.from_file(path),
+    ours = tl.derivatives(tl.load_aircraft(path),
                           tl.FlightCondition(mach=max(mach, 0.02), alpha=math.radians(alpha_deg),
                                              altitude=0.0), "vlm", controls=(),
                           trailing_legs=trailing_legs)
@@ -114,7 +114,7 @@ def test_rudder_against_avl(tmp_path):
     path = tmp_path / "fin.avl"
     path.write_text(avl_with_vertical_surfaces("fin", n_chord_fin=40))
     avl = run_avl(path, 0.0, 0.0).get_control_stab_derivs()
-    ours = tl.derivatives(tl.Aircraft.from_file(path),
+    ours = tl.derivatives(tl.load_aircraft(path),
                           tl.FlightCondition(mach=0.02, alpha=0.0, altitude=0.0), "vlm",
                           controls=("rudder",), trailing_legs=False)
     for name, key in (("CY", "dCY"), ("Cl", "dCl'"), ("Cn", "dCn'")):
@@ -145,7 +145,7 @@ def cambered_cl(path, text: str):
     """(ours, AVL's) CL and Cm of an AVL file at alpha 0."""
     path.write_text(text)
     forces = run_avl(path, 0.0, 0.0).get_total_forces()
-    ours = tl.solve(tl.Aircraft.from_file(path), tl.FlightCondition(mach=0.02, alpha=0.0,
+    ours = tl.solve(tl.load_aircraft(path), tl.FlightCondition(mach=0.02, alpha=0.0,
                                                                     altitude=0.0),
                     "vlm", trailing_legs=False)
     return (ours.CL, ours.Cm), (float(forces["CL"]), float(forces["Cm"]))
@@ -179,7 +179,7 @@ def test_a_cambered_wing_of_two_surfaces_with_a_dihedral_break_against_avl(tmp_p
                     + section.format(0.05, 0.8, 0, 0.3) + surface.format("outer")
                     + section.format(0.05, 0.8, 0, 0.3) + section.format(0.15, 1.5, 0.1, 0.2))
     forces = run_avl(path, 4.0, 0.0).get_total_forces()
-    ours = tl.solve(tl.Aircraft.from_file(path), tl.FlightCondition(
+    ours = tl.solve(tl.load_aircraft(path), tl.FlightCondition(
         mach=0.02, alpha=math.radians(4.0), altitude=0.0), "vlm", trailing_legs=False)
     assert ours.CL == pytest.approx(float(forces["CL"]), rel=3e-3)
     assert ours.Cm == pytest.approx(float(forces["Cm"]), rel=1e-2)
@@ -204,7 +204,7 @@ def test_a_flap_continued_over_two_surfaces_against_avl(tmp_path, tip_z):
     avl = run_avl(path, 4.0, 0.0)
     avl.set_control_deflection("flap", 10.0)
     avl.execute_run()
-    ac = tl.Aircraft.from_file(path)
+    ac = tl.load_aircraft(path)
     cond = tl.FlightCondition(mach=0.02, alpha=math.radians(4.0), altitude=0.0,
                               deflections={"flap": math.radians(10.0)})
     lattice = tl.solve(ac, cond, "vlm", trailing_legs=False)
@@ -229,7 +229,7 @@ def test_a_flap_over_a_crank_against_avl(tmp_path):
     avl = run_avl(path, 4.0, 0.0)
     avl.set_control_deflection("flap", 10.0)
     avl.execute_run()
-    ac = tl.Aircraft.from_file(path)
+    ac = tl.load_aircraft(path)
     assert len(ac.controls) == 2
     ours = tl.solve(ac, tl.FlightCondition(mach=0.02, alpha=math.radians(4.0), altitude=0.0,
                                            deflections={"flap": math.radians(10.0)}),
@@ -253,7 +253,7 @@ def test_a_right_and_a_left_wing_from_one_root_against_avl(tmp_path):
                     + section.format(0.15, -1.5, 0.1, 0.2, "0012"))
     forces = run_avl(path, 4.0, 0.0).get_total_forces()
     with pytest.warns(UserWarning, match="towards -y"):
-        ac = tl.Aircraft.from_file(path)
+        ac = tl.load_aircraft(path)
     ours = tl.solve(ac, tl.FlightCondition(mach=0.02, alpha=math.radians(4.0), altitude=0.0),
                     "vlm", trailing_legs=False)
     assert ours.CL == pytest.approx(float(forces["CL"]), rel=3e-3)
@@ -277,7 +277,7 @@ def test_a_cambered_flying_wing_with_symmetric_winglets_against_avl(tmp_path):
     path = tmp_path / "fw.avl"
     path.write_text(text)
     forces = run_avl(path, 4.0, 0.0).get_total_forces()
-    ours = tl.solve(tl.Aircraft.from_file(path), tl.FlightCondition(
+    ours = tl.solve(tl.load_aircraft(path), tl.FlightCondition(
         mach=0.02, alpha=math.radians(4.0), altitude=0.0), "vlm", trailing_legs=False)
     assert ours.CL == pytest.approx(float(forces["CL"]), rel=2e-3)
     assert ours.Cm == pytest.approx(float(forces["Cm"]), rel=5e-3)
@@ -315,7 +315,7 @@ def test_elliptic_wing_against_avl(tmp_path):
     # lifting-line theory the issue quotes (van Garrel, ECN-C-03-079)
     wing = elliptic_wing()
     path = tmp_path / "elliptic.avl"
-    wing.to_file(path)
+    tl.save_aircraft(wing, path)
     avl = run_avl(path, math.degrees(math.atan(0.1)), 0.0)
     ours = tl.solve(wing, tl.FlightCondition(speed=1.0, alpha=math.atan(0.1), altitude=0.0),
                     "vlm", trailing_legs=False)
@@ -360,7 +360,7 @@ def test_modes_against_avl_eigenmodes(tmp_path):
     avl.execute_eigen_mode_calc()
     theirs = [complex(e) for e in avl.get_eigenvalues() if abs(e) > 1e-9 and e.imag >= 0]
 
-    ac = tl.Aircraft.from_file(tmp_path / "fw.avl")   # fw.mass beside it
+    ac = tl.load_aircraft(tmp_path / "fw.avl")   # fw.mass beside it
     for ours, key in ((ac.mass.mass, "mass"), (ac.mass.Ixx, "Ixx"), (ac.mass.Iyy, "Iyy"),
                       (ac.mass.Izz, "Izz"), (-ac.mass.Ixz, "Izx"), (ac.mass.cg[0], "X cg")):
         assert ours == pytest.approx(float(avl.get_parameter(key)), rel=1e-6, abs=1e-9), key
@@ -395,7 +395,7 @@ def test_spanwise_counts_as_avl_reads_them(tmp_path, surface_line, section_count
                     f"SECTION\n0 0 0 5 0{section_counts}\nSECTION\n1 5 0 5 0{section_counts}\n"
                     f"SECTION\n2 10 0 4 0{section_counts}\n")
     avl = run_avl(path, 4.0, 0.0)
-    ac = tl.Aircraft.from_file(path)
+    ac = tl.load_aircraft(path)
     lattice = tl.vortex_lattice(ac)
     assert sum(s.shape[0] for s in lattice.surfaces) == avl.get_num_strips() == 16
     edges = np.concatenate([[0.0], np.cumsum(avl.get_strip_forces()["wing"]["width"])])
@@ -423,7 +423,7 @@ def test_a_wing_in_two_translated_surfaces_against_avl(tmp_path):
         f"SECTION\n0.0 0.0 0.0 1.2 0.0 1 0\n{flap}SECTION\n0.1 2.0 0.1 1.1 0.0 1 0\n{flap}"
         f"SURFACE\nouter\n8 1.0 10 1.0\nCOMPONENT\n1\nYDUPLICATE\n0.0\nTRANSLATE\n0.1 2.0 0.1\n"
         f"SECTION\n0.0 0.0 0.0 1.1 0.0\n{flap}SECTION\n0.4 3.0 0.3 0.6 0.0\n{flap}")
-    ac = tl.Aircraft.from_file(path)
+    ac = tl.load_aircraft(path)
     assert [s.mirror_plane_y for s in ac.surfaces] == [0.0, 0.0]
     assert ac.junctions("inner") == (None, frozenset({"flap"}))
     for deflection, tolerance in ((0.0, 1e-3), (5.0, 5e-3)):
@@ -447,10 +447,10 @@ def test_whole_span_nodes_survive_the_export(tmp_path):
     source.write_text("whole\n0.0\n0 0 0.0\n100.0 5.0 20.0\n0 0 0\nSURFACE\nwing\n8 1.0 9 -2.0\n"
                       "YDUPLICATE\n0.0\nSECTION\n0 0 0 5 0\nSECTION\n1 5 0 5 0\n"
                       "SECTION\n2 10 0 4 0\n")
-    ac = tl.Aircraft.from_file(source)
+    ac = tl.load_aircraft(source)
     assert ac.surfaces[0].span_nodes == "whole"
     exported = tmp_path / "exported.avl"
-    ac.to_file(exported)
+    tl.save_aircraft(ac, exported)
     assert "8 1 9 -2" in exported.read_text()
     avl = run_avl(exported, 4.0, 0.0)
     edges = np.concatenate([[0.0], np.cumsum(avl.get_strip_forces()["wing"]["width"])])

@@ -55,7 +55,7 @@ def resolution(aircraft: Aircraft, fidelity: str, panels: int | None = None,
     about ``panels`` panels; refuses anything but an Aircraft, and panels given with counts."""
     if not isinstance(aircraft, Aircraft):
         raise InputError("aircraft", type(aircraft).__name__,
-                         "an Aircraft (tl.ice101(), tl.Aircraft.from_file(...))")
+                         "an Aircraft (tl.ice101(), tl.load_aircraft(...))")
     check_counts(n_chord, n_span)
     if n_chord is not None and n_span is not None:   # a lower bound, before meshing
         check_system_size(n_chord * n_span * (2 if fidelity == "panel" else 1),

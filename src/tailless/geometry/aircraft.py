@@ -381,17 +381,3 @@ class Aircraft(FrozenModel):
     def control_names(self) -> tuple[str, ...]:
         """Distinct control names, in order of first appearance."""
         return tuple(dict.fromkeys(c.name for c in self.controls))
-
-    # -- files ----------------------------------------------------------------------------
-    @classmethod
-    def from_file(cls, path, mass=None) -> "Aircraft":
-        """Load a YAML, TOML or JSON aircraft file, or import an AVL ``.avl`` file (and the
-        AVL ``.mass`` file beside it); ``mass``: an AVL mass file to take the mass from."""
-        from .io.files import load_aircraft
-        return load_aircraft(path, mass)
-
-    def to_file(self, path) -> None:
-        """Save as YAML, TOML or JSON, or export to AVL (by the file's extension; the mass
-        properties to the AVL mass file beside it)."""
-        from .io.files import save_aircraft
-        save_aircraft(self, path)

@@ -10,16 +10,13 @@ linear thickness ramp (the gap times x/c), which changes the thickness by at mos
 from __future__ import annotations
 
 from functools import lru_cache
-from pathlib import Path
 from typing import Literal
 
 import numpy as np
 from pydantic import field_validator, model_validator
 from scipy.interpolate import PchipInterpolator
 
-from ..errors import FileFormatError
 from ..schema import FrozenModel
-from .io.text import read_text
 
 # NACA four-digit half-thickness polynomial, closed-trailing-edge variant (last coefficient
 # -0.1036 instead of -0.1015), Abbott & von Doenhoff, Theory of Wing Sections, sec. 6.4.
@@ -78,27 +75,6 @@ class Airfoil(FrozenModel):
     def naca4(cls, digits: str) -> "Airfoil":
         return cls(kind="naca4", naca=digits, name=f"NACA {digits}")
 
-    @classmethod
-    def from_file(cls, path: str | Path) -> "Airfoil":
-        """Read a Selig or Lednicer ``.dat`` file (a name line, then x y per line)."""
-        path = Path(path)
-        text = read_text(path, "airfoil file")
-        lines = [ln.split() for ln in text.splitlines() if ln.strip()]
-        name = " ".join(lines[0]) if lines and not _is_pair(lines[0]) else path.stem
-        pairs = [tuple(map(float, ln[:2])) for ln in lines if _is_pair(ln)]
-        if len(pairs) < 5:
-            raise FileFormatError(f"{path}: expected at least 5 'x y' coordinate lines, "
-                                  f"found {len(pairs)}")
-        pts = np.array(pairs)
-        if pts[0, 0] > 1.5 and pts[0, 1] > 1.5:  # Lednicer: first pair is the point counts
-            nu, nl = int(pts[0, 0]), int(pts[0, 1])
-            upper, lower = pts[1:1 + nu], pts[1 + nu:1 + nu + nl]
-            pts = np.vstack([upper[::-1], lower[1:]])
-        try:
-            return cls(kind="coordinates", points=tuple(map(tuple, pts)), name=name)
-        except ValueError as exc:
-            raise FileFormatError(f"{path}: {exc}") from None
-
     # -- geometry -------------------------------------------------------------------------
     @property
     def thickness_ratio(self) -> float:
@@ -141,16 +117,6 @@ def _interpolants(points: tuple[tuple[float, float], ...]):
     half = 0.5 * (yu - yl)
     half = np.maximum(half - xs * half[-1], 0.0)  # close the trailing edge (module docstring)
     return PchipInterpolator(xs, camber), PchipInterpolator(xs, half)
-
-
-def _is_pair(tokens: list[str]) -> bool:
-    if len(tokens) < 2:
-        return False
-    try:
-        float(tokens[0]), float(tokens[1])
-    except ValueError:
-        return False
-    return True
 
 
 def _split_surfaces(pts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -18,7 +18,7 @@ import numpy as np  # noqa: E402
 from ..aero.panel.solver import LIFT_GAP, LIFT_GAP_WORDS  # noqa: E402
 from ..derivatives.compute import control_caveats  # noqa: E402
 from ..dynamics.handling import DUTCH_ROLL, SP_ZETA  # noqa: E402
-from ..geometry.io.export import write_mesh  # noqa: E402
+from ..io.mesh_files import write_mesh  # noqa: E402
 from ..geometry.meshing import panel_mesh  # noqa: E402
 from ..study.paper import (CROSS_CHECK, DERIVATIVE_SWEEP_DEG, EFFECTOR_DEFLECTION_DEG,  # noqa: E402
                            EFFECTORS, PAPER, PAPER_CONDITIONS, SWEEP_DEG, TABLE2_ALPHA,

@@ -16,7 +16,7 @@ import json
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
-from .. import __version__
+from ..version import __version__
 from ..conditions import FlightCondition
 
 KINDS = ("solve", "derivatives", "trim")
@@ -76,7 +76,7 @@ def _run_case(aircraft_data: dict, case: Case) -> dict:
     from ..aero.solve import solve
     from ..derivatives.compute import derivatives
     from ..dynamics.trim import trim
-    from ..geometry.io.files import aircraft_from_dict
+    from ..io.files import aircraft_from_dict
 
     aircraft = aircraft_from_dict(dict(aircraft_data), source="study aircraft")
     cond = case.flight_condition()

@@ -11,8 +11,8 @@ from pathlib import Path
 import meshio
 import numpy as np
 
-from ...errors import InputError
-from ..mesh import SurfaceMesh
+from ..errors import InputError
+from ..geometry.mesh import SurfaceMesh
 
 FORMATS = (".vtp", ".vtu", ".vtk", ".stl")
 

@@ -36,11 +36,12 @@ from pathlib import Path
 
 import numpy as np
 
-from ...errors import FileFormatError, SchemaError
-from ...schema import build, problem_text
-from ..aircraft import (Aircraft, ControlSurface, LiftingSurface, MassProperties, Reference,
-                        Section)
-from ..airfoils import Airfoil
+from ..errors import FileFormatError, SchemaError
+from ..geometry.aircraft import (Aircraft, ControlSurface, LiftingSurface, MassProperties,
+                                Reference, Section)
+from ..geometry.airfoils import Airfoil
+from ..schema import build, problem_text
+from .airfoil_file import load_airfoil
 from .avl_mass import read_avl_mass
 from .text import read_text, strip_comment
 
@@ -289,7 +290,7 @@ def _surface_keyword(key, line, reader, current, source, base_dir) -> None:
                                       f"{problem_text(exc)}") from None
         elif key == "AFIL":
             name = " ".join(reader.next("airfoil file name").tokens)
-            section.airfoil = Airfoil.from_file(base_dir / name)
+            section.airfoil = load_airfoil(base_dir / name)
         elif key == "CLAF":
             section.claf = reader.numbers(1, "CLAF (dCL/da factor)")[0]
             if not 0.0 < section.claf <= 1.5:

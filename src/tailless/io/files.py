@@ -16,9 +16,12 @@ from pathlib import Path
 import tomli_w
 import yaml
 
-from ...errors import FileFormatError, SchemaError
-from ...schema import build
-from ..aircraft import Aircraft
+from ..errors import FileFormatError, SchemaError
+from ..geometry.aircraft import Aircraft
+from ..schema import build
+from .avl import read_avl
+from .avl_export import write_avl
+from .avl_mass import read_avl_mass
 from .text import read_text
 
 SCHEMA_VERSION = 1
@@ -38,7 +41,6 @@ def load_aircraft(path: str | Path, mass: str | Path | None = None) -> Aircraft:
     path = Path(path)
     suffix = path.suffix.lower()
     if suffix == ".avl":
-        from .avl import read_avl
         return read_avl(path, mass)
     if suffix not in _TEXT_FORMATS:
         raise FileFormatError(f"{path}: unknown aircraft file type '{suffix}'; expected one of "
@@ -47,7 +49,6 @@ def load_aircraft(path: str | Path, mass: str | Path | None = None) -> Aircraft:
     aircraft = aircraft_from_dict(_parse(text, _TEXT_FORMATS[suffix], path), source=str(path))
     if mass is None:
         return aircraft
-    from .avl_mass import read_avl_mass
     return aircraft.model_copy(update={"mass": read_avl_mass(mass)[0]})
 
 
@@ -69,7 +70,6 @@ def save_aircraft(aircraft: Aircraft, path: str | Path) -> Path:
     AVL file (.avl, :mod:`.avl_export`)."""
     path = Path(path)
     if path.suffix.lower() == ".avl":
-        from .avl_export import write_avl
         return write_avl(aircraft, path)
     kind = _TEXT_FORMATS.get(path.suffix.lower())
     if kind is None:

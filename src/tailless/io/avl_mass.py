@@ -6,7 +6,7 @@ of the rows after them; rows of up to ten numbers, ``mass x y z [Ixx Iyy Izz Ixy
 (missing columns are 0), each item's inertias about its own c.g.; comments after ``#`` or
 ``!``. The items are summed as AVL does: mass, c.g., and the inertias about the c.g. by the
 parallel-axis rule, products as integrals (Ixz = integral x z dm). Lunit also scales the
-lengths of the .avl file it goes with (:func:`~tailless.geometry.io.avl.read_avl`).
+lengths of the .avl file it goes with (:func:`~tailless.io.avl.read_avl`).
 
 Mapping to :class:`~tailless.geometry.aircraft.MassProperties` (SI, body axes x forward, z
 down): AVL's axes are the geometry frame (x aft, z up), and turning both x and z round leaves
@@ -23,9 +23,9 @@ from pathlib import Path
 
 import numpy as np
 
-from ...errors import FileFormatError
-from ...schema import problem_text
-from ..aircraft import MassProperties
+from ..errors import FileFormatError
+from ..geometry.aircraft import MassProperties
+from ..schema import problem_text
 from .text import read_text, strip_comment
 
 _COLUMNS = 10

@@ -26,10 +26,10 @@ from pathlib import Path
 
 import numpy as np
 
-from ..aircraft import Aircraft, ControlSurface
-from ..airfoils import Airfoil
-from ..meshing import lattice_junctions
-from ..stations import (SurfaceStations, lift_slope_factors, sample_surface,
+from ..geometry.aircraft import Aircraft, ControlSurface
+from ..geometry.airfoils import Airfoil
+from ..geometry.meshing import lattice_junctions
+from ..geometry.stations import (SurfaceStations, lift_slope_factors, sample_surface,
                         span_intervals)
 from .avl_mass import avl_mass_text
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ...errors import FileFormatError
+from ..errors import FileFormatError
 
 
 def read_text(path: str | Path, what: str = "") -> str:
