@@ -63,6 +63,57 @@ def test_keys_change_with_the_code(monkeypatch):
     assert a.key(DATA) != before
 
 
+def package_copy(tmp_path):
+    from tailless.study.fingerprint import PACKAGE
+    copy = tmp_path / "tailless"
+    shutil.copytree(PACKAGE, copy, ignore=shutil.ignore_patterns("__pycache__"))
+    return copy
+
+
+def test_fingerprint_ignores_documentation_and_sees_code(tmp_path):
+    from tailless.study.fingerprint import PACKAGE, fingerprint_of
+    copy = package_copy(tmp_path)
+    base = fingerprint_of(copy)
+    assert base == fingerprint_of(PACKAGE)
+    module = copy / "conditions.py"
+    text = module.read_text()
+    assert text.count("GAMMA = 1.4\n") == 1 and '"""sqrt(1 - M^2)' not in text
+    # a module docstring reworded, a function's docstring removed, a comment added
+    docs = (text.replace('"""Flight conditions:', '"""Flight conditions (reworded):', 1)
+            .replace('        """0.5 rho V^2 [Pa]."""\n', "")
+            .replace("GAMMA = 1.4\n", "GAMMA = 1.4  # ratio of specific heats\n"))
+    assert docs != text
+    module.write_text(docs)
+    (copy / "report" / "study_report.py").write_text("# the report does not compute\n")
+    assert fingerprint_of(copy) == base
+    module.write_text(docs.replace("GAMMA = 1.4", "GAMMA = 1.41"))
+    assert fingerprint_of(copy) != base
+    module.write_text(docs.replace("return 0.5 * self.rho", "return 0.50 * self.rho"))
+    assert fingerprint_of(copy) == base                       # the same tree
+    module.write_text(docs.replace("def dynamic_pressure(self)", "def dynamic_pressure(me)")
+                      .replace("0.5 * self.rho * self.V**2", "0.5 * me.rho * me.V**2"))
+    assert fingerprint_of(copy) != base                       # a renamed variable
+
+
+def test_stored_results_survive_a_documentation_change_only(tmp_path, monkeypatch):
+    from tailless.study import cases
+    from tailless.study.fingerprint import fingerprint_of
+    copy = package_copy(tmp_path)
+    monkeypatch.setattr(cases, "code_fingerprint", lambda: fingerprint_of(copy))
+    run_cases(DATA, small_cases(3), ResultsStore(tmp_path / "r.sqlite"), workers=1,
+              show_progress=False)
+    module = copy / "aero" / "result.py"
+    text = module.read_text()
+    module.write_text(text.replace('"""', '"""Reworded. ', 1) + "\n# a comment\n")
+    store = ResultsStore(tmp_path / "r.sqlite")
+    run_cases(DATA, small_cases(3), store, workers=1, show_progress=False)
+    assert store.hits == 3
+    module.write_text(text + "\nCHANGED = 1\n")
+    store = ResultsStore(tmp_path / "r.sqlite")
+    run_cases(DATA, small_cases(3), store, workers=1, show_progress=False)
+    assert store.hits == 0 and len(store) == 6
+
+
 def test_rerun_reuses_finished_cases(tmp_path, monkeypatch):
     store = ResultsStore(tmp_path / "r.sqlite")
     first = run_cases(DATA, small_cases(), store, workers=1, show_progress=False)

@@ -3,34 +3,22 @@
 A case is plain data, so it can travel to a worker process or a Dask cluster; ``run_case``
 rebuilds the aircraft from its file form and does the work. The key is the SHA-256 of the
 canonical JSON of everything that determines the answer: the aircraft definition, the case
-(kind, condition, fidelity, mesh and solver options), the version and a fingerprint of the
-package's source code, so that a changed solver never serves results stored by the old one
-(the version alone is not bumped by every change).
+(kind, condition, fidelity, mesh and solver options), the version and the fingerprint of the
+code that computes (:mod:`.fingerprint`), so that a changed solver never serves results stored
+by the old one, while a documentation change keeps them.
 """
 
 from __future__ import annotations
 
-import functools
 import hashlib
 import json
 from dataclasses import asdict, dataclass, field
-from pathlib import Path
 
-from ..version import __version__
 from ..conditions import FlightCondition
+from ..version import __version__
+from .fingerprint import code_fingerprint
 
 KINDS = ("solve", "derivatives", "trim")
-
-
-@functools.cache
-def code_fingerprint() -> str:
-    """SHA-256 over the path and contents of every Python source of the package."""
-    root = Path(__file__).resolve().parents[1]
-    digest = hashlib.sha256()
-    for path in sorted(root.rglob("*.py")):
-        digest.update(path.relative_to(root).as_posix().encode())
-        digest.update(path.read_bytes())
-    return digest.hexdigest()
 
 
 @dataclass(frozen=True)
