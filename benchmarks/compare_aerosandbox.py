@@ -14,7 +14,7 @@ correction), horseshoes along the body x axis in both, cosine chordwise spacing:
   and solves each run).
 
 AeroSandbox puts forces on the bound vortices alone; ours also load the trailing legs' parts on
-the surface (:mod:`tailless.aero.vlm`), which changes the sideslip and yaw-rate derivatives, so
+the surface (:mod:`tailless.aero.vlm.solver`), which changes the sideslip and yaw-rate derivatives, so
 the ICE 101 table gives ours both ways and compares the bound-only figures.
 
 AeroSandbox 4.2.10 applies the body rates about its geometry origin whatever ``xyz_ref`` says
@@ -36,7 +36,6 @@ from pathlib import Path
 import numpy as np
 
 import tailless as tl
-from tailless.aero.solve import resolution_for
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from tests.validation.wings import delta_wing, elliptic_wing  # noqa: E402
@@ -163,7 +162,8 @@ def ice101_table():
     cases = perturbations(ac, alpha)
     print("\nICE 101 planform, alpha 3.76 deg: derivatives (per rad, per unit rate hat)")
     for target, n_chord, n_per_segment in ((1152, 12, 12), (3200, 20, 20)):
-        n_c, n_s = resolution_for(ac, target, "vlm")
+        counts = tl.get_fidelity("vlm").setup(ac, panels=target)
+        n_c, n_s = counts.n_chord, counts.n_span
         model = to_aerosandbox(ac, n_per_segment, anp.cosspace)
         unshifted_model = to_aerosandbox(ac, n_per_segment, anp.cosspace, shift=False)
         t_ours, (ours, res) = best_of(lambda: tailless_runs(ac, cases, n_c, n_s))

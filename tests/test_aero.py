@@ -70,13 +70,13 @@ def test_panel_lift_gap_warning(ice):
     # the wake's (warned); 16 x 24 agree within 1 % (no warning)
     coarse, fine = (tl.solve(ice, fc(alpha=tl.deg(3.76)), "panel", n_chord=nc, n_span=ns)
                     for nc, ns in ((6, 6), (16, 24)))
-    gap = coarse.settings["lift_gap"]
-    assert -0.14 < gap < -0.10 and len(coarse.settings["warnings"]) == 1
-    assert f"{100 * gap:+.1f} %" in coarse.settings["warnings"][0]
-    assert fine.settings["warnings"] == []
-    assert abs(fine.settings["lift_gap"]) < 0.01
+    gap = coarse.diagnostics.checks["lift_gap"]
+    assert -0.14 < gap < -0.10 and [w.code for w in coarse.warnings] == ["lift_gap"]
+    assert f"{100 * gap:+.1f} %" in coarse.warnings[0].message
+    assert fine.warnings == ()
+    assert abs(fine.diagnostics.checks["lift_gap"]) < 0.01
     der = tl.derivatives(ice, fc(alpha=tl.deg(3.76)), "panel", n_chord=6, n_span=6)
-    assert any("Trefftz-plane CL" in w for w in der.notes["warnings"])
+    assert any("Trefftz-plane CL" in w.message for w in der.warnings if w.code == "lift_gap")
 
 
 def test_lift_gap_near_zero_lift_is_scaled_by_the_lift_slope():
@@ -84,7 +84,7 @@ def test_lift_gap_near_zero_lift_is_scaled_by_the_lift_slope():
     # lifts -0.0055 and -0.0016, 0.0039 apart (measured; at 2 deg 0.0006 of 0.3525); read
     # against a fixed 0.05 that was a 7.8 % gap, warned; against the lift of 2 deg at
     # Helmbold's slope for A = 10 (0.180) it is 2.2 %
-    from tailless.aero.panel.solver import lift_gap_floor
+    from tailless.aero.panel.checks import lift_gap_floor
     af = tl.Airfoil.naca4("2412")
     wing = tl.LiftingSurface(name="wing", mirrored=True, n_chord=10, n_span=10, sections=(
         tl.Section(leading_edge=(0, 0, 0), chord=0.3, airfoil=af),
@@ -95,7 +95,7 @@ def test_lift_gap_near_zero_lift_is_scaled_by_the_lift_slope():
         2 * math.pi * 10 / (2 + math.sqrt(104)) * math.radians(2), rel=1e-12)
     res = tl.solve(ac, tl.FlightCondition(speed=20.0, alpha=math.radians(-2.0), altitude=0.0),
                    "panel")
-    assert abs(res.loading.CL) < 0.01 and res.settings["warnings"] == []
+    assert abs(res.loading.CL) < 0.01 and res.warnings == ()
 
 
 def test_panel_wake_along_the_freestream_or_x(ice):
@@ -110,7 +110,8 @@ def test_panel_wake_along_the_freestream_or_x(ice):
                               wake=w) for w in ("freestream", "x"))
     assert free.settings["wake"] == "flat, along 0.939693, 0, 0.34202"
     assert free.CN > along_x.CN * 1.03 and free.Cm < 0 < along_x.Cm
-    assert abs(free.settings["lift_gap"]) < abs(along_x.settings["lift_gap"])
+    gaps = [r.diagnostics.checks["lift_gap"] for r in (free, along_x)]
+    assert abs(gaps[0]) < abs(gaps[1])
     with pytest.raises(tl.InputError, match="wake: got 'body'"):
         tl.solve(ice, fc(), "panel", wake="body")
 
@@ -148,10 +149,10 @@ def test_goethert_rule_panel():
     b = math.sqrt(1 - mach**2)
     ac = rectangular_wing()
     sphere, ellipsoid = tl.sphere(r, 12, 24), tl.ellipsoid(r / b, r, r, 12, 24)
-    from tailless.aero.panel.solver import PanelSolver
+    from tailless.aero.panel.steady import PanelSolver
     cond = fc(alpha=0.0)
-    cp_m = PanelSolver(ac, sphere, mach).solve(cond).surface["cp"]
-    cp_0 = PanelSolver(ac, ellipsoid, 0.0).solve(cond.replace(mach=1e-9)).surface["cp"]
+    cp_m = PanelSolver(ac, sphere, mach).solve_one(cond).surface["cp"]
+    cp_0 = PanelSolver(ac, ellipsoid, 0.0).solve_one(cond.replace(mach=1e-9)).surface["cp"]
     assert np.allclose(cp_m, cp_0 / b**2, atol=1e-9)
 
 
@@ -215,7 +216,7 @@ def test_panels_target_and_result_contents(ice):
 
 @pytest.mark.parametrize("bad, message", [
     (dict(fidelity="cfd"), "fidelity: got 'cfd'"),
-    (dict(fidelity="rans"), "not built yet"),
+    (dict(fidelity="rans"), "fidelity: got 'rans'; expected one of vlm, panel"),
     (dict(fidelity="panel", vortex_lift=True), "vortex_lift"),
     (dict(panels=3, fidelity="vlm"), "panels: got 3"),
     (dict(panels=500, n_chord=4), "not both"),
@@ -270,7 +271,8 @@ def test_a_surface_in_another_wake_plane_is_warned_of():
     with pytest.warns(UserWarning, match=r"control point\(s\) of 'tail' lie in the wake of "
                                          r"'wing', within 0.25 strip widths"):
         res = tl.solve(parse_avl(avl_wing_and_tail(9, 0.0)), cond, "vlm")
-    assert len(res.settings["warnings"]) == 1
+    assert [w.code for w in res.warnings] == ["wake_plane"]
+    assert res.warnings[0].surfaces == ("tail", "wing") and len(res.warnings[0].panels) > 0
     cm_alpha = []
     for strips in (7, 13):
         with warnings.catch_warnings():
@@ -296,7 +298,9 @@ def test_a_wake_through_another_surface_is_warned_of(ice):
     with pytest.warns(UserWarning, match=r"the wake of 'Wing' passes through or along \d+ "
                                          r"panel\(s\) of 'Fin'"):
         crossed = tl.solve(plane, cond, "panel", wake="freestream")
-    assert any("passes through" in w for w in crossed.settings["warnings"])
+    crossings = [w for w in crossed.warnings if w.code == "wake_crossing"]
+    assert crossings and crossings[0].surfaces == ("Wing", "Fin")
+    assert "passes through" in crossings[0].message
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         default = tl.solve(plane, cond, "panel")
@@ -327,9 +331,12 @@ def test_overlapping_components_are_warned_of():
     cond = tl.FlightCondition(mach=0.1, alpha=0.0, altitude=0.0)
     with pytest.warns(UserWarning) as record:
         buried = tl.solve(wing_and_fin(0.3), cond, "panel")
-    said = [w for w in buried.settings["warnings"] if "lie inside" in w]
-    assert said and "panel(s) of 'fin' lie inside 'wing'" in said[0]
-    assert {str(w.message) for w in record} >= set(said)
+    said = [w for w in buried.warnings if w.code == "overlap"]
+    assert said and "panel(s) of 'fin' lie inside 'wing'" in said[0].message
+    assert said[0].surfaces == ("fin", "wing")
+    assert np.all(buried.mesh.component[list(said[0].panels)] ==
+                  buried.mesh.component_names.index("fin"))
+    assert {str(w.message) for w in record} >= {w.message for w in said}
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         tl.solve(wing_and_fin(1.5, 0.01), cond, "panel", wake="x")
@@ -441,7 +448,8 @@ def test_image_plane(ice):
     for fid in ("vlm", "panel"):
         with pytest.raises(tl.InputError, match=r"z_symmetry_plane: got 0.0; expected a z "
                                                 r"image plane with the whole aircraft on one"):
-            tl.solve(through, fc(), fid, n_chord=6, n_span=6, wake="x")
+            tl.solve(through, fc(), fid, n_chord=6, n_span=6,
+                     **({"wake": "x"} if fid == "panel" else {}))
 
 
 def test_ground_images_are_the_mirrored_aircraft():

@@ -135,7 +135,8 @@ def test_sweep_command(tmp_path):
     result = runner.invoke(app, ["sweep", "--fidelity", "panel", "--alpha", "4:8:4", "--panels",
                                  "444", "--json"])
     assert result.exit_code == 0, result.output
-    assert all("Trefftz-plane CL" in r["warnings"][0] for r in json.loads(result.output))
+    assert all(r["warnings"][0]["code"] == "lift_gap" and
+               "Trefftz-plane CL" in r["warnings"][0]["message"] for r in json.loads(result.output))
 
 
 def test_help_shows_units():

@@ -198,8 +198,9 @@ def test_expected_signs_on_the_ice101():
     assert der["Cl_beta"] < 0                                # swept wing: dihedral effect
     assert der["Cl_elevon_right"] < 0 and der["Cm_elevon_right"] < 0
     assert der["Cl_amt_right"] < 0                           # right tip TE down: right wing up
-    assert any("ssd_right" in w for w in der.notes["warnings"])
-    assert any("amt_right" in w and "Cn" in w for w in der.notes["warnings"])
+    caveats = [w for w in der.warnings if w.code == "control_caveat"]
+    assert any("ssd_right" in w.controls for w in caveats)
+    assert any("amt_right" in w.controls and "Cn" in w.message for w in caveats)
     assert "C*_alphadot" in der.missing
     text = der.table()
     assert "CL_alpha" not in text and "alpha" in text and "warning" in text

@@ -9,7 +9,7 @@ import pytest
 import tailless as tl
 from tailless.aero import kernels
 from tailless.aero.kernels import reference
-from tailless.aero.vlm import vortex_rows
+from tailless.aero.vlm.horseshoes import vortex_rows
 
 
 def both(fn, *args):

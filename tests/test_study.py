@@ -214,14 +214,16 @@ def test_report_files(report):
 def test_report_mesh_check(report, tmp_path):
     # a panel-method study lists the solves whose pressure CL strays from the wake's CL, worst
     # first (the flags themselves are tested in test_aero.py; here two are set by hand)
-    from tailless.aero.panel.solver import lift_gap_warning
+    from tailless.aero.panel.checks import lift_gap_warning
     from tailless.report.study_report import write_study_report
     _, result = report
     study = copy.deepcopy(result)
     study["fidelity"] = "panel"
     for alpha, gap in ((8, 0.02), (10, 0.09), (12, -0.12)):
         flags = lift_gap_warning(gap, 0.5 * (1 + gap), 0.5, math.radians(alpha))
-        study["results"][f"sweep alpha {alpha}"]["settings"].update(lift_gap=gap, warnings=flags)
+        diagnostics = study["results"][f"sweep alpha {alpha}"]["diagnostics"]
+        diagnostics["checks"]["lift_gap"] = gap
+        diagnostics["warnings"] = [w.to_dict() for w in flags]
     text = (write_study_report(study, tmp_path).parent / "report.md").read_text()
     assert ("Mesh check: 2 of 3 solves" in text and
             "sweep alpha 12 (-12.0 %), sweep alpha 10 (+9.0 %)." in text)
@@ -232,11 +234,10 @@ def test_report_fidelity_cross_check(report, tmp_path):
     # a vlm study sets the panel method's flow derivatives at the paper's trim beside its own
     from tailless.report.study_report import write_study_report
     from tailless.study.paper import condition
-    from tailless.study.run import QUICK_PANELS
     page, result = report
     check, ours = result["cross_check"], result["dynamics"]["trim"]["derivatives"]
-    direct = tl.derivatives(ICE, condition(1.63), "panel", panels=QUICK_PANELS["panel"],
-                            controls=())
+    direct = tl.derivatives(ICE, condition(1.63), "panel", controls=(),
+                            **tl.get_fidelity("panel").study_resolution["quick"])
     assert check["fidelity"] == "panel"
     assert check["derivatives"]["Cl_beta"] == pytest.approx(direct["Cl_beta"], rel=1e-9)
     # the two methods agree on the dihedral effect once the lattice loads its trailing legs

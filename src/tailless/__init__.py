@@ -13,8 +13,14 @@ The public API (DESIGN.md section 3) as it exists today::
     print(lin.modes())
 """
 
-from .aero.result import AeroResult, Coefficients
+from .aero.base import Capabilities, Fidelity, Solver, SolverOptions
+from .aero.coefficients import Coefficients
+from .aero.diagnostics import Diagnostics, SolverWarning
+from .aero.panel.options import PanelOptions
+from .aero.registry import fidelities, get_fidelity, register_fidelity
+from .aero.result import AeroResult
 from .aero.solve import solve
+from .aero.vlm.options import VortexLatticeOptions
 from .conditions import FlightCondition, isa
 from .derivatives.compute import derivatives, step_study
 from .derivatives.table import StabilityDerivatives
@@ -39,7 +45,9 @@ from .units import deg, to_deg
 from .version import __version__
 
 __all__ = [
-    "AeroResult", "Coefficients", "FlightCondition", "isa", "solve",
+    "AeroResult", "Capabilities", "Coefficients", "Diagnostics", "Fidelity", "FlightCondition",
+    "PanelOptions", "Solver", "SolverOptions", "SolverWarning", "VortexLatticeOptions",
+    "fidelities", "get_fidelity", "isa", "register_fidelity", "solve",
     "LinearModel", "Mode", "ModeSet", "StabilityDerivatives", "derivatives",
     "handling_qualities", "linearize", "modes", "sideslip_trim", "static_stability",
     "step_study", "trim",

@@ -5,11 +5,13 @@ Angles on the command line are degrees; everything is converted to SI/radians at
 
 from __future__ import annotations
 
+import inspect
 import json
+import typing
 import warnings
 from contextlib import contextmanager
 from pathlib import Path
-from typing import Annotated, Optional
+from typing import Annotated, Literal, Optional
 
 import typer
 from pydantic import ValidationError
@@ -17,6 +19,7 @@ from rich.console import Console
 from rich.markup import escape
 from rich.table import Table
 
+from .aero.registry import fidelities
 from .aero.solve import solve as solve_case
 from .derivatives.compute import derivatives as compute_derivatives
 from .dynamics.handling import check_category, handling_qualities
@@ -45,7 +48,10 @@ AircraftOption = Annotated[str, typer.Option(
     "--aircraft", "-a", help="'ice101', 'ice101-reference' (the triangle), or an aircraft file "
     "(.yaml, .toml, .json, .avl).")]
 
-FidelityOption = Annotated[str, typer.Option(help="vlm or panel.")]
+FIDELITY_HELP = "; ".join(f"{f.name}: {f.title}" for f in fidelities())
+FidelityName = Literal[tuple(f.name for f in fidelities())]   # the registered ones
+FidelityOption = Annotated[FidelityName, typer.Option(
+    help=f"Fidelity ({FIDELITY_HELP}; tailless fidelities lists their options).")]
 MachOption = Annotated[float, typer.Option(help="Mach number.")]
 SpeedOption = Annotated[Optional[float], typer.Option(
     help="True airspeed [m/s] (instead of --mach).")]
@@ -58,9 +64,9 @@ BetaOption = Annotated[float, typer.Option(help="Sideslip [deg].")]
 DensityOption = Annotated[Optional[float], typer.Option(help="Density [kg/m^3].")]
 TemperatureOption = Annotated[Optional[float], typer.Option(help="Temperature [K].")]
 AltitudeOption = Annotated[Optional[float], typer.Option(help="ISA altitude [m] (default 0).")]
-PanelsOption = Annotated[Optional[int], typer.Option(
-    help="About this many panels (vortices for the VLM).")]
-MethodOption = Annotated[str, typer.Option(help="linear (exact sensitivities) or fd.")]
+MethodOption = Annotated[Optional[str], typer.Option(
+    help="linear (exact sensitivities) or fd (central differences); default: linear where "
+         "the fidelity has exact sensitivities, else fd.")]
 JsonOption = Annotated[bool, typer.Option("--json", help="Print JSON only.")]
 
 
@@ -75,21 +81,57 @@ def _category(value: str) -> str:
 
 CategoryOption = Annotated[str, typer.Option(
     callback=_category, help="MIL-F-8785C flight-phase category A, B or C.")]
-WakeOption = Annotated[Optional[str], typer.Option(
-    help="Panel-method wake: freestream (along the flow; the default) or x (one factorization "
-         "for all alphas; the default over a z image plane and where a tail or fin stands "
-         "behind a wing).")]
 DeflectOption = Annotated[list[str], typer.Option(
     help="Control deflection NAME=DEGREES; repeat for several.")]
 NChordOption = Annotated[Optional[int], typer.Option(help="Chordwise panels per side "
                                                           "(default: the aircraft's).")]
 NSpanOption = Annotated[Optional[int], typer.Option(help="Panels per half span "
                                                          "(default: the aircraft's).")]
-TrailingLegsOption = Annotated[bool, typer.Option(
-    "--trailing-legs/--no-trailing-legs",
-    help="VLM: forces on the trailing legs' parts on the surface (AVL's T option); "
-         "--no-trailing-legs loads the bound vortices alone, as AeroSandbox and AVL 3.40 "
-         "by default.")]
+
+
+def _solver_parameters() -> list[inspect.Parameter]:
+    """One command-line option per solver option of the registered fidelities (one option
+    where several fidelities share a name), each unset by default, so that the fidelity's own
+    default holds; the commands pass on those given (:func:`_given`)."""
+    found: dict[str, tuple] = {}
+    for fid in fidelities():
+        hints = typing.get_type_hints(fid.Options)
+        for f in fid.Options.fields():
+            entry = found.setdefault(f.name, (f, hints[f.name], []))
+            entry[2].append(fid.name)
+    out = []
+    for name, (f, hint, names) in found.items():
+        kind = f.metadata.get("type") or next(t for t in typing.get_args(hint) or (hint,)
+                                                if t is not type(None))
+        flag = "--" + f.metadata.get("flag", name).replace("_", "-")
+        decls = (f"{flag}/--no-{flag[2:]}",) if kind is bool else (flag,)
+        choices = f.metadata.get("choices")
+        kind = Literal[tuple(choices)] if choices else kind
+        text = f.metadata.get("flag_help", f.metadata["help"])
+        default = "" if "flag_help" in f.metadata else f"; default {f.default}"
+        help_text = f"{text[0].upper()}{text[1:]} ({', '.join(names)}{default})."
+        option = typer.Option(*decls, help=help_text, show_default=False)
+        out.append(inspect.Parameter(name, inspect.Parameter.KEYWORD_ONLY, default=None,
+                                     annotation=Annotated[Optional[kind], option]))
+    return out
+
+
+SOLVER_PARAMETERS = _solver_parameters()
+
+
+def solver_options(command):
+    """Give ``command`` the solver options of every fidelity (:func:`_solver_parameters`);
+    it receives them in its ``**settings``."""
+    signature = inspect.signature(command, eval_str=True)
+    own = [p for p in signature.parameters.values() if p.kind is not p.VAR_KEYWORD]
+    command.__signature__ = signature.replace(parameters=own + SOLVER_PARAMETERS)
+    return command
+
+
+def _given(settings: dict) -> dict:
+    """The solver options given on the command line (those left unset take the fidelity's
+    defaults)."""
+    return {k: v for k, v in settings.items() if v is not None}
 
 
 def load(spec: str) -> Aircraft:
@@ -222,6 +264,7 @@ def condition_from_options(mach, speed, alpha, beta, p, q, r, altitude, density,
 
 
 @app.command()
+@solver_options
 def solve(aircraft: AircraftOption = "ice101",
           fidelity: FidelityOption = "vlm", mach: MachOption = 0.3,
           speed: SpeedOption = None,
@@ -231,13 +274,6 @@ def solve(aircraft: AircraftOption = "ice101",
           r: Annotated[float, typer.Option(help="Yaw rate [deg/s].")] = 0.0,
           altitude: AltitudeOption = None, density: DensityOption = None,
           temperature: TemperatureOption = None, deflect: DeflectOption = [],
-          panels: PanelsOption = None, n_chord: NChordOption = None,
-          n_span: NSpanOption = None,
-          vortex_lift: Annotated[bool, typer.Option(
-              help="Polhamus leading-edge suction analogy (VLM).")] = False,
-          trailing_legs: TrailingLegsOption = True,
-          dcd0: Annotated[Optional[float], typer.Option(
-              help="Zero-alpha drag increment for the viscous correction (Eqs. 20-24).")] = None,
           out: Annotated[Optional[Path], typer.Option(
               help="Write the surface with Cp (.vtp/.vtu/.vtk; panel method).")] = None,
           picture: Annotated[Optional[Path], typer.Option(
@@ -245,20 +281,19 @@ def solve(aircraft: AircraftOption = "ice101",
           loading: Annotated[Optional[Path], typer.Option(
               help="Write the spanwise loading (y, chord, Gamma, c*cl, cl per wake strip) "
                    "as CSV.")] = None,
-          wake: WakeOption = None, as_json: JsonOption = False):
+          as_json: JsonOption = False, **settings):
     """Solve one flight condition and print the coefficients (body, wind, moments) and the
     Trefftz-plane lift CL_trefftz (AVL's CLff)."""
     def body():
         ac = load(aircraft)
         cond = condition_from_options(mach, speed, alpha, beta, p, q, r, altitude, density,
                                       temperature, parse_deflections(deflect))
-        res = solve_case(ac, cond, fidelity, panels=panels, n_chord=n_chord, n_span=n_span,
-                         vortex_lift=vortex_lift, viscous=dcd0 if dcd0 is not None else False,
-                         wake=wake, trailing_legs=trailing_legs)
+        res = solve_case(ac, cond, fidelity, **_given(settings))
         coefficients = {**res.coefficients.to_dict(), "CL_trefftz": res.loading.CL}
         report = {"aircraft": ac.name, "fidelity": fidelity,
                   "condition": cond.to_file_dict(), "coefficients": coefficients,
-                  "settings": res.settings, "timings [s]": res.timings}
+                  "settings": res.settings, "diagnostics": res.diagnostics.to_dict(),
+                  "timings [s]": res.timings}
         if (out is not None or picture is not None) and fidelity != "panel":
             raise typer.BadParameter("surface output needs --fidelity panel",
                                      param_hint="--out/--picture")
@@ -284,8 +319,8 @@ def solve(aircraft: AircraftOption = "ice101",
         for key, value in coefficients.items():
             table.add_row(key, f"{value:+.6f}")
         console.print(table)
-        for warning in res.settings.get("warnings", []):
-            _warn(warning)
+        for warning in res.warnings:
+            _warn(warning.message)
         for path in report.get("written", []):
             console.print(f"wrote {path}")
     _run(body)
@@ -306,19 +341,11 @@ def _progress_bar(what: str):
         yield progress
 
 
-def _derivatives_for(aircraft, fidelity, mach, alpha, beta, altitude, density, temperature,
-                     panels, method, trailing_legs):
-    """The derivatives at a command-line condition, with a progress bar on stderr."""
-    ac = load(aircraft)
-    cond = condition_from_options(mach, None, alpha, beta, 0.0, 0.0, 0.0, altitude, density,
-                                  temperature, {})
-    return ac, cond, _derivatives_at(ac, cond, fidelity, method, panels, trailing_legs)
-
-
-def _derivatives_at(ac, cond, fidelity, method, panels, trailing_legs):
+def _derivatives_at(ac, cond, fidelity, method, settings):
+    """The derivatives at ``cond``, with a progress bar on stderr."""
     with _progress_bar("derivatives") as progress:
-        return compute_derivatives(ac, cond, fidelity, method, panels=panels, progress=progress,
-                                   trailing_legs=trailing_legs)
+        return compute_derivatives(ac, cond, fidelity, method, progress=progress,
+                                   **_given(settings))
 
 
 def _with_mass(aircraft: str) -> Aircraft:
@@ -341,20 +368,21 @@ def _pitch(ac: Aircraft, items: list[str]) -> dict[str, float]:
     return named_values(items, "--pitch", "NAME=GAIN, e.g. elevator=1", default=1.0)
 
 
-def _trimmed(ac, cond, fidelity, pitch_items, gamma, panels, trailing_legs):
+def _trimmed(ac, cond, fidelity, pitch_items, gamma, settings):
     """The trim (dynamics.trim) of ``ac`` at the speed and atmosphere of ``cond``."""
     pitch = _pitch(ac, pitch_items)
     with _progress_bar("trim") as progress:
         return trim_aircraft(ac, cond, pitch=pitch, gamma=deg(gamma), fidelity=fidelity,
-                             panels=panels, trailing_legs=trailing_legs, progress=progress)
+                             progress=progress, **_given(settings))
 
 
 @app.command()
+@solver_options
 def trim(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vlm",
          mach: MachOption = 0.3, speed: SpeedOption = None, altitude: AltitudeOption = None,
          density: DensityOption = None, temperature: TemperatureOption = None,
-         gamma: GammaOption = 0.0, pitch: PitchOption = [], panels: PanelsOption = None,
-         trailing_legs: TrailingLegsOption = True, as_json: JsonOption = False):
+         gamma: GammaOption = 0.0, pitch: PitchOption = [], as_json: JsonOption = False,
+         **settings):
     """Trim the aircraft's mass in steady symmetric flight (level, or climbing at --gamma) at
     the speed and atmosphere given: alpha and the pitch command for lift = weight cos(gamma)
     and zero pitching moment about the c.g. Exit status 1 where no trim exists."""
@@ -362,7 +390,7 @@ def trim(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vlm",
         ac = _with_mass(aircraft)
         cond = condition_from_options(mach, speed, 0.0, 0.0, 0.0, 0.0, 0.0, altitude, density,
                                       temperature, {})
-        result = _trimmed(ac, cond, fidelity, pitch, gamma, panels, trailing_legs)
+        result = _trimmed(ac, cond, fidelity, pitch, gamma, settings)
         summary = {"feasible": result.feasible, "alpha_deg": to_deg(result.alpha),
                    "deflections_deg": {k: to_deg(v) for k, v in result.deflections.items()},
                    "CL": result.CL, "Cm": result.Cm, "iterations": result.iterations,
@@ -383,16 +411,18 @@ def trim(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vlm",
 
 
 @app.command()
+@solver_options
 def derivatives(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vlm",
                 mach: MachOption = 0.3, alpha: AlphaOption = 0.0, beta: BetaOption = 0.0,
                 altitude: AltitudeOption = None, density: DensityOption = None,
-                temperature: TemperatureOption = None, panels: PanelsOption = None,
-                method: MethodOption = "linear", trailing_legs: TrailingLegsOption = True,
-                as_json: JsonOption = False):
+                temperature: TemperatureOption = None, method: MethodOption = None,
+                as_json: JsonOption = False, **settings):
     """Stability and control derivatives (stability axes, per rad) at one condition."""
     def body():
-        _, _, der = _derivatives_for(aircraft, fidelity, mach, alpha, beta, altitude, density,
-                                     temperature, panels, method, trailing_legs)
+        ac = load(aircraft)
+        cond = condition_from_options(mach, None, alpha, beta, 0.0, 0.0, 0.0, altitude,
+                                      density, temperature, {})
+        der = _derivatives_at(ac, cond, fidelity, method, settings)
         if as_json:
             print(json.dumps(der.to_dict(), indent=2, default=float))
         else:
@@ -401,16 +431,17 @@ def derivatives(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = 
 
 
 @app.command()
+@solver_options
 def modes(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vlm",
           mach: MachOption = 0.3, speed: SpeedOption = None, alpha: AlphaOption = 0.0,
           beta: BetaOption = 0.0, altitude: AltitudeOption = None,
           density: DensityOption = None, temperature: TemperatureOption = None,
-          panels: PanelsOption = None, method: MethodOption = "linear",
-          trailing_legs: TrailingLegsOption = True, gamma: GammaOption = 0.0,
+          method: MethodOption = None, gamma: GammaOption = 0.0,
           trim_first: Annotated[bool, typer.Option(
               "--trim", help="Trim first (as 'tailless trim'; --alpha is then its result).")
           ] = False,
-          pitch: PitchOption = [], category: CategoryOption = "A", as_json: JsonOption = False):
+          pitch: PitchOption = [], category: CategoryOption = "A", as_json: JsonOption = False,
+          **settings):
     """Linear model, modes, static criteria and handling qualities at one condition (the
     aircraft's mass properties, moments about its c.g.): the trimmed one with --trim, else
     give the trimmed alpha (a condition out of trim is warned of)."""
@@ -422,13 +453,13 @@ def modes(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vlm",
             if beta:
                 raise typer.BadParameter("the trim is symmetric: give no --beta with --trim",
                                          param_hint="--beta")
-            result = _trimmed(ac, cond, fidelity, pitch, gamma, panels, trailing_legs)
+            result = _trimmed(ac, cond, fidelity, pitch, gamma, settings)
             if not result.feasible:
                 raise InputError("trim", "infeasible", f"a trimmed flight ({result.reason})")
             cond = result.condition
             err_console.print(f"trimmed: alpha {to_deg(result.alpha):+.4f} deg, " + ", ".join(
                 f"{k} {to_deg(v):+.4f} deg" for k, v in result.deflections.items()))
-        der = _derivatives_at(ac, cond, fidelity, method, panels, trailing_legs)
+        der = _derivatives_at(ac, cond, fidelity, method, settings)
         lin = linearize(der, ac.mass, cond, gamma=deg(gamma))
         found = lin.modes()
         static = static_stability(der, cg_x=ac.mass.cg[0])
@@ -455,18 +486,15 @@ def modes(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vlm",
 
 
 @app.command()
+@solver_options
 def sweep(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vlm",
           mach: MachOption = 0.3,
           alphas: Annotated[str, typer.Option(
               "--alpha", help="START:STOP:STEP in degrees, stop included.")] = "-4:30:2",
           beta: BetaOption = 0.0, altitude: AltitudeOption = None,
           density: DensityOption = None, temperature: TemperatureOption = None,
-          panels: PanelsOption = None,
-          vortex_lift: Annotated[bool, typer.Option(
-              help="Polhamus suction analogy (VLM).")] = False,
-          trailing_legs: TrailingLegsOption = True,
           csv_out: Annotated[Optional[Path], typer.Option("--csv", help="Write a CSV.")] = None,
-          wake: WakeOption = None, as_json: JsonOption = False):
+          as_json: JsonOption = False, **settings):
     """An alpha sweep: CL, CD, CN, CA, Cm, Cl, Cn per alpha (on one factorization for the VLM
     and for the panel method with --wake x)."""
     def body():
@@ -482,15 +510,14 @@ def sweep(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vlm",
         conds = [condition_from_options(mach, None, a, beta, 0.0, 0.0, 0.0, altitude, density,
                                         temperature, {}) for a in values]
         with _progress_bar("sweep") as progress:
-            results = solve_case(ac, conds, fidelity, panels=panels, vortex_lift=vortex_lift,
-                                 wake=wake, trailing_legs=trailing_legs, progress=progress)
+            results = solve_case(ac, conds, fidelity, progress=progress, **_given(settings))
         keys = ("CL", "CD", "CN", "CA", "Cm", "Cl", "Cn")
         rows = [[a] + [getattr(r, k) for k in keys] for a, r in zip(values, results)]
         if csv_out is not None:
             write_csv(csv_out, ("alpha_deg",) + keys, rows)
         if as_json:
             print(json.dumps([{**dict(zip(("alpha_deg",) + keys, r)),
-                               "warnings": res.settings.get("warnings", [])}
+                               "warnings": [w.to_dict() for w in res.warnings]}
                               for r, res in zip(rows, results)], indent=2))
             return
         table = Table(title=f"{ac.name}: {fidelity}, {results[0].settings['panels']} panels, "
@@ -501,32 +528,47 @@ def sweep(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vlm",
             table.add_row(f"{r[0]:g}", *(f"{v:+.4f}" for v in r[1:]))
         console.print(table)
         for a, res in zip(values, results):
-            for warning in res.settings.get("warnings", []):
-                _warn(warning, f"alpha {a:g} deg: ")
+            for warning in res.warnings:
+                _warn(warning.message, f"alpha {a:g} deg: ")
     _run(body)
 
 
 @app.command()
+@solver_options
 def study(aircraft: AircraftOption = "ice101",
-          fidelity: Annotated[str, typer.Option(help="panel (default) or vlm.")] = "panel",
+          fidelity: Annotated[FidelityName, typer.Option(
+              help=f"Fidelity ({FIDELITY_HELP}).")] = "panel",
           out: Annotated[Path, typer.Option(help="Report folder.")] = Path("study"),
           workers: Annotated[int, typer.Option(help="Local worker processes.")] = 2,
           scheduler: Annotated[Optional[str], typer.Option(
               help="Dask scheduler address (tcp://host:port) instead of local workers.")] = None,
           quick: Annotated[bool, typer.Option(help="Coarse mesh (about 800 panels).")] = False,
-          category: CategoryOption = "A"):
+          category: CategoryOption = "A", **settings):
     """The paper's study on an aircraft: cases (stored, resumable, in parallel), trim,
-    derivatives, modes and handling qualities, and a report in OUT/index.html."""
+    derivatives, modes and handling qualities, and a report in OUT/index.html. Solver options
+    apply to every case of the study's fidelity (a mesh count replaces the study's default)."""
     def body():
         from .report.study_report import write_study_report
         from .study.run import run_study
         ac = load(aircraft)
-        result = run_study(ac, out, fidelity, workers, scheduler, quick, True, category)
+        result = run_study(ac, out, fidelity, workers, scheduler, quick, True, category,
+                           **_given(settings))
         page = write_study_report(result, out)
         reused = result["reused"]
         console.print(f"{result['cases']} cases ({reused} from the store) in "
                       f"{result['elapsed_s']:.1f} s; report: {page}")
     _run(body)
+
+
+@app.command(name="fidelities")
+def list_fidelities():
+    """The registered fidelities: what each is, what it can do, and its solver options with
+    their defaults."""
+    for fid in fidelities():
+        print(f"{fid.name}: {fid.title} (mesh counted in {fid.elements}; "
+              f"{', '.join(fid.capabilities.words())})")
+        for f in fid.Options.fields():
+            print(f"  {f.name:<14} default {f.default!s:<6} {f.metadata['help']}")
 
 
 @app.command()

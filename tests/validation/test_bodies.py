@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 import tailless as tl
-from tailless.aero.panel.solver import PanelSolver
+from tailless.aero.panel.steady import PanelSolver
 from tests.conftest import rectangular_wing
 
 REF = rectangular_wing()   # the solver needs reference values; a body has no lift anyway
@@ -24,7 +24,7 @@ LOW_SPEED = tl.FlightCondition(speed=1.0, altitude=0.0)
 
 def sphere_cp_error(n):
     mesh = tl.sphere(1.0, n, 2 * n)
-    cp = PanelSolver(REF, mesh, LOW_SPEED.M).solve(LOW_SPEED).surface["cp"]
+    cp = PanelSolver(REF, mesh, LOW_SPEED.M).solve_one(LOW_SPEED).surface["cp"]
     c = mesh.centroids
     theta = np.arccos(np.clip(-c[:, 0] / np.linalg.norm(c, axis=1), -1.0, 1.0))
     return mesh.n_panels, np.abs(cp - (1 - 2.25 * np.sin(theta) ** 2)).max()
@@ -47,7 +47,7 @@ def test_prolate_spheroid_6_to_1():
     cp_min_exact = 1 - (1 + a0 / (2 - a0)) ** 2
     assert cp_min_exact == pytest.approx(-0.0924, abs=5e-5)
     mesh = tl.ellipsoid(3.0, 0.5, 0.5, 48, 32)
-    cp = PanelSolver(REF, mesh, LOW_SPEED.M).solve(LOW_SPEED).surface["cp"]
+    cp = PanelSolver(REF, mesh, LOW_SPEED.M).solve_one(LOW_SPEED).surface["cp"]
     assert cp.min() == pytest.approx(cp_min_exact, rel=0.02)
 
 
@@ -63,7 +63,7 @@ def test_prolate_spheroid_munk_moment():
     volume = 4 / 3 * math.pi * 3.0 * 0.5 * 0.5
     ref = REF.reference
     munk = volume * (k2 - k1) * math.sin(2 * alpha) / (ref.area * ref.chord)
-    res = PanelSolver(REF, tl.ellipsoid(3.0, 0.5, 0.5, 48, 32), 0.0).solve(
+    res = PanelSolver(REF, tl.ellipsoid(3.0, 0.5, 0.5, 48, 32), 0.0).solve_one(
         LOW_SPEED.replace(alpha=alpha))
     assert res.Cm == pytest.approx(munk, rel=0.005) and res.Cm > 0        # nose up
     assert max(abs(res.CN), abs(res.CA), abs(res.CY)) < 1e-10

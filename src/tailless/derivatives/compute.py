@@ -1,17 +1,20 @@
-"""Computing stability and control derivatives from the steady solvers.
+"""Stability and control derivatives from any fidelity, by the method its capabilities allow.
 
-``method="linear"``: the flow derivatives (alpha, beta, p^, q^, r^) are exact sensitivities of
-the linear solver (:mod:`tailless.aero.sensitivity`): superposed right-hand sides on the one
-factorization and the exact derivative of the quadratic force integration.
-``method="fd"``: central differences of full solves (steps ``STEPS``), all on one factorization.
-In both, the speed and Mach derivatives (a new influence matrix at M +- dM) and the control
-derivatives (a new deflected geometry) are central differences; a control at a deflection limit
-(such as a spoiler at 0) gets the one-sided second-order difference (-3 f0 + 4 f1 - f2) / 2h.
-The speed derivative is C_u = V dC/dV at constant alpha = M dC/dM (potential flow depends on
-speed only through the Mach number; rates held at constant p^, q^, r^). Unsteady derivatives
-(alphadot, betadot) need the unsteady solvers and are reported missing. The panel method's
-wake (``wake``, :mod:`tailless.aero.solve`) is laid for the condition and frozen there: the
-perturbed flows and deflections keep it, as a quasi-steady derivative should.
+``method="linear"`` (the default where the fidelity has exact sensitivities): the flow
+derivatives (alpha, beta, p^, q^, r^) are the solver's exact sensitivities
+(:mod:`tailless.aero.potential.sensitivity` for the potential-flow solvers: superposed
+right-hand sides on the one factorization and the exact derivative of the quadratic force
+integration). ``method="fd"`` (the default otherwise, e.g. for an external CFD engine):
+central differences of full solves (steps ``STEPS``; :func:`step_study` shows the range where
+they are good), on one solver, so on one factorization where the fidelity has one. In both,
+the speed and Mach derivatives (a solver at M +- dM) and the control derivatives (a solver for
+each deflected geometry) are central differences; a control at a deflection limit (such as a
+spoiler at 0) gets the one-sided second-order difference (-3 f0 + 4 f1 - f2) / 2h. The speed
+derivative is C_u = V dC/dV at constant alpha = M dC/dM (potential flow depends on speed only
+through the Mach number; rates held at constant p^, q^, r^). Unsteady derivatives (alphadot,
+betadot) need the unsteady solvers and are reported missing. What a solver lays for its
+condition (the panel method's wake along the freestream) stays as laid for the perturbed flows
+and deflections, as a quasi-steady derivative should have it.
 """
 
 from __future__ import annotations
@@ -21,9 +24,10 @@ from collections.abc import Callable
 
 import numpy as np
 
+from ..aero.base import FLOW_VARIABLES, Fidelity, SolverOptions
+from ..aero.diagnostics import SolverWarning
+from ..aero.registry import get_fidelity
 from ..aero.result import AeroResult
-from ..aero.sensitivity import FLOW_VARIABLES
-from ..aero.solve import build_solver, check_fidelity, check_wake, resolution
 from ..conditions import FlightCondition
 from ..errors import InputError
 from ..geometry.aircraft import Aircraft
@@ -31,6 +35,7 @@ from .table import COEFFICIENTS, StabilityDerivatives
 
 STEPS = {"alpha": 1e-3, "beta": 1e-3, "p": 1e-3, "q": 1e-3, "r": 1e-3, "mach": 1e-2,
          "control": math.radians(0.5)}
+METHODS = ("linear", "fd")
 BODY = COEFFICIENTS + ("CL", "CD")
 # What potential flow (VLM, panel) misses for some kinds of control: a note on every table
 POTENTIAL_FLOW_CAVEATS = {
@@ -43,13 +48,15 @@ POTENTIAL_FLOW_CAVEATS = {
 }
 
 
-def control_caveats(aircraft: Aircraft, controls) -> list[str]:
-    """The potential-flow caveats that apply to the named controls of ``aircraft``."""
+def control_caveats(aircraft: Aircraft, controls) -> list[SolverWarning]:
+    """The potential-flow caveats (``control_caveat`` warnings) that apply to the named
+    controls of ``aircraft``."""
     out = []
     for kind, caveat in POTENTIAL_FLOW_CAVEATS.items():
         names = sorted({c.name for c in aircraft.controls if c.kind == kind and c.name in controls})
         if names:
-            out.append(f"{', '.join(names)}: {caveat}")
+            out.append(SolverWarning("control_caveat", f"{', '.join(names)}: {caveat}",
+                                     controls=tuple(names)))
     return out
 
 
@@ -71,20 +78,32 @@ def _central(plus: dict, minus: dict, h: float) -> dict:
     return {k: (plus[k] - minus[k]) / (2 * h) for k in plus}
 
 
-def derivatives(aircraft: Aircraft, condition: FlightCondition, fidelity: str = "vlm",
-                method: str = "linear", *, n_chord: int | None = None, n_span: int | None = None,
-                panels: int | None = None, vortex_lift: bool = False, viscous=False,
+def choose_method(fidelity: Fidelity, method: str | None) -> str:
+    """``method`` checked against the fidelity's capabilities; None: "linear" where it has
+    exact sensitivities, else "fd"."""
+    exact = fidelity.capabilities.exact_sensitivities
+    if method is None:
+        return "linear" if exact else "fd"
+    if method not in METHODS:
+        raise InputError("method", method, "'linear' or 'fd'")
+    if method == "linear" and not exact:
+        raise InputError("method", method, f"'fd': fidelity '{fidelity.name}' has no exact "
+                         "sensitivities")
+    return method
+
+
+def derivatives(aircraft: Aircraft, condition: FlightCondition, fidelity: str | Fidelity = "vlm",
+                method: str | None = None, options: SolverOptions | None = None, *,
                 controls: tuple[str, ...] | None = None,
                 progress: Callable[[int, int, str], None] | None = None,
-                wake: str | None = None, trailing_legs: bool = True) -> StabilityDerivatives:
-    """Static, speed, rotary and control derivatives at ``condition`` (see module docstring).
+                **settings) -> StabilityDerivatives:
+    """Static, speed, rotary and control derivatives at ``condition`` (module docstring).
     ``controls``: the controls to differentiate (default: all of the aircraft's).
-    ``progress(done, total, step)`` is called before each step. The solver options are
-    :func:`tailless.solve`'s."""
-    check_fidelity(fidelity, vortex_lift, trailing_legs)
-    if method not in ("linear", "fd"):
-        raise InputError("method", method, "'linear' or 'fd'")
-    n_chord, n_span = resolution(aircraft, fidelity, panels, n_chord, n_span)
+    ``progress(done, total, step)`` is called before each step. ``options`` and ``settings``:
+    the fidelity's solver options, as :func:`tailless.solve` takes them."""
+    fid = get_fidelity(fidelity)
+    method = choose_method(fid, method)
+    prepared = fid.setup(aircraft, options, **settings)
     controls = aircraft.control_names if controls is None else tuple(controls)
     for name in controls:
         aircraft.control_parts(name)
@@ -95,20 +114,12 @@ def derivatives(aircraft: Aircraft, condition: FlightCondition, fidelity: str = 
         if progress:
             progress(done[0], steps, label)
         done[0] += 1
-    check_wake(wake)
-    opts = dict(n_chord=n_chord, n_span=n_span, vortex_lift=vortex_lift, viscous=viscous,
-                wake=wake, trailing_legs=trailing_legs)
 
     def solver_for(cond):   # Mach and control solves keep the condition's flow angles (wake)
-        return build_solver(aircraft, cond, fidelity, **opts)
-
-    def run(solver, conds):
-        if fidelity == "panel":
-            return solver.solve_many(conds)
-        return [solver.solve(c) for c in conds]
+        return fid.build_solver(aircraft, cond, prepared)
 
     solver = solver_for(condition)
-    base_result = run(solver, [condition])[0]
+    base_result = solver.solve_one(condition)
     base = _body(base_result)
     table: dict = {}
     tick("flow derivatives")
@@ -120,7 +131,7 @@ def derivatives(aircraft: Aircraft, condition: FlightCondition, fidelity: str = 
     else:
         conds = [perturbed(condition, v, s * STEPS[v], aircraft) for v in FLOW_VARIABLES
                  for s in (1, -1)]
-        res = [_body(r) for r in run(solver, conds)]
+        res = [_body(r) for r in solver.solve(conds)]
         for k, var in enumerate(FLOW_VARIABLES):
             table[var] = _central(res[2 * k], res[2 * k + 1], STEPS[var])
     tick("Mach derivatives")
@@ -133,24 +144,26 @@ def derivatives(aircraft: Aircraft, condition: FlightCondition, fidelity: str = 
         c_m = condition.replace(mach=m)
         ratio = c_m.V / v0
         c_m = c_m.replace(p=condition.p * ratio, q=condition.q * ratio, r=condition.r * ratio)
-        mach_res.append(_body(run(solver_for(c_m), [c_m])[0]))
+        mach_res.append(_body(solver_for(c_m).solve_one(c_m)))
     table["mach"] = _central(mach_res[0], mach_res[1], h)
     table["u"] = {k: condition.M * v for k, v in table["mach"].items()}
     for name in controls:
         tick(f"control {name}")
-        table[name] = _control_derivative(aircraft, condition, name, solver_for, run, base)
+        table[name] = _control_derivative(aircraft, condition, name, solver_for, base)
     if progress:
         progress(steps, steps, "done")
     for var in table:
         table[var] = {k: table[var][k] for k in COEFFICIENTS}
-    warnings = base_result.settings.get("warnings", []) + control_caveats(aircraft, controls)
+    warnings = tuple(base_result.warnings) + tuple(control_caveats(aircraft, controls))
     return StabilityDerivatives.from_body(
-        table, base, aircraft.reference, condition.alpha, method=method, fidelity=fidelity,
-        notes={"n_chord": n_chord, "n_span": n_span, "panels": base_result.settings["panels"],
-               "steps": dict(STEPS), "mach": condition.M, "warnings": warnings})
+        table, base, aircraft.reference, condition.alpha, method=method, fidelity=fid.name,
+        warnings=warnings,
+        notes={"n_chord": prepared.n_chord, "n_span": prepared.n_span,
+               "panels": base_result.settings["panels"], "steps": dict(STEPS),
+               "mach": condition.M})
 
 
-def _control_derivative(aircraft, condition, name, solver_for, run, base: dict) -> dict:
+def _control_derivative(aircraft, condition, name, solver_for, base: dict) -> dict:
     parts = aircraft.control_parts(name)
     lo, hi = max(p.limits[0] for p in parts), min(p.limits[1] for p in parts)
     d0 = condition.deflections.get(name, 0.0)
@@ -158,7 +171,7 @@ def _control_derivative(aircraft, condition, name, solver_for, run, base: dict) 
 
     def at(delta):
         c = condition.replace(deflections={**condition.deflections, name: delta})
-        return _body(run(solver_for(c), [c])[0])
+        return _body(solver_for(c).solve_one(c))
 
     if d0 - h >= lo - 1e-12 and d0 + h <= hi + 1e-12:
         return _central(at(d0 + h), at(d0 - h), h)
@@ -168,22 +181,22 @@ def _control_derivative(aircraft, condition, name, solver_for, run, base: dict) 
 
 
 def step_study(aircraft: Aircraft, condition: FlightCondition, variable: str = "alpha",
-               steps=None, fidelity: str = "vlm", **resolution) -> dict:
+               steps=None, fidelity: str | Fidelity = "vlm",
+               options: SolverOptions | None = None, **settings) -> dict:
     """Central-difference derivatives of the body coefficients for a range of steps (the
-    paper's Fig. 19), beside the exact linear value: {"steps", "fd": {coef: [...]},
-    "exact": {coef: value}}. Too small a step shows round-off, too large truncation; the
-    plateau between is the usable range."""
+    paper's Fig. 19), beside the exact value where the fidelity has exact sensitivities:
+    {"steps", "fd": {coef: [...]}, "exact": {coef: value} or None}. Too small a step shows
+    round-off, too large truncation; the plateau between is the usable range."""
     if variable not in FLOW_VARIABLES:
         raise InputError("variable", variable, f"one of {', '.join(FLOW_VARIABLES)}")
+    fid = get_fidelity(fidelity)
     steps = np.logspace(-9, -0.5, 18) if steps is None else np.asarray(steps, dtype=float)
-    solver = build_solver(aircraft, condition, fidelity, **resolution)
+    solver = fid.build_solver(aircraft, condition, fid.setup(aircraft, options, **settings))
     conds = [perturbed(condition, variable, s * h, aircraft) for h in steps for s in (1, -1)]
-    if fidelity == "panel":
-        res = solver.solve_many(conds)
-    else:
-        res = [solver.solve(c) for c in conds]
-    body = [_body(r) for r in res]
+    body = [_body(r) for r in solver.solve(conds)]
     fd = {k: [(body[2 * i][k] - body[2 * i + 1][k]) / (2 * h) for i, h in enumerate(steps)]
           for k in COEFFICIENTS}
+    if not fid.capabilities.exact_sensitivities:
+        return {"steps": steps.tolist(), "fd": fd, "exact": None}
     exact = solver.flow_sensitivities(condition)[variable]
     return {"steps": steps.tolist(), "fd": fd, "exact": {k: exact[k] for k in COEFFICIENTS}}

@@ -16,10 +16,11 @@ axes (x forward along the body): CX, CY, CZ, CA, CN, Cl, Cm, Cn with body-axis r
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 
-
+from ..aero.diagnostics import SolverWarning
 from ..errors import InputError
 from ..geometry.aircraft import Reference
 
@@ -46,7 +47,8 @@ class StabilityDerivatives:
 
     values: {(coefficient, variable): value}; base: reference coefficients (stability axes,
     with CL and CD); reference: Reference; alpha0 [rad]; controls: control names; missing: names
-    of derivatives not available (zero); method, fidelity: how they were obtained.
+    of derivatives not available (zero); method, fidelity: how they were obtained; notes: the
+    mesh and steps; warnings: the base solve's and the fidelity's caveats on its controls.
     """
 
     values: dict
@@ -58,6 +60,7 @@ class StabilityDerivatives:
     method: str = ""
     fidelity: str = ""
     notes: dict = field(default_factory=dict)
+    warnings: tuple[SolverWarning, ...] = ()
 
     # -- access ---------------------------------------------------------------------------
     @property
@@ -106,7 +109,8 @@ class StabilityDerivatives:
         return {"base": dict(self.base), "stability": self.stability, "body": self.body,
                 "alpha0_deg": math.degrees(self.alpha0), "controls": list(self.controls),
                 "missing": list(self.missing), "method": self.method, "fidelity": self.fidelity,
-                "reference": self.reference.model_dump(), "notes": dict(self.notes)}
+                "reference": self.reference.model_dump(), "notes": dict(self.notes),
+                "warnings": [w.to_dict() for w in self.warnings]}
 
     def to_dataframe(self):
         """Stability-axis derivatives as a pandas DataFrame (rows: coefficients, columns:
@@ -138,7 +142,7 @@ class StabilityDerivatives:
                     out.append(f"{r:<6}" + "".join(f"{st[f'{r}_{c}']:>16.6f}" for c in cols))
         if self.missing:
             out.append("not available (zero): " + ", ".join(self.missing))
-        for warning in self.notes.get("warnings", []):
+        for warning in self.warnings:
             out.append(f"warning: {warning}")
         return "\n".join(out)
 
@@ -227,7 +231,6 @@ class StabilityDerivatives:
     @classmethod
     def from_record(cls, record: dict) -> "StabilityDerivatives":
         """Rebuild from :meth:`to_dict` output (as stored by a study)."""
-        from ..geometry.aircraft import Reference
         controls = tuple(record["controls"])
         st = record["stability"]
         values = {(c, v): float(st[f"{c}_{v}"]) for v in VARIABLES + controls
@@ -235,9 +238,8 @@ class StabilityDerivatives:
         return cls(values, {k: float(v) for k, v in record["base"].items()},
                    Reference(**record["reference"]), math.radians(record["alpha0_deg"]),
                    controls, tuple(record["missing"]), record["method"], record["fidelity"],
-                   dict(record["notes"]))
+                   dict(record["notes"]),
+                   tuple(SolverWarning.from_dict(w) for w in record["warnings"]))
 
     def with_missing(self, missing) -> "StabilityDerivatives":
-        return StabilityDerivatives(self.values, self.base, self.reference, self.alpha0,
-                                    self.controls, tuple(missing), self.method, self.fidelity,
-                                    self.notes)
+        return dataclasses.replace(self, missing=tuple(missing))

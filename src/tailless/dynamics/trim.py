@@ -24,8 +24,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..aero.solve import build_solver, check_fidelity, resolution
+from ..aero.base import Fidelity, SolverOptions
+from ..aero.registry import get_fidelity
 from ..conditions import G0, FlightCondition
+from ..derivatives.compute import STEPS, perturbed
 from ..derivatives.table import StabilityDerivatives
 from ..errors import InputError
 from ..geometry.aircraft import Aircraft, MassProperties
@@ -89,16 +91,17 @@ def _limits_violation(aircraft: Aircraft, deflections: dict) -> str:
 
 
 def trim(aircraft: Aircraft, condition: FlightCondition, mass: MassProperties | None = None,
-         pitch: dict | None = None, gamma: float = 0.0, fidelity: str = "vlm",
+         pitch: dict | None = None, gamma: float = 0.0, fidelity: str | Fidelity = "vlm",
+         options: SolverOptions | None = None, *,
          alpha_min: float = math.radians(-10.0), alpha_max: float = math.radians(20.0),
-         tolerance: float = 1e-7, max_iterations: int = 20, n_chord=None, n_span=None,
-         panels=None, g: float = G0, trailing_legs: bool = True,
-         progress=None) -> TrimResult:
+         tolerance: float = 1e-7, max_iterations: int = 20, g: float = G0,
+         progress=None, **settings) -> TrimResult:
     """Symmetric trim at the speed and atmosphere of ``condition`` (module docstring);
-    ``trailing_legs``: the lattice's legs' forces (:func:`~tailless.aero.solve.solve`);
-    ``progress(iteration, max_iterations, step)`` is called at each Newton iteration."""
-    check_fidelity(fidelity)
-    n_chord, n_span = resolution(aircraft, fidelity, panels, n_chord, n_span)
+    ``options`` and ``settings``: the fidelity's solver options, as :func:`tailless.solve`
+    takes them; ``progress(iteration, max_iterations, step)`` is called at each Newton
+    iteration."""
+    fid = get_fidelity(fidelity)
+    prepared = fid.setup(aircraft, options, **settings)
     mass = mass or aircraft.mass
     if mass is None:
         raise InputError("mass", None, "MassProperties (the aircraft has none)")
@@ -110,7 +113,6 @@ def trim(aircraft: Aircraft, condition: FlightCondition, mass: MassProperties | 
         aircraft.control_parts(name)
     if not any(pitch.values()):
         raise InputError("pitch", pitch, "at least one control with a nonzero gain")
-    opts = dict(n_chord=n_chord, n_span=n_span, trailing_legs=trailing_legs)
     ref = aircraft.reference
     cl_req = mass.mass * g * math.cos(gamma) / (condition.dynamic_pressure * ref.area)
     alpha = condition.alpha
@@ -121,9 +123,20 @@ def trim(aircraft: Aircraft, condition: FlightCondition, mass: MassProperties | 
         c = condition.replace(alpha=a, beta=0.0, p=0.0, q=0.0, r=0.0,
                               deflections={**condition.deflections,
                                            **_allocate(aircraft, pitch, cmd)})
-        solver = build_solver(aircraft, c, fidelity, **opts)
-        res = solver.solve(c)
-        return c, res, solver
+        solver = fid.build_solver(aircraft, c, prepared)
+        return c, solver.solve_one(c), solver
+
+    def alpha_slopes(cond, res, solver) -> tuple[float, float]:
+        """(dCL/dalpha, dCm/dalpha) [per rad] at ``cond``: exact where the fidelity has
+        sensitivities, else a central difference on the same solver."""
+        if fid.capabilities.exact_sensitivities:
+            sens = solver.flow_sensitivities(cond)["alpha"]
+            a = cond.alpha
+            return (sens["CX"] * math.sin(a) - sens["CZ"] * math.cos(a) + res.CX * math.cos(a)
+                    + res.CZ * math.sin(a)), sens["Cm"]
+        h = STEPS["alpha"]
+        plus, minus = solver.solve([perturbed(cond, "alpha", s * h, aircraft) for s in (1, -1)])
+        return (plus.CL - minus.CL) / (2 * h), (plus.Cm - minus.Cm) / (2 * h)
 
     for it in range(1, max_iterations + 1):
         violation = _limits_violation(aircraft, _allocate(aircraft, pitch, command))
@@ -141,13 +154,11 @@ def trim(aircraft: Aircraft, condition: FlightCondition, mass: MassProperties | 
                              f"{to_deg(alpha_max):.1f}] deg", res)
             return TrimResult(True, cond, alpha, command, _allocate(aircraft, pitch, command),
                               res.CL, res.Cm, it)
-        sens = solver.flow_sensitivities(cond)["alpha"]
-        cl_a = sens["CX"] * math.sin(alpha) - sens["CZ"] * math.cos(alpha) + \
-            res.CX * math.cos(alpha) + res.CZ * math.sin(alpha)
+        cl_a, cm_a = alpha_slopes(cond, res, solver)
         _, rp, _ = evaluate(alpha, command + step)
         _, rm, _ = evaluate(alpha, command - step)
         jac = np.array([[cl_a, (rp.CL - rm.CL) / (2 * step)],
-                        [sens["Cm"], (rp.Cm - rm.Cm) / (2 * step)]])
+                        [cm_a, (rp.Cm - rm.Cm) / (2 * step)]])
         if abs(np.linalg.det(jac)) < 1e-12:
             return _fail(cond, alpha, command, aircraft, pitch, it,
                          "the pitch controls have no pitching effectiveness here", res)

@@ -15,7 +15,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from ..aero.panel.solver import LIFT_GAP, LIFT_GAP_WORDS  # noqa: E402
+from ..aero.panel.checks import LIFT_GAP  # noqa: E402
+from ..aero.registry import get_fidelity  # noqa: E402
 from ..derivatives.compute import control_caveats  # noqa: E402
 from ..dynamics.handling import DUTCH_ROLL, SP_ZETA  # noqa: E402
 from ..io.mesh_files import write_mesh  # noqa: E402
@@ -112,17 +113,21 @@ def _body(record_base: dict, alpha_deg: float) -> dict:
     return {"CA": -cx, "CN": -cz, "Cm": record_base["Cm"]}
 
 
-def _solver_warnings(rep: Report, results: dict, caveats: list[str]) -> None:
-    """The solvers' other warnings (geometry: wakes through surfaces, overlapping components,
-    surfaces in a wake plane), each once with the cases that carried it; not the lift gaps (the
-    mesh check) nor the control ``caveats`` (written with the control derivatives)."""
+def _warnings(record: dict) -> list[dict]:
+    """The typed warnings (as stored) of a solve or derivative record."""
+    return record.get("diagnostics", {}).get("warnings", []) + record.get("warnings", [])
+
+
+def _solver_warnings(rep: Report, results: dict) -> None:
+    """The solvers' geometry warnings (wakes through surfaces, overlapping components, surfaces
+    in a wake plane), each once with the cases that carried it; not the lift gaps (the mesh
+    check) nor the control caveats (written with the control derivatives)."""
     seen: dict[str, list[str]] = {}
     for label, record in results.items():
-        said = record.get("settings", {}).get("warnings", []) + \
-            record.get("notes", {}).get("warnings", [])
+        said = [w["message"] for w in _warnings(record)
+                if w["code"] not in ("lift_gap", "control_caveat")]
         for text in dict.fromkeys(said):
-            if not text.startswith(LIFT_GAP_WORDS) and text not in caveats:
-                seen.setdefault(text, []).append(label)
+            seen.setdefault(text, []).append(label)
     for text, labels in seen.items():
         where = ", ".join(labels[:4]) + (f" and {len(labels) - 4} more" if len(labels) > 4
                                           else "")
@@ -146,14 +151,15 @@ def write_study_report(study: dict, out: str | Path) -> Path:
               "wing-only model, so differences are expected." if paper else
               f"The paper's numbers are its ICE 101's, not {ac.name}'s: they are left out, "
               "and its conditions are the paper's, not this aircraft's flight envelope."))
-    if fid == "panel":
-        solves = {k: r["settings"] for k, r in res.items() if "lift_gap" in r.get("settings", {})}
-        flagged = sorted((k for k, s in solves.items()
-                          if any(w.startswith(LIFT_GAP_WORDS) for w in s["warnings"])),
-                         key=lambda k: -abs(solves[k]["lift_gap"]))
-        listed = ", ".join(f"{k} ({100 * solves[k]['lift_gap']:+.1f} %)" for k in flagged[:6])
+    gaps = {k: r["diagnostics"]["checks"]["lift_gap"] for k, r in res.items()
+            if "lift_gap" in r.get("diagnostics", {}).get("checks", {})}
+    if gaps:
+        flagged = sorted((k for k in gaps
+                          if any(w["code"] == "lift_gap" for w in _warnings(res[k]))),
+                         key=lambda k: -abs(gaps[k]))
+        listed = ", ".join(f"{k} ({100 * gaps[k]:+.1f} %)" for k in flagged[:6])
         more = f" and {len(flagged) - 6} more" if len(flagged) > 6 else ""
-        rep.text(f"Mesh check: {len(flagged)} of {len(solves)} solves have a pressure-integrated "
+        rep.text(f"Mesh check: {len(flagged)} of {len(gaps)} solves have a pressure-integrated "
                  f"CL more than {100 * LIFT_GAP:g} % (plus 1 - cos alpha) away from the wake's "
                  "Trefftz-plane CL" +
                  (f": {listed}{more}. The mesh does not resolve the flow there (thin leading "
@@ -163,8 +169,8 @@ def write_study_report(study: dict, out: str | Path) -> Path:
     records = dict(res)
     if "derivatives" in study["cross_check"]:
         records[f"{study['cross_check']['fidelity']} cross-check"] = {
-            "notes": study["cross_check"]["derivatives"].notes}
-    _solver_warnings(rep, records, control_caveats(ac, ac.control_names))
+            "warnings": [w.to_dict() for w in study["cross_check"]["derivatives"].warnings]}
+    _solver_warnings(rep, records)
 
     rep.heading("Forces and moments")
     c = t2["coefficients"]
@@ -210,7 +216,7 @@ def write_study_report(study: dict, out: str | Path) -> Path:
                for ctl in controls for k in ("CL", "Cm", "Cl", "Cn")])
     caveats = control_caveats(ac, controls)
     if caveats:
-        rep.text("Caveats at this fidelity: " + "; ".join(caveats) + ".")
+        rep.text("Caveats at this fidelity: " + "; ".join(w.message for w in caveats) + ".")
     _cross_check_table(rep, study)
     sweep_der = [res[f"derivative sweep alpha {a:g}"]["stability"] for a in DERIVATIVE_SWEEP_DEG]
     fig, axes = plt.subplots(2, 3, figsize=(14, 7))
@@ -291,7 +297,7 @@ def write_study_report(study: dict, out: str | Path) -> Path:
                f"Eigenvalue map with MIL-F-8785C Class IV category {study['category']} Level-1 "
                f"boundaries (short period and Dutch roll damping, Dutch roll zeta wn), "
                f"{mesh_words}")
-    if fid == "panel" and "cp" in t2:
+    if "cp" in t2:
         mesh = panel_mesh(ac, t2["settings"]["n_chord"], t2["settings"]["n_span"])
         cp = np.array(t2["cp"])
         write_mesh(mesh, out / "surface_cp.vtp", {"Cp": cp})
@@ -316,7 +322,7 @@ def write_study_report(study: dict, out: str | Path) -> Path:
 
 def _elements(fidelity: str) -> str:
     """What a fidelity's mesh is counted in."""
-    return "vortices" if fidelity == "vlm" else "panels"
+    return get_fidelity(fidelity).elements
 
 
 CROSS_CHECK_DERIVATIVES = ("CL_alpha", "Cm_alpha", "CL_q", "Cm_q", "CY_beta", "Cl_beta",

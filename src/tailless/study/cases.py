@@ -73,11 +73,12 @@ def _run_case(aircraft_data: dict, case: Case) -> dict:
         keep_surface = opts.pop("keep_surface", False)
         res = solve(aircraft, cond, case.fidelity, **opts)
         out = {"coefficients": res.coefficients.to_dict(), "CL_trefftz": res.loading.CL,
-               "settings": _plain(res.settings), "timings": res.timings}
+               "settings": _plain(res.settings), "diagnostics": res.diagnostics.to_dict(),
+               "timings": res.timings}
         if keep_surface:
             out["loading"] = {k: getattr(res.loading, k).tolist() for k in ("y", "cl",
                                                                             "c_cl_cref")}
-            if case.fidelity == "panel":
+            if "cp" in res.surface:
                 out["cp"] = res.surface["cp"].tolist()
         return out
     if case.kind == "derivatives":

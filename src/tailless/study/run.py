@@ -7,6 +7,7 @@ import math
 import time
 from pathlib import Path
 
+from ..aero.registry import fidelities, get_fidelity
 from ..derivatives.table import StabilityDerivatives
 from ..dynamics.handling import check_category, handling_qualities
 from ..dynamics.linear import linearize
@@ -19,8 +20,6 @@ from .executor import run_cases
 from .paper import cross_check_case, derivative_conditions, study_cases, trim_case
 from .store import ResultsStore
 
-DEFAULT_PANELS = {"panel": 3000, "vlm": 1200}
-QUICK_PANELS = {"panel": 800, "vlm": 400}
 
 
 def _balanced_mass(aircraft: Aircraft, der: StabilityDerivatives, cond) -> MassProperties:
@@ -37,8 +36,27 @@ def _balanced_mass(aircraft: Aircraft, der: StabilityDerivatives, cond) -> MassP
 
 
 def _resolution(fidelity: str, quick: bool) -> dict:
-    """The study's mesh size for a fidelity: about so many panels (vortices)."""
-    return {"panels": (QUICK_PANELS if quick else DEFAULT_PANELS)[fidelity]}
+    """The study's mesh size for a fidelity, as it declares it."""
+    return dict(get_fidelity(fidelity).study_resolution["quick" if quick else "default"])
+
+
+def cross_check_fidelity(fidelity: str) -> str | None:
+    """The fidelity to set beside the study's: the next cheaper registered one, or, for the
+    cheapest, the next dearer; None if there is no other."""
+    names = [f.name for f in fidelities()]
+    k = names.index(fidelity)
+    others = names[:k][-1:] or names[k + 1:k + 2]
+    return others[0] if others else None
+
+
+def study_options(fidelity: str, quick: bool, settings: dict) -> dict:
+    """The solver options of the study's cases: the given ``settings``, and the study's mesh
+    size unless they give counts of their own; checked at once."""
+    fid = get_fidelity(fidelity)
+    given = any(k in settings for k in fid.Options.resolution)
+    options = {**({} if given else _resolution(fidelity, quick)), **settings}
+    fid.options(**options)
+    return options
 
 
 def _cross_check(data: dict, fidelity: str, quick: bool, store, scheduler, show_progress
@@ -46,7 +64,9 @@ def _cross_check(data: dict, fidelity: str, quick: bool, store, scheduler, show_
     """The other fidelity's flow derivatives at the paper's trim: {"fidelity", "derivatives"
     (a StabilityDerivatives), "panels"}, or {"fidelity", "error"} where that method refuses the
     geometry (the study goes on without it)."""
-    other = "vlm" if fidelity == "panel" else "panel"
+    other = cross_check_fidelity(fidelity)
+    if other is None:
+        return {"fidelity": None, "error": "no other fidelity is registered"}
     case = cross_check_case(other, _resolution(other, quick))
     try:
         record = run_cases(data, [case], store, 1, scheduler, show_progress)[case.label]
@@ -58,8 +78,9 @@ def _cross_check(data: dict, fidelity: str, quick: bool, store, scheduler, show_
 
 def run_study(aircraft: Aircraft, out: str | Path, fidelity: str = "panel", workers: int = 2,
               scheduler: str | None = None, quick: bool = False, show_progress: bool = True,
-              category: str = "A") -> dict:
-    """Run (or resume) the study into ``out``; returns everything the report shows."""
+              category: str = "A", **settings) -> dict:
+    """Run (or resume) the study into ``out``; returns everything the report shows.
+    ``settings``: solver options for every case of ``fidelity`` (:func:`study_options`)."""
     if aircraft.mass is None:
         raise InputError("aircraft.mass", None, "mass properties (the study trims the aircraft "
                          "and computes its modes)")
@@ -67,7 +88,7 @@ def run_study(aircraft: Aircraft, out: str | Path, fidelity: str = "panel", work
     aircraft = aircraft.about_cg()   # trim, derivatives and modes take moments at the c.g.
     out = Path(out)
     t0 = time.perf_counter()
-    resolution = _resolution(fidelity, quick)
+    resolution = study_options(fidelity, quick, settings)
     store = ResultsStore(out / "results.sqlite")
     data = aircraft.to_file_dict()
     try:

@@ -1,1 +1,5 @@
-"""The 3-D source-doublet panel method (Dirichlet / Morino formulation)."""
+"""The panel-method fidelity ("panel")."""
+
+from .fidelity import FIDELITY
+
+__all__ = ["FIDELITY"]

@@ -1,17 +1,22 @@
-"""Steady prescribed wake: one flat doublet panel per trailing (wake-shedding) edge.
+"""The wake behind a panel mesh's trailing edges, as plain growable arrays.
 
-Each wake panel runs from its mesh edge a distance ``length`` along the wake direction: the
-condition's freestream (the solver's default, :mod:`tailless.aero.solve`) or the geometry +x
-axis (this function's default, the linear-theory and AVL choice that keeps the influence
-matrix independent of the flow angles). Its normal points to the side of the edge's upper panel, so
-its doublet strength is mu_upper - mu_lower (the Kutta condition), and its upstream edge then
-carries a bound vorticity along n x (wake direction) of that strength.
+A :class:`Wake` is a sheet of doublet panels: node rows (R + 1, K, 3) [m] behind the K
+trailing-edge nodes, row 0 on the trailing edge, and the strengths (R, W) of its R rows of W
+panels, one panel per wake-shedding edge in every row. :meth:`Wake.extend` adds a row at the
+far end, so a time-marching solver grows the sheet step by step and a kernel reads its panels
+as one array (:meth:`Wake.corners`). Each panel's normal points to the side of its edge's upper
+panel, so the strength of a row-0 panel is mu_upper - mu_lower (the Kutta condition), and its
+upstream edge carries a bound vorticity along n x (downstream) of that strength.
+
+The steady solver's prescribed wake (:func:`prescribed_wake`) is one row reaching a length L
+along a fixed direction: the condition's freestream (the steady limit of a shed wake, the
+fidelity's default, :mod:`.fidelity`) or the geometry +x axis (the linear-theory and AVL
+choice that keeps the influence matrix independent of the flow angles).
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 
@@ -19,76 +24,85 @@ from ...geometry.aircraft import Aircraft
 from ...geometry.mesh import SurfaceMesh
 
 
-@dataclass(frozen=True)
 class Wake:
-    """Wake panels: corners (W, 4, 3) [m], the upper and lower body panel of each (W,), the
-    trailing-edge end points oriented along n x d (W, 2, 3), the wake direction d (3,) and the
-    chord [m] of the strip each panel leaves (W,)."""
+    """A growable wake sheet (module docstring): ``edges`` (W, 2) node columns (a, b) of each
+    wake-shedding edge, ordered along n x ``direction``; ``upper``, ``lower`` (W,) the body
+    panels above and below it; ``chord`` (W,) [m] of the strip it ends; ``direction`` (3,) the
+    unit shedding direction the edges are ordered by; ``trailing_edge`` (K, 3) [m] row 0."""
 
-    corners: np.ndarray
-    upper: np.ndarray
-    lower: np.ndarray
-    edge: np.ndarray
-    direction: np.ndarray
-    chord: np.ndarray
+    def __init__(self, trailing_edge, edges, upper, lower, chord, direction):
+        self.edges, self.upper, self.lower = edges, upper, lower
+        self.chord, self.direction = chord, direction
+        self._nodes = np.empty((2, *np.shape(trailing_edge)))
+        self._nodes[0] = trailing_edge
+        self._strength = np.zeros((2, len(edges)))   # a row per node row: one to spare
+        self._rows = 0
 
     def __len__(self) -> int:
+        """Panels per row: one per wake-shedding edge."""
         return len(self.upper)
+
+    @property
+    def rows(self) -> int:
+        return self._rows
+
+    @property
+    def nodes(self) -> np.ndarray:
+        """(rows + 1, K, 3) node rows [m], row 0 on the trailing edge (a view)."""
+        return self._nodes[:self._rows + 1]
+
+    @property
+    def strength(self) -> np.ndarray:
+        """(rows, W) doublet strengths (a view, to be written by the solver)."""
+        return self._strength[:self._rows]
+
+    def extend(self, far_nodes) -> None:
+        """Add a row of panels from the last node row to ``far_nodes`` (K, 3) [m], with zero
+        strength; the arrays double their capacity when full."""
+        if self._rows + 1 == len(self._nodes):
+            self._nodes = np.concatenate([self._nodes, np.empty_like(self._nodes)])
+            self._strength = np.concatenate([self._strength, np.zeros_like(self._strength)])
+        self._rows += 1
+        self._nodes[self._rows] = far_nodes
+        self._strength[self._rows - 1] = 0.0
+
+    def corners(self, rows=None) -> np.ndarray:
+        """(n W, 4, 3) corners [m] of the panels of ``rows`` (an index, a slice; default all),
+        row after row: (row r: b, a; row r + 1: a, b) of each edge's node columns."""
+        r = np.arange(self._rows)[slice(None) if rows is None else rows]
+        r = np.atleast_1d(r)
+        near, far = self._nodes[r], self._nodes[r + 1]
+        a, b = self.edges[:, 0], self.edges[:, 1]
+        return np.stack([near[:, b], near[:, a], far[:, a], far[:, b]], axis=2).reshape(-1, 4, 3)
+
+    @property
+    def edge(self) -> np.ndarray:
+        """(W, 2, 3) the end points a, b [m] of each wake-shedding edge (row 0)."""
+        return self._nodes[0][self.edges]
+
+    @classmethod
+    def behind(cls, mesh: SurfaceMesh, direction) -> "Wake":
+        """The wake's row 0 on ``mesh``'s wake-shedding edges, each edge ordered along n x d
+        with n its upper panel's normal less its lower's and d the unit ``direction``."""
+        d = np.asarray(direction, dtype=float)
+        d = d / np.linalg.norm(d)
+        edges = mesh.wake_edges
+        columns, index = np.unique(edges.nodes, return_inverse=True)
+        index = index.reshape(edges.nodes.shape)
+        a, b = mesh.nodes[edges.nodes[:, 0]], mesh.nodes[edges.nodes[:, 1]]
+        target = mesh.normals[edges.upper] - mesh.normals[edges.lower]
+        swap = np.einsum("ij,ij->i", np.cross(target, d), b - a) < 0
+        ordered = np.where(swap[:, None], index[:, ::-1], index)
+        return cls(mesh.nodes[columns], ordered, edges.upper.copy(), edges.lower.copy(),
+                   edges.chord.copy(), d)
 
 
 def prescribed_wake(mesh: SurfaceMesh, length: float, direction=(1.0, 0.0, 0.0)) -> Wake:
-    """Flat wake panels of ``length`` [m] from every wake edge of ``mesh`` along ``direction``."""
-    d = np.asarray(direction, dtype=float)
-    d = d / np.linalg.norm(d)
-    edges = mesh.wake_edges
-    a, b = mesh.nodes[edges.nodes[:, 0]], mesh.nodes[edges.nodes[:, 1]]
-    target = mesh.normals[edges.upper] - mesh.normals[edges.lower]
-    # orient each edge a -> b along n x d, then corners (a, b, b + L d, a + L d) have normal n
-    spin = np.einsum("ij,ij->i", np.cross(target, d), b - a)
-    swap = spin < 0
-    a2, b2 = np.where(swap[:, None], b, a), np.where(swap[:, None], a, b)
-    corners = np.stack([b2, a2, a2 + length * d, b2 + length * d], axis=1)
-    return Wake(corners, edges.upper.copy(), edges.lower.copy(), np.stack([a2, b2], axis=1), d,
-                edges.chord.copy())
-
-
-def wake_crossings(mesh: SurfaceMesh, wake: Wake) -> list[str]:
-    """Warnings for panels a wake panel passes through: panels downstream of its edge, within its
-    breadth, whose corners lie on both sides of its plane or whose centroid lies in it (a fin
-    standing on the wake plane: its root cap lies in the sheet). The prescribed sheet then cuts
-    or lines the body and the solution is void there (a fin standing on a wake along x: CL 0.172
-    against 0.2115 raised 0.01 m, CY_beta -0.54 against -0.30; a tail 0.1 m above the wing of
-    tests/validation/wings.py avl_wing_and_tail, in the wing's wake along the freestream at 4
-    deg: CL_alpha 42 against 4.6 in the wing's plane, where the wake passes 0.1 m above it)."""
-    d, names = wake.direction, mesh.component_names
-    corners, centroids = mesh.corners, mesh.centroids
-    touch = 1e-9 * np.ptp(mesh.nodes, axis=0).max()   # [m]: a corner this near lies on the sheet
-    found: dict[tuple[int, int], int] = {}
-    for w in range(len(wake)):
-        start, end = wake.edge[w]
-        breadth = (end - start) - np.dot(end - start, d) * d
-        across = (centroids - start) @ breadth / np.dot(breadth, breadth)
-        near = np.flatnonzero((across > 0.0) & (across < 1.0))   # within the panel's breadth
-        normal = np.cross(breadth, d)
-        normal /= np.linalg.norm(normal)
-        rel = corners[near] - start
-        along, height = rel @ d, rel @ normal
-        cut = (height.min(axis=1) < -touch) & (height.max(axis=1) > touch)
-        on_sheet = np.abs((centroids[near] - start) @ normal) <= touch
-        inside = near[(along.min(axis=1) > max(0.0, np.dot(end - start, d)))
-                      & (along.max(axis=1) < np.linalg.norm(wake.corners[w, 3]
-                                                            - wake.corners[w, 0]))
-                      & (cut | on_sheet)]
-        source = int(mesh.component[wake.upper[w]])
-        for target in mesh.component[inside]:
-            found[(source, int(target))] = found.get((source, int(target)), 0) + 1
-    along = ", ".join(f"{v + 0.0:.3g}" for v in d)
-    return [f"panel method: the wake of '{names[a]}' passes through or along {n} panel(s) of "
-            f"'{names[b]}' (the prescribed wake along {along}): the "
-            "solution is not valid there; move the surface off the wake, which rises with "
-            "alpha by tan(alpha) per unit length behind the trailing edge, or lay it along x "
-            "(wake='x')"
-            for (a, b), n in found.items()]
+    """One row of flat wake panels of ``length`` [m] from every wake-shedding edge of ``mesh``
+    along ``direction`` (geometry axes)."""
+    wake = Wake.behind(mesh, direction)
+    wake.extend(wake.nodes[0] + length * wake.direction)
+    return wake
 
 
 WAKE_REACH = math.radians(30.0)   # the flow angles a default wake must stay clear over (a choice:

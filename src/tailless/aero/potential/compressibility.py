@@ -17,7 +17,7 @@ import math
 
 import numpy as np
 
-from ..errors import InputError
+from ...errors import InputError
 
 MAX_MACH = 0.95
 

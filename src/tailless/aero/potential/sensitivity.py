@@ -15,27 +15,22 @@ quadratic (it switches on positive thrust); with it the same difference is taken
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
-from ..conditions import FlightCondition
-from ..frames import vector_geometry_to_body
-from ..geometry.aircraft import Reference
-
-FLOW_VARIABLES = ("alpha", "beta", "p", "q", "r")   # angles [rad], rates nondimensional
+from ...conditions import FlightCondition
+from ...frames import vector_geometry_to_body
+from ...geometry.aircraft import Reference
+from ..base import FLOW_VARIABLES
+from ..motion import flight_direction_derivative
 
 
 def wind_derivatives(points, condition: FlightCondition, reference: Reference) -> dict:
     """d(relative wind)/dx (N, 3) [m/s per unit x] at points, geometry axes, for the flow
     variables (rates as p^ = p b / 2V, q^ = q c / 2V, r^ = r b / 2V)."""
-    a, b, v = condition.alpha, condition.beta, condition.V
+    v = condition.V
     r = np.asarray(points, dtype=float) - np.asarray(reference.point)
     n = len(r)
-    d_motion = {"alpha": v * np.array([-math.sin(a) * math.cos(b), 0.0,
-                                       math.cos(a) * math.cos(b)]),
-                "beta": v * np.array([-math.cos(a) * math.sin(b), math.cos(b),
-                                      -math.sin(a) * math.sin(b)])}
+    d_motion = {k: v * flight_direction_derivative(condition, k) for k in ("alpha", "beta")}
     out = {k: np.broadcast_to(vector_geometry_to_body(-d), (n, 3)).copy()
            for k, d in d_motion.items()}
     scale = {"p": 2 * v / reference.span, "q": 2 * v / reference.chord,
@@ -55,16 +50,6 @@ def directional(loads, state, dstate, wind, dwind, quadratic: bool):
     return tuple((p - m) / (2 * t) for p, m in zip(plus, minus))
 
 
-def motion_direction_derivative(condition: FlightCondition, variable: str) -> np.ndarray:
-    """d(unit velocity direction, body axes)/dx: nonzero for alpha and beta only."""
-    a, b = condition.alpha, condition.beta
-    if variable == "alpha":
-        return np.array([-math.sin(a) * math.cos(b), 0.0, math.cos(a) * math.cos(b)])
-    if variable == "beta":
-        return np.array([-math.cos(a) * math.sin(b), math.cos(b), -math.sin(a) * math.sin(b)])
-    return np.zeros(3)
-
-
 def body_coefficient_derivatives(d_force_g, d_moment_g, d_drag, condition: FlightCondition,
                                  reference: Reference, profile, variable: str) -> dict:
     """d(CX, CY, CZ, Cl, Cm, Cn, CDi)/dx from load derivatives [N, N m per unit x], with the
@@ -74,7 +59,7 @@ def body_coefficient_derivatives(d_force_g, d_moment_g, d_drag, condition: Fligh
     mb = vector_geometry_to_body(d_moment_g) / qs
     cd0, arm = profile
     if cd0:
-        d_drag_vec = -cd0 * motion_direction_derivative(condition, variable)
+        d_drag_vec = -cd0 * flight_direction_derivative(condition, variable)
         fb = fb + d_drag_vec
         mb = mb + np.cross(np.asarray(arm, dtype=float), d_drag_vec)
     return {"CX": fb[0], "CY": fb[1], "CZ": fb[2], "Cl": mb[0] / reference.span,

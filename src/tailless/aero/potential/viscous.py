@@ -22,9 +22,11 @@ import math
 
 import numpy as np
 
-from ..conditions import FlightCondition
-from ..geometry.aircraft import Aircraft
-from ..geometry.mesh import SurfaceMesh
+from ...conditions import FlightCondition
+from ...geometry.aircraft import Aircraft
+from ...geometry.mesh import SurfaceMesh
+
+ProfileDrag = tuple[float, tuple[float, float, float]]   # (CD0, arm [m] in body axes)
 
 
 def lateral_centroid_height(mesh: SurfaceMesh) -> float:
@@ -43,3 +45,16 @@ def estimate_cd0(aircraft: Aircraft, condition: FlightCondition, mesh: SurfaceMe
     tc = max(s.airfoil.thickness_ratio for surf in aircraft.surfaces for s in surf.sections)
     form = 1.0 + 2.0 * tc + 60.0 * tc**4
     return cf * form * mesh.wetted_area / ref.area
+
+
+def profile_drag(aircraft: Aircraft, condition: FlightCondition, mesh: SurfaceMesh | None,
+                 viscous: bool | float, lateral_z: float) -> ProfileDrag:
+    """(CD0 in all, its arm [m] from the reference point in body axes): the aircraft's cdp
+    alone at the reference point, or, with a viscous correction (True: estimated on the panel
+    ``mesh``, :func:`estimate_cd0`; a number: that dCD0), cdp + dCD0 together at the lateral
+    area's centroid height ``lateral_z`` [m] (geometry frame)."""
+    if viscous is False or viscous is None:
+        return aircraft.cdp, (0.0, 0.0, 0.0)
+    dcd0 = estimate_cd0(aircraft, condition, mesh) if viscous is True else float(viscous)
+    dz = float(lateral_z) - aircraft.reference.point[2]
+    return aircraft.cdp + dcd0, (0.0, 0.0, -dz)

@@ -8,8 +8,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..errors import InputError
-from ..geometry.aircraft import Aircraft
+from ...errors import InputError
+from ...geometry.aircraft import Aircraft
 
 
 def image_plane(aircraft: Aircraft, points) -> tuple[float, int] | None:

@@ -1,0 +1,83 @@
+"""Rigid-body motion of the aircraft: the relative wind at points fixed to it.
+
+The solvers work in the geometry frame, fixed to the aircraft (conventions:
+``docs/conventions.md``). A :class:`Motion` gives the relative wind at such points at time t:
+the wind far from the aircraft, minus each point's velocity from the body rates about the
+moment reference point. Steady flight (:class:`SteadyFlight`: a flight condition's speed, flow
+angles and rates) is the motion that is the same at every t. The geometry<->body flip is a
+proper rotation, so cross products carry over between the frames.
+"""
+
+from __future__ import annotations
+
+import math
+from abc import ABC, abstractmethod
+
+import numpy as np
+
+from ..conditions import FlightCondition
+from ..errors import InputError
+from ..frames import vector_geometry_to_body
+from ..geometry.aircraft import Reference
+
+
+def flight_direction_body(condition: FlightCondition) -> np.ndarray:
+    """Unit vector of the aircraft's velocity in body axes: (cos a cos b, sin b, sin a cos b)
+    (the drag acts along minus it)."""
+    a, b = condition.alpha, condition.beta
+    return np.array([math.cos(a) * math.cos(b), math.sin(b), math.sin(a) * math.cos(b)])
+
+
+def flight_direction_derivative(condition: FlightCondition, variable: str) -> np.ndarray:
+    """d(:func:`flight_direction_body`)/dx for a flow variable: nonzero for alpha and beta."""
+    a, b = condition.alpha, condition.beta
+    if variable == "alpha":
+        return np.array([-math.sin(a) * math.cos(b), 0.0, math.cos(a) * math.cos(b)])
+    if variable == "beta":
+        return np.array([-math.cos(a) * math.sin(b), math.cos(b), -math.sin(a) * math.sin(b)])
+    return np.zeros(3)
+
+
+def freestream_geometry(condition: FlightCondition) -> np.ndarray:
+    """Relative wind far from the aircraft [m/s], geometry axes (x aft, y right, z up)."""
+    motion_body = condition.V * flight_direction_body(condition)
+    return vector_geometry_to_body(-motion_body)   # the flip is its own inverse
+
+
+def rates_geometry(condition: FlightCondition) -> np.ndarray:
+    """Body rates (p, q, r) [rad/s] as an angular-velocity vector in geometry axes."""
+    return vector_geometry_to_body(np.array([condition.p, condition.q, condition.r]))
+
+
+class Motion(ABC):
+    """A prescribed rigid-body motion of the aircraft."""
+
+    @abstractmethod
+    def relative_wind(self, points, t: float = 0.0) -> np.ndarray:
+        """(N, 3) relative wind [m/s] at body-fixed points (N, 3) [m] at time ``t`` [s],
+        geometry axes."""
+
+
+class SteadyFlight(Motion):
+    """Steady flight at ``condition`` (speed, alpha, beta, body rates), rates about the
+    ``reference`` point."""
+
+    def __init__(self, condition: FlightCondition, reference: Reference):
+        self.condition, self.reference = condition, reference
+
+    def relative_wind(self, points, t: float = 0.0) -> np.ndarray:
+        """The relative wind (the same at every ``t``). Refuses body rates that move a point
+        as fast as the aircraft flies (reversed flow: outside a steady potential-flow
+        solution)."""
+        condition, reference = self.condition, self.reference
+        r = np.asarray(points, dtype=float) - np.asarray(reference.point)
+        turning = np.cross(rates_geometry(condition), r)
+        fastest = float(np.sqrt((turning**2).sum(axis=1)).max(initial=0.0)) / condition.V
+        if fastest >= 1.0:
+            hats = condition.nondimensional_rates(reference.span, reference.chord)
+            raise InputError("body rates (p, q, r)", (condition.p, condition.q, condition.r),
+                             "rates under which every point of the aircraft moves slower than "
+                             f"it flies (here up to {fastest:.3g} times the flight speed; rate "
+                             "hats p b/2V, q c/2V, r b/2V = " + ", ".join(f"{h:.3g}" for h in
+                                                                           hats) + ")")
+        return freestream_geometry(condition) - turning

@@ -1,0 +1,109 @@
+"""Options the potential-flow fidelities share (the mesh resolution and the viscous
+correction), the mesh counts for a budget of panels, and the memory check of a dense system."""
+
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import dataclass
+from typing import ClassVar
+
+import numpy as np
+
+from ...errors import InputError
+from ...geometry.aircraft import Aircraft
+from ...geometry.meshing import check_counts, vortex_lattice
+from ...geometry.spacing import is_count
+from ..base import SolverOptions, option
+
+MIN_CHORDWISE = 6   # panels per side: room for the hinge lines of a control-rich station
+DENSE_COPIES = 3    # N x N float64 arrays alive at the peak of a solve (influence matrices, LU;
+                    # measured: 2.4 at 8,000 panels and at 8,000 vortices; 3.9 for the panel
+                    # method over an image plane, whose two image influences come on top)
+
+
+@dataclass(frozen=True)
+class PotentialFlowOptions(SolverOptions):
+    """Resolution and viscous correction of a potential-flow solve."""
+
+    resolution: ClassVar[tuple[str, ...]] = ("n_chord", "n_span", "panels")
+
+    n_chord: int | None = option(None, "panels along each section's chord (per side for the "
+                                       "panel method); None: each surface's own")
+    n_span: int | None = option(None, "panels per half span; None: each surface's own")
+    panels: int | None = option(None, "about this many panels in all (vortices for the "
+                                      "lattice), the counts in the aircraft's own ratio; "
+                                      "instead of n_chord and n_span")
+    viscous: bool | float = option(False, "the zero-alpha drag correction of Park et al. "
+                                          "(2017), Eqs. 20-24: False, True (estimated), or the "
+                                          "drag increment dCD0 to add", flag="dcd0",
+                                   type=float, flag_help="the drag increment dCD0 of the "
+                                   "zero-alpha drag correction (Park et al. 2017, Eqs. 20-24)")
+
+    def __post_init__(self):
+        check_counts(self.n_chord, self.n_span)
+        if self.panels is not None:
+            if self.n_chord is not None or self.n_span is not None:
+                raise InputError("panels", self.panels, "either panels or n_chord/n_span, not "
+                                 "both")
+            if not is_count(self.panels, 16):
+                raise InputError("panels", self.panels, "an integer >= 16")
+            check_system_size(self.panels, "panels")
+        if not isinstance(self.viscous, bool) and self.viscous is not None:
+            try:
+                dcd0 = float(self.viscous)
+            except (TypeError, ValueError):
+                dcd0 = math.nan
+            if not np.isfinite(dcd0) or dcd0 < 0:
+                raise InputError("viscous", self.viscous, "True, False or a dCD0 >= 0")
+
+
+def mesh_counts(aircraft: Aircraft, options: PotentialFlowOptions, per_strip: int
+                ) -> tuple[int | None, int | None]:
+    """(n_chord, n_span) of a solve: the counts given (None: the surfaces' own), or those for
+    about ``options.panels`` panels, where each lattice panel makes ``per_strip`` of the
+    solver's elements (2 for a closed panel mesh, 1 for a lattice); refuses a dense system
+    that would not fit in memory."""
+    n_chord, n_span = options.n_chord, options.n_span
+    if n_chord is not None and n_span is not None:   # a lower bound, before meshing
+        check_system_size(n_chord * n_span * per_strip,
+                          f"panels of n_chord {n_chord} x n_span {n_span}")
+    if options.panels is None:
+        return n_chord, n_span
+    return counts_for(aircraft, options.panels, per_strip)
+
+
+def counts_for(aircraft: Aircraft, panels: int, per_strip: int) -> tuple[int, int]:
+    """(n_chord, n_span) giving about ``panels`` elements, the chordwise count in the first
+    surface's own ratio to the spanwise one (at least MIN_CHORDWISE)."""
+    surf = aircraft.surfaces[0]
+    ratio = surf.n_chord / surf.n_span
+
+    def chordwise(n_span: int) -> int:
+        return max(MIN_CHORDWISE, int(round(ratio * n_span)))
+
+    def count(n_span: int) -> int:
+        return vortex_lattice(aircraft, chordwise(n_span), n_span).n_panels * per_strip
+
+    lo, hi = 2, 4
+    while count(hi) < panels and hi < 4096:
+        lo, hi = hi, hi * 2
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        lo, hi = (mid, hi) if count(mid) < panels else (lo, mid)
+    best = min((lo, hi), key=lambda n: abs(count(n) - panels))
+    return chordwise(best), best
+
+
+def check_system_size(n: int, field: str, copies: int = DENSE_COPIES) -> None:
+    """Refuse a dense system of ``n`` unknowns that would not fit in this machine's memory,
+    ``copies`` N x N arrays at its peak."""
+    try:
+        memory = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+    except (AttributeError, ValueError, OSError):
+        return  # no sysconf (Windows): let numpy report it
+    need = copies * 8 * n * n
+    if need > memory:
+        raise InputError(field, n, f"at most {math.isqrt(memory // (8 * copies)):,} "
+                         f"unknowns on this machine: the dense system of {n:,} needs about "
+                         f"{need / 1e9:.0f} GB, the machine has {memory / 1e9:.0f} GB")

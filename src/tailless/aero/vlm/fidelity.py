@@ -1,0 +1,41 @@
+"""The vortex lattice as a registered fidelity."""
+
+from __future__ import annotations
+
+from ...conditions import FlightCondition
+from ...geometry.aircraft import Aircraft
+from ...geometry.meshing import vortex_lattice
+from ..base import Capabilities, Fidelity
+from ..potential.options import check_system_size, mesh_counts
+from ..potential.viscous import profile_drag
+from .options import VortexLatticeOptions
+from .solver import VortexLatticeSolver
+
+
+class VortexLattice(Fidelity):
+    """Horseshoe vortices on the camber surface, as AVL (:mod:`.solver`)."""
+
+    name = "vlm"
+    title = "vortex-lattice method"
+    level = 1
+    elements = "vortices"
+    Options = VortexLatticeOptions
+    capabilities = Capabilities(batch=True, exact_sensitivities=True)
+    study_resolution = {"default": {"panels": 1200}, "quick": {"panels": 400}}
+
+    def prepare(self, aircraft: Aircraft, options: VortexLatticeOptions) -> VortexLatticeOptions:
+        n_chord, n_span = mesh_counts(aircraft, options, per_strip=1)
+        return options.replace(n_chord=n_chord, n_span=n_span, panels=None)
+
+    def build_solver(self, aircraft: Aircraft, condition: FlightCondition,
+                     options: VortexLatticeOptions) -> VortexLatticeSolver:
+        lattice = vortex_lattice(aircraft, options.n_chord, options.n_span,
+                                 dict(condition.deflections))
+        check_system_size(lattice.n_panels, f"panels of the mesh (n_chord {options.n_chord}, "
+                                            f"n_span {options.n_span})")
+        profile = profile_drag(aircraft, condition, None, options.viscous,
+                               lattice.corners[..., 2].mean())
+        return VortexLatticeSolver(aircraft, lattice, condition.M, options, profile)
+
+
+FIDELITY = VortexLattice()
