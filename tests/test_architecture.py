@@ -109,3 +109,14 @@ def test_data_flows_one_way(name):
     upstream = sorted(m for m in import_graph()[name]
                       if m != "tailless" and layer(m) > layer(name))
     assert upstream == [], f"{name} imports from a later layer: {upstream}"
+
+
+def test_the_report_draws_from_stored_results_and_g_is_one_constant():
+    # the report renders the stored mesh of the Table 2 solve: it meshes nothing itself
+    graph = import_graph()
+    assert not {"tailless.geometry.meshing", "tailless.aero.solve"} & \
+        graph["tailless.report.study_report"]
+    # standard gravity is written once (conditions.G0); everything else imports it
+    literal = [str(p.relative_to(ROOT)) for p in ROOT.rglob("*.py")
+               if "9.80665" in p.read_text() and p.name != "conditions.py"]
+    assert literal == []

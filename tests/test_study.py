@@ -1,7 +1,7 @@
 """The study layer: results store, reuse, resume after Ctrl-C and SIGKILL, executors giving
 identical results, and the report (loaded in headless Chromium when one is installed)."""
 
-import copy
+import dataclasses
 import json
 import math
 import os
@@ -12,12 +12,14 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 import tailless as tl
 from tailless.study import executor
 from tailless.study.cases import Case, run_case
 from tailless.study.executor import run_cases
+from tailless.study.paper import SweepPoint
 from tailless.study.store import ResultsStore
 
 ICE = tl.ice101()
@@ -26,13 +28,14 @@ DATA = ICE.to_file_dict()
 
 def strip(results):
     """Results without their timings (which differ from run to run)."""
-    return json.dumps({k: {**v, "timings": None} for k, v in results.items()}, sort_keys=True)
+    return json.dumps({k.label: {**v, "timings": None} for k, v in results.items()},
+                      sort_keys=True)
 
 
 def small_cases(n=6):
-    return [Case.make("solve", f"alpha {a}", tl.FlightCondition(mach=0.3, alpha=tl.deg(a),
-                                                                altitude=0.0), "vlm",
-                      n_chord=6, n_span=6) for a in range(n)]
+    return [Case.make(SweepPoint(a), "solve", tl.FlightCondition(mach=0.3, alpha=tl.deg(a),
+                                                                 altitude=0.0), "vlm",
+                      {"n_chord": 6, "n_span": 6}) for a in range(n)]
 
 
 def test_store_round_trip_and_atomic_rows(tmp_path):
@@ -49,7 +52,7 @@ def test_keys_depend_on_everything_that_matters():
     assert a.key(DATA) != b.key(DATA)
     other = ICE.model_copy(update={"cdp": 0.01}).to_file_dict()
     assert a.key(DATA) != a.key(other)
-    relabelled = Case(a.kind, "another label", a.condition, a.fidelity, a.options)
+    relabelled = Case(SweepPoint(99.0), a.kind, a.condition, a.fidelity, a.options)
     assert relabelled.key(DATA) == a.key(DATA)
 
 
@@ -206,9 +209,25 @@ def test_report_files(report):
     assert "Caveats at this fidelity:" in text
     assert all(f"{c}_left, {c}_right: potential flow" in text for c in ("amt", "ssd"))
     assert "Solver warning" not in text     # the ICE 101 meets no wake and no other surface
-    assert set(result["dynamics"]) == {"trim", "climb", "sideslip", "our trim"}
+    assert set(result.analyses) == {"trim", "climb", "sideslip", "our trim"}
     data = json.loads((out / "results.json").read_text())
     assert data["trim"]["feasible"]
+
+
+def test_a_stored_solve_keeps_its_surface(tmp_path):
+    # the Table 2 record keeps the mesh and Cp, so the report draws the surface it was solved
+    # on; the JSON round trip gives the same numbers to the last bit
+    from tailless.study.records import SolveRecord
+    res = tl.solve(ICE, tl.FlightCondition(mach=0.3, alpha=0.05, altitude=0.0), "panel",
+                   n_chord=6, n_span=6)
+    back = SolveRecord.from_dict(json.loads(json.dumps(SolveRecord.of(res, True).to_dict())))
+    assert np.array_equal(back.mesh.nodes, res.mesh.nodes)
+    assert np.array_equal(back.mesh.panels, res.mesh.panels)
+    assert np.array_equal(back.mesh.normals, res.mesh.normals)
+    assert np.array_equal(back.cp, res.surface["cp"]) and back.coefficients == res.coefficients
+    assert back.diagnostics == res.diagnostics
+    assert "mesh" not in SolveRecord.of(res, True).to_dict(with_mesh=False)
+    assert SolveRecord.of(res).mesh is None
 
 
 def test_report_mesh_check(report, tmp_path):
@@ -217,13 +236,12 @@ def test_report_mesh_check(report, tmp_path):
     from tailless.aero.panel.checks import lift_gap_warning
     from tailless.report.study_report import write_study_report
     _, result = report
-    study = copy.deepcopy(result)
-    study["fidelity"] = "panel"
+    sweep = dict(result.sweep)
     for alpha, gap in ((8, 0.02), (10, 0.09), (12, -0.12)):
         flags = lift_gap_warning(gap, 0.5 * (1 + gap), 0.5, math.radians(alpha))
-        diagnostics = study["results"][f"sweep alpha {alpha}"]["diagnostics"]
-        diagnostics["checks"]["lift_gap"] = gap
-        diagnostics["warnings"] = [w.to_dict() for w in flags]
+        sweep[alpha] = dataclasses.replace(sweep[alpha], diagnostics=tl.Diagnostics(
+            checks={"lift_gap": gap}, warnings=tuple(flags)))
+    study = dataclasses.replace(result, fidelity="panel", sweep=sweep)
     text = (write_study_report(study, tmp_path).parent / "report.md").read_text()
     assert ("Mesh check: 2 of 3 solves" in text and
             "sweep alpha 12 (-12.0 %), sweep alpha 10 (+9.0 %)." in text)
@@ -235,20 +253,21 @@ def test_report_fidelity_cross_check(report, tmp_path):
     from tailless.report.study_report import write_study_report
     from tailless.study.paper import condition
     page, result = report
-    check, ours = result["cross_check"], result["dynamics"]["trim"]["derivatives"]
+    check, ours = result.cross_check, result.derivative_sets["trim"]
     direct = tl.derivatives(ICE, condition(1.63), "panel", controls=(),
                             **tl.get_fidelity("panel").study_resolution["quick"])
-    assert check["fidelity"] == "panel"
-    assert check["derivatives"]["Cl_beta"] == pytest.approx(direct["Cl_beta"], rel=1e-9)
+    assert check.fidelity == "panel"
+    assert check.derivatives["Cl_beta"] == pytest.approx(direct["Cl_beta"], rel=1e-9)
     # the two methods agree on the dihedral effect once the lattice loads its trailing legs
     # (measured on these quick meshes: -0.0254 vlm, -0.0236 panel, the coarse panel mesh 7 %
     # short; -0.0180 without the legs; at the default meshes -0.0258 and -0.0260)
-    assert ours["Cl_beta"] == pytest.approx(check["derivatives"]["Cl_beta"], rel=0.1)
+    assert ours["Cl_beta"] == pytest.approx(check.derivatives["Cl_beta"], rel=0.1)
     rows = (page.parent / "fidelity_cross_check.csv").read_text().splitlines()
     assert rows[0] == "derivative,vlm,panel,panel - vlm,% of the larger" and len(rows) == 12
     # where the other method refuses the aircraft, the report says why and goes on
-    study = copy.deepcopy(result)
-    study["cross_check"] = {"fidelity": "panel", "error": "no panels here"}
+    from tailless.study.run import CrossCheckResult
+    study = dataclasses.replace(result, cross_check=CrossCheckResult("panel",
+                                                                     error="no panels here"))
     text = (write_study_report(study, tmp_path).parent / "report.md").read_text()
     assert "the panel method could not run on this aircraft (no panels here)" in text
 
@@ -263,7 +282,7 @@ def test_eigenvalue_map_frames_every_root_with_the_categorys_bounds():
     modes = [Mode("short period", -4.97513 + 0j, np.ones(4), "x", partner=-3.03584 + 0j),
              Mode("Dutch roll", 0.03 + 3.2j, np.ones(5), "x"), Mode("spiral", 1.4 + 0j,
                                                                    np.ones(5), "x")]
-    fig = _eigenvalue_map({"trim": {"modes": modes}}, "B")
+    fig = _eigenvalue_map({"trim": modes}, "B")
     ax = fig.axes[0]
     (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
     assert x0 < -4.97513 and x1 > 1.4 and y0 < -3.2 and y1 > 3.2
@@ -315,12 +334,12 @@ def test_study_of_a_users_aircraft(tmp_path):
     plane = parse_avl(fin_on_wing).model_copy(update={"mass": tl.MassProperties(
         mass=2500.0, Ixx=9000.0, Iyy=6000.0, Izz=14000.0, cg=(0.25, 0.0, 0.0))})
     result = run_study(plane, tmp_path, "vlm", workers=1, quick=True, show_progress=False)
-    assert result["trim"]["feasible"] and set(result["trim"]["deflections"]) == {"flap"}
+    assert result.trim.feasible and set(result.trim.deflections) == {"flap"}
     # the derivatives at our trim carry its flap deflection, so their lift is the weight's (the
     # flap left at 0 gave CL 1.294 against the 0.3556 the weight needs)
-    ours = result["dynamics"]["our trim"]
-    assert ours["derivatives"].base["CL"] == pytest.approx(ours["linear"].info["C_W"], rel=1e-5)
-    assert ours["linear"].info["warnings"] == []
+    ours = result.analyses["our trim"]
+    assert ours.derivatives.base["CL"] == pytest.approx(ours.linear.info["C_W"], rel=1e-5)
+    assert ours.linear.info["warnings"] == []
     page = write_study_report(result, tmp_path)
     assert "flap" in (tmp_path / "trim.csv").read_text() and page.exists()
     # the panel cross-check finds the fin's root inside the wing, and the report says so

@@ -24,6 +24,7 @@ from .aero.vlm.options import VortexLatticeOptions
 from .conditions import FlightCondition, isa
 from .derivatives.compute import derivatives, step_study
 from .derivatives.table import StabilityDerivatives
+from .dynamics.analysis import FlightAnalysis, analyse
 from .dynamics.handling import handling_qualities
 from .dynamics.linear import LinearModel, linearize
 from .dynamics.modes import Mode, ModeSet, modes
@@ -48,7 +49,8 @@ __all__ = [
     "AeroResult", "Capabilities", "Coefficients", "Diagnostics", "Fidelity", "FlightCondition",
     "PanelOptions", "Solver", "SolverOptions", "SolverWarning", "VortexLatticeOptions",
     "fidelities", "get_fidelity", "isa", "register_fidelity", "solve",
-    "LinearModel", "Mode", "ModeSet", "StabilityDerivatives", "derivatives",
+    "FlightAnalysis", "LinearModel", "Mode", "ModeSet", "StabilityDerivatives", "analyse",
+    "derivatives",
     "handling_qualities", "linearize", "modes", "sideslip_trim", "static_stability",
     "step_study", "trim",
     "Aircraft", "Airfoil", "ConstrainedPolynomial", "ControlSurface", "EdgeSet",

@@ -22,9 +22,8 @@ from rich.table import Table
 from .aero.registry import fidelities
 from .aero.solve import solve as solve_case
 from .derivatives.compute import derivatives as compute_derivatives
-from .dynamics.handling import check_category, handling_qualities
-from .dynamics.linear import linearize
-from .dynamics.static import static_stability
+from .dynamics.analysis import analyse
+from .dynamics.handling import check_category
 from .dynamics.trim import symmetric_pitch_controls
 from .dynamics.trim import trim as trim_aircraft
 from .conditions import FlightCondition
@@ -460,27 +459,24 @@ def modes(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vlm",
             err_console.print(f"trimmed: alpha {to_deg(result.alpha):+.4f} deg, " + ", ".join(
                 f"{k} {to_deg(v):+.4f} deg" for k, v in result.deflections.items()))
         der = _derivatives_at(ac, cond, fidelity, method, settings)
-        lin = linearize(der, ac.mass, cond, gamma=deg(gamma))
-        found = lin.modes()
-        static = static_stability(der, cg_x=ac.mass.cg[0])
-        n_alpha = cond.dynamic_pressure * ac.reference.area * der["CL_alpha"] / (
-            ac.mass.mass * 9.80665)
-        verdicts = handling_qualities(found, category, n_alpha=n_alpha)
+        found = analyse(der, ac.mass, cond, gamma=deg(gamma), category=category)
+        static = found.static
         if as_json:
-            print(json.dumps({"modes": [m.row() for m in found],
+            print(json.dumps({"modes": [m.row() for m in found.modes],
                               "static": [c.__dict__ for c in static.criteria],
                               "neutral_point_x": static.neutral_point_x,
                               "static_margin": static.static_margin,
-                              "handling_qualities": [v.__dict__ for v in verdicts],
-                              "A_longitudinal": lin.longitudinal.A.tolist(),
-                              "A_lateral": lin.lateral.A.tolist()}, indent=2, default=str))
+                              "handling_qualities": [v.__dict__ for v in found.handling],
+                              "A_longitudinal": found.linear.longitudinal.A.tolist(),
+                              "A_lateral": found.linear.lateral.A.tolist()}, indent=2,
+                             default=str))
             return
-        print(found.table())
+        print(found.modes.table())
         print()
         print(static.table())
         print()
         print(f"MIL-F-8785C, Class IV, category {category}:")
-        for v in verdicts:
+        for v in found.handling:
             print(v)
     _run(body)
 
@@ -554,9 +550,8 @@ def study(aircraft: AircraftOption = "ice101",
         result = run_study(ac, out, fidelity, workers, scheduler, quick, True, category,
                            **_given(settings))
         page = write_study_report(result, out)
-        reused = result["reused"]
-        console.print(f"{result['cases']} cases ({reused} from the store) in "
-                      f"{result['elapsed_s']:.1f} s; report: {page}")
+        console.print(f"{result.cases} cases ({result.reused} from the store) in "
+                      f"{result.elapsed_s:.1f} s; report: {page}")
     _run(body)
 
 

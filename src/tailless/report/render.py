@@ -45,8 +45,10 @@ def render_mesh(mesh: SurfaceMesh, path: str | Path, values=None, label: str = "
     top.set_ylabel("x [m] (aft)")
     top.set_title("upper surface, top view")
     ax = fig.add_subplot(1, 2, 2, projection="3d")
+    # the limits are set below: matplotlib 3.11 autoscales a ragged (quads and triangles)
+    # collection over its uninitialized padding, which can give infinite limits
     ax.add_collection3d(Poly3DCollection(polys, facecolors=colours, edgecolors="k",
-                                         linewidths=0.1))
+                                         linewidths=0.1), autolim=False)
     lo, hi = mesh.nodes.min(axis=0), mesh.nodes.max(axis=0)
     centre, half = 0.5 * (lo + hi), 0.5 * (hi - lo).max()
     ax.set_xlim(centre[0] - half, centre[0] + half)

@@ -20,10 +20,11 @@ from ..aero.registry import get_fidelity  # noqa: E402
 from ..derivatives.compute import control_caveats  # noqa: E402
 from ..dynamics.handling import DUTCH_ROLL, SP_ZETA  # noqa: E402
 from ..io.mesh_files import write_mesh  # noqa: E402
-from ..geometry.meshing import panel_mesh  # noqa: E402
 from ..study.paper import (CROSS_CHECK, DERIVATIVE_SWEEP_DEG, EFFECTOR_DEFLECTION_DEG,  # noqa: E402
                            EFFECTORS, PAPER, PAPER_CONDITIONS, SWEEP_DEG, TABLE2_ALPHA,
-                           is_paper_aircraft)
+                           DerivativeSet, DerivativeSweepPoint, EffectorPoint, SweepPoint,
+                           Table2Point, is_paper_aircraft)
+from ..study.run import StudyResult  # noqa: E402
 from ..tables import write_csv  # noqa: E402
 from .render import render_mesh  # noqa: E402
 
@@ -113,19 +114,13 @@ def _body(record_base: dict, alpha_deg: float) -> dict:
     return {"CA": -cx, "CN": -cz, "Cm": record_base["Cm"]}
 
 
-def _warnings(record: dict) -> list[dict]:
-    """The typed warnings (as stored) of a solve or derivative record."""
-    return record.get("diagnostics", {}).get("warnings", []) + record.get("warnings", [])
-
-
-def _solver_warnings(rep: Report, results: dict) -> None:
+def _solver_warnings(rep: Report, warnings_by_case: dict[str, tuple]) -> None:
     """The solvers' geometry warnings (wakes through surfaces, overlapping components, surfaces
     in a wake plane), each once with the cases that carried it; not the lift gaps (the mesh
     check) nor the control caveats (written with the control derivatives)."""
     seen: dict[str, list[str]] = {}
-    for label, record in results.items():
-        said = [w["message"] for w in _warnings(record)
-                if w["code"] not in ("lift_gap", "control_caveat")]
+    for label, warnings in warnings_by_case.items():
+        said = [w.message for w in warnings if w.code not in ("lift_gap", "control_caveat")]
         for text in dict.fromkeys(said):
             seen.setdefault(text, []).append(label)
     for text, labels in seen.items():
@@ -134,28 +129,27 @@ def _solver_warnings(rep: Report, results: dict) -> None:
         rep.text(f"Solver warning ({len(labels)} case(s): {where}): {text}.")
 
 
-def write_study_report(study: dict, out: str | Path) -> Path:
+def write_study_report(study: StudyResult, out: str | Path) -> Path:
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    ac, fid, res = study["aircraft"], study["fidelity"], study["results"]
-    t2 = res["table 2"]
-    panels = t2["settings"]["panels"]
+    ac, fid, t2 = study.aircraft, study.fidelity, study.table2
+    panels = t2.settings["panels"]
     mesh_words = f"{fid} method, {panels} {_elements(fid)}"
     rep = Report(out, f"tailless study: {ac.name}, {mesh_words}")
     paper = is_paper_aircraft(ac)
     rep.text(f"Park et al. (2017) study repeated with tailless: SARL atmosphere (M 0.3, "
-             f"rho 1.10557 kg/m^3, T 287.371 K), {study['cases']} cases, "
-             f"{study['elapsed_s']:.1f} s. Coefficients in DESIGN.md conventions, moments "
-             f"about the c.g., {ac.reference.point} m. " +
+             f"rho 1.10557 kg/m^3, T 287.371 K), {study.cases} cases, "
+             f"{study.elapsed_s:.1f} s. Coefficients in the conventions of "
+             f"docs/conventions.md, moments about the c.g., {ac.reference.point} m. " +
              ("The paper's aircraft has its blended body; the built-in ICE 101 is a documented "
               "wing-only model, so differences are expected." if paper else
               f"The paper's numbers are its ICE 101's, not {ac.name}'s: they are left out, "
               "and its conditions are the paper's, not this aircraft's flight envelope."))
-    gaps = {k: r["diagnostics"]["checks"]["lift_gap"] for k, r in res.items()
-            if "lift_gap" in r.get("diagnostics", {}).get("checks", {})}
+    solves = {case.label: r for case, r in _solves(study).items()}
+    gaps = {k: r.diagnostics.checks["lift_gap"] for k, r in solves.items()
+            if "lift_gap" in r.diagnostics.checks}
     if gaps:
-        flagged = sorted((k for k in gaps
-                          if any(w["code"] == "lift_gap" for w in _warnings(res[k]))),
+        flagged = sorted((k for k in gaps if solves[k].diagnostics.has("lift_gap")),
                          key=lambda k: -abs(gaps[k]))
         listed = ", ".join(f"{k} ({100 * gaps[k]:+.1f} %)" for k in flagged[:6])
         more = f" and {len(flagged) - 6} more" if len(flagged) > 6 else ""
@@ -166,26 +160,22 @@ def write_study_report(study: dict, out: str | Path) -> Path:
                   "edges and deflected controls need finer panels): refine it before trusting "
                   "those numbers."
                   if flagged else "."))
-    records = dict(res)
-    if "derivatives" in study["cross_check"]:
-        records[f"{study['cross_check']['fidelity']} cross-check"] = {
-            "warnings": [w.to_dict() for w in study["cross_check"]["derivatives"].warnings]}
-    _solver_warnings(rep, records)
+    _solver_warnings(rep, _case_warnings(study))
 
     rep.heading("Forces and moments")
-    c = t2["coefficients"]
-    rows = [[f"tailless {fid}", c["CN"], c["CA"], c["Cm"]]] + \
+    c = t2.coefficients
+    rows = [[f"tailless {fid}", c.CN, c.CA, c.Cm]] + \
         [[f"Park et al. {k}", v["CN"], v["CA"], "-"] for k, v in PAPER["table2"].items()
          if paper]
     rep.table("table2", f"Paper Table 2: M 0.3, alpha {TABLE2_ALPHA} deg",
               ["method", "CN", "CA", "Cm"], rows)
-    sweep = [res[f"sweep alpha {a:g}"]["coefficients"] for a in SWEEP_DEG]
+    sweep = [study.sweep[a].coefficients for a in SWEEP_DEG]
     rep.table("alpha_sweep", "alpha sweep", ["alpha deg", "CN", "CA", "Cm", "CL", "CD"],
-              [[a, s["CN"], s["CA"], s["Cm"], s["CL"], s["CD"]] for a, s in
-               zip(SWEEP_DEG, sweep)])
+              [[a, s.CN, s.CA, s.Cm, s.CL, s.CD] for a, s in zip(SWEEP_DEG, sweep)])
     fig, axes = plt.subplots(1, 3, figsize=(14, 4))
     for ax, key in zip(axes, ("CN", "CA", "Cm")):
-        ax.plot(SWEEP_DEG, [s[key] for s in sweep], "o-", ms=3, label=f"tailless {fid}")
+        ax.plot(SWEEP_DEG, [getattr(s, key) for s in sweep], "o-", ms=3,
+                label=f"tailless {fid}")
         if key in ("CN", "CA") and paper:
             for name, vals in PAPER["table2"].items():
                 ax.plot([TABLE2_ALPHA], [vals[key]], "*", ms=9, label=f"Park et al. {name}")
@@ -196,29 +186,29 @@ def write_study_report(study: dict, out: str | Path) -> Path:
     rep.figure(fig, "fig_alpha_sweep", f"CN, CA, Cm against alpha (paper Fig. 22 quantities), "
                f"{mesh_words}, M 0.3, beta 0" + ("; stars: the paper's Table 2" if paper
                                                   else ""))
-    if "loading" in t2:
-        _loading_figure(rep, t2["loading"], mesh_words)
+    if t2.loading is not None:
+        _loading_figure(rep, t2.loading, mesh_words)
 
     rep.heading("Stability derivatives")
-    dyn = study["dynamics"]
+    dyn = study.analyses
     names = ["CL_alpha", "CD_alpha", "Cm_alpha", "CL_q", "Cm_q", "Cm_u", "CY_beta", "Cl_beta",
              "Cn_beta", "Cl_p", "Cn_p", "Cl_r", "Cn_r", "CY_p", "CY_r"]
     rep.text("The paper's Tables 8, 10 and 11 print derivatives whose units and signs cannot be "
-             "read back reliably from its text (e.g. dCN/dalpha = -0.038 at trim); METHOD.md "
-             "treats them as context, so they are not set beside ours here.")
+             "read back reliably from its text (e.g. dCN/dalpha = -0.038 at trim), so they are "
+             "not set beside ours here.")
     rep.table("derivatives", "Derivatives at each condition (stability axes, per rad and per "
               "unit p^ q^ r^)", ["derivative"] + list(dyn),
-              [[n] + [d["derivatives"][n] for d in dyn.values()] for n in names])
+              [[n] + [d.derivatives[n] for d in dyn.values()] for n in names])
     controls = ac.control_names
     rep.table("control_derivatives", "Control derivatives (per rad) at each condition",
               ["derivative"] + list(dyn),
-              [[f"{k}_{ctl}"] + [d["derivatives"][f"{k}_{ctl}"] for d in dyn.values()]
+              [[f"{k}_{ctl}"] + [d.derivatives[f"{k}_{ctl}"] for d in dyn.values()]
                for ctl in controls for k in ("CL", "Cm", "Cl", "Cn")])
     caveats = control_caveats(ac, controls)
     if caveats:
         rep.text("Caveats at this fidelity: " + "; ".join(w.message for w in caveats) + ".")
     _cross_check_table(rep, study)
-    sweep_der = [res[f"derivative sweep alpha {a:g}"]["stability"] for a in DERIVATIVE_SWEEP_DEG]
+    sweep_der = [study.derivative_sweep[a] for a in DERIVATIVE_SWEEP_DEG]
     fig, axes = plt.subplots(2, 3, figsize=(14, 7))
     for ax, name in zip(axes.ravel(), ("CL_alpha", "Cm_alpha", "Cm_q", "Cl_beta", "Cn_beta",
                                        "Cl_p")):
@@ -234,27 +224,28 @@ def write_study_report(study: dict, out: str | Path) -> Path:
         rep.text("This aircraft has none of the paper's effectors (amt_right, dlef_right, "
                  "ssd_right): no control-effectiveness sweep.")
     else:
-        _effector_figure(rep, res, present, mesh_words)
+        _effector_figure(rep, study, present, mesh_words)
 
     rep.heading("Trim, static stability, modes and handling qualities")
-    trim = study["trim"]
+    trim = study.trim
     rep.table("trim", "Trim of the aircraft mass at M 0.3 (symmetric pitch controls)",
               ["feasible", "alpha deg", "pitch controls deg", "CL", "Cm", "reason"],
-              [[trim["feasible"], math.degrees(trim["alpha"]),
-                ", ".join(f"{k} {math.degrees(v):.3f}" for k, v in trim["deflections"].items())
-                or "-", trim["CL"], trim["Cm"], trim["reason"] or "-"]])
+              [[trim.feasible, math.degrees(trim.alpha),
+                ", ".join(f"{k} {math.degrees(v):.3f}" for k, v in trim.deflections.items())
+                or "-", trim.CL, trim.Cm, trim.reason or "-"]])
     rows = []
     for name in ("trim", "climb"):
         d = dyn[name]
-        ours = _body(res[f"derivatives {name}"]["base"], d["alpha_deg"])
+        alpha_deg = math.degrees(d.condition.alpha)
+        ours = _body(d.derivatives.base, alpha_deg)
         theirs = PAPER["table7_trim_rans" if name == "trim" else "table9_climb_rans"]
-        rows.append([f"{name} (alpha {d['alpha_deg']} deg) tailless", ours["CA"], ours["CN"],
+        rows.append([f"{name} (alpha {alpha_deg} deg) tailless", ours["CA"], ours["CN"],
                      ours["Cm"]])
         if paper:
             rows.append([f"{name} Park et al. RANS", theirs["CA"], theirs["CN"], theirs["Cm"]])
     rep.table("tables7_9", "Paper Tables 7 and 9: coefficients at trim and climb",
               ["case", "CA", "CN", "Cm"], rows)
-    st = dyn["trim"]["static"]
+    st = dyn["trim"].static
     rep.table("table6", "Paper Table 6: longitudinal static criteria at trim (alpha 1.63 deg)",
               ["method", "Cm at zero lift", "dCm/dalpha per rad", "dCm/dalpha per deg"],
               [[f"tailless {fid}", st.criteria[0].value, st.criteria[1].value,
@@ -264,22 +255,22 @@ def write_study_report(study: dict, out: str | Path) -> Path:
     rep.table("static", "Static criteria (Sec. II.C) and neutral point",
               ["condition", "criterion", "value", "requirement", "verdict"],
               [[n, c.name, c.value, c.requirement, "met" if c.satisfied else "NOT met"]
-               for n, d in dyn.items() for c in d["static"].criteria] +
-              [[n, "neutral point x [m]", d["static"].neutral_point_x, "", ""] for n, d in
+               for n, d in dyn.items() for c in d.static.criteria] +
+              [[n, "neutral point x [m]", d.static.neutral_point_x, "", ""] for n, d in
                dyn.items()] +
-              [[n, "static margin [MAC]", d["static"].static_margin, "> 0",
-                "stable" if d["static"].static_margin > 0 else "unstable"] for n, d in
+              [[n, "static margin [MAC]", d.static.static_margin, "> 0",
+                "stable" if d.static.static_margin > 0 else "unstable"] for n, d in
                dyn.items()])
     rows = []
     for n, d in dyn.items():
-        for m in d["modes"]:
+        for m in d.modes:
             rows.append([n, m.name, f"{m.eigenvalue.real:+.5f}{m.eigenvalue.imag:+.5f}j",
                          m.damping_ratio, m.natural_frequency, m.period,
                          m.time_to_half_or_double, "yes" if m.stable else
                          ("neutral" if m.neutral else "no"), m.note])
     rep.text("Linear models in level flight. The paper gives no mass, so at its three conditions "
              "the mass and inertias are scaled so that weight equals lift there (masses: " +
-             ", ".join(f"{n} {d['mass']:.0f} kg" for n, d in dyn.items()) + "); 'our trim' "
+             ", ".join(f"{n} {d.mass.mass:.0f} kg" for n, d in dyn.items()) + "); 'our trim' "
              "uses the aircraft's own mass at its trimmed alpha. Moments about the c.g.; the "
              "thrust, along x through the c.g., balances the drag and does not change with "
              "speed (so the drag damps the phugoid, as in AVL's eigenmodes).")
@@ -289,35 +280,56 @@ def write_study_report(study: dict, out: str | Path) -> Path:
     if paper:
         rep.table("paper_modes", "Modes reported by Park et al. (RANS derivatives; no mass "
                   "given)", ["condition", "reported"], [[k, v] for k, v in PAPER["modes"].items()])
-    rep.table("handling", f"MIL-F-8785C Class IV, category {study['category']}",
+    rep.table("handling", f"MIL-F-8785C Class IV, category {study.category}",
               ["condition", "item", "value", "level", "bound"],
               [[n, v.item, v.value, v.level if v.level is not None else "-", v.bound]
-               for n, d in dyn.items() for v in d["handling"]])
-    rep.figure(_eigenvalue_map(dyn, study["category"]), "fig_eigenvalues",
-               f"Eigenvalue map with MIL-F-8785C Class IV category {study['category']} Level-1 "
+               for n, d in dyn.items() for v in d.handling])
+    rep.figure(_eigenvalue_map({n: d.modes for n, d in dyn.items()}, study.category),
+               "fig_eigenvalues",
+               f"Eigenvalue map with MIL-F-8785C Class IV category {study.category} Level-1 "
                f"boundaries (short period and Dutch roll damping, Dutch roll zeta wn), "
                f"{mesh_words}")
-    if "cp" in t2:
-        mesh = panel_mesh(ac, t2["settings"]["n_chord"], t2["settings"]["n_span"])
-        cp = np.array(t2["cp"])
-        write_mesh(mesh, out / "surface_cp.vtp", {"Cp": cp})
-        path = render_mesh(mesh, out / "fig_cp_tmp.png", cp, "Cp",
+    if t2.mesh is not None:
+        write_mesh(t2.mesh, out / "surface_cp.vtp", {"Cp": t2.cp})
+        path = render_mesh(t2.mesh, out / "fig_cp_tmp.png", t2.cp, "Cp",
                            f"Cp, panel method, {panels} panels, M 0.3, alpha {TABLE2_ALPHA} deg")
         path.rename(out / "fig_cp.png")
         rep.blocks.append(("figure", ("fig_cp", f"The aircraft coloured by Cp at alpha "
                                                 f"{TABLE2_ALPHA} deg, {mesh_words} (also "
                                                 "surface_cp.vtp for ParaView)")))
-    summary = {"aircraft": ac.name, "fidelity": fid, "resolution": study["resolution"],
-               "elapsed_s": study["elapsed_s"], "trim": trim, "cases": res,
-               "dynamics": {n: {"alpha_deg": d["alpha_deg"], "beta_deg": d["beta_deg"],
-                                "modes": [m.row() for m in d["modes"]],
-                                "A_longitudinal": d["linear"].longitudinal.A.tolist(),
-                                "A_lateral": d["linear"].lateral.A.tolist(),
-                                "handling": [v.__dict__ for v in d["handling"]]}
+    summary = {"aircraft": ac.name, "fidelity": fid, "options": study.options,
+               "elapsed_s": study.elapsed_s, "trim": trim.to_dict(),
+               "cases": {case.label: {k: v for k, v in record.items() if k != "mesh"}
+                         for case, record in study.records.items()},
+               "dynamics": {n: {"alpha_deg": math.degrees(d.condition.alpha),
+                                "beta_deg": math.degrees(d.condition.beta),
+                                "modes": [m.row() for m in d.modes],
+                                "A_longitudinal": d.linear.longitudinal.A.tolist(),
+                                "A_lateral": d.linear.lateral.A.tolist(),
+                                "handling": [v.__dict__ for v in d.handling]}
                             for n, d in dyn.items()}}
     (out / "results.json").write_text(json.dumps(summary, indent=1, default=str))
     rep.write()
     return out / "index.html"
+
+
+def _solves(study: StudyResult) -> dict:
+    """The study's solves by case: the sweep, Table 2 and the effector solves."""
+    return {**{SweepPoint(a): r for a, r in study.sweep.items()}, Table2Point(): study.table2,
+            **{EffectorPoint(e, a): r for (e, a), r in study.effectors.items()}}
+
+
+def _case_warnings(study: StudyResult) -> dict[str, tuple]:
+    """Every case's typed warnings by its label (solves, derivative sets, the derivative
+    sweep, the cross-check)."""
+    out = {case.label: r.diagnostics.warnings for case, r in _solves(study).items()}
+    out.update({DerivativeSet(n).label: d.warnings for n, d in study.derivative_sets.items()})
+    out.update({DerivativeSweepPoint(a).label: d.warnings
+                for a, d in study.derivative_sweep.items()})
+    check = study.cross_check
+    if check.derivatives is not None:
+        out[f"{check.fidelity} cross-check"] = check.derivatives.warnings
+    return out
 
 
 def _elements(fidelity: str) -> str:
@@ -329,15 +341,15 @@ CROSS_CHECK_DERIVATIVES = ("CL_alpha", "Cm_alpha", "CL_q", "Cm_q", "CY_beta", "C
                            "Cn_beta", "Cl_p", "Cn_p", "Cl_r", "Cn_r")
 
 
-def _cross_check_table(rep: Report, study: dict) -> None:
+def _cross_check_table(rep: Report, study: StudyResult) -> None:
     """The study's flow derivatives at the paper's trim beside the other fidelity's."""
-    fid, check = study["fidelity"], study["cross_check"]
-    other, alpha = check["fidelity"], PAPER_CONDITIONS[CROSS_CHECK][0]
-    if "error" in check:
+    fid, check = study.fidelity, study.cross_check
+    other, alpha = check.fidelity, PAPER_CONDITIONS[CROSS_CHECK][0]
+    if check.derivatives is None:
         rep.text(f"Fidelity cross-check: the {other} method could not run on this aircraft "
-                 f"({check['error']}).")
+                 f"({check.error}).")
         return
-    ours, theirs = study["dynamics"][CROSS_CHECK]["derivatives"], check["derivatives"]
+    ours, theirs = study.derivative_sets[CROSS_CHECK], check.derivatives
     rows = []
     for n in CROSS_CHECK_DERIVATIVES:
         larger = max(abs(ours[n]), abs(theirs[n]))
@@ -345,7 +357,7 @@ def _cross_check_table(rep: Report, study: dict) -> None:
                      100 * (theirs[n] - ours[n]) / larger if larger else 0.0])
     rep.table("fidelity_cross_check", f"Fidelity cross-check at the paper's trim (alpha "
               f"{alpha} deg): the study's {fid} method beside the {other} method "
-              f"({check['panels']} {_elements(other)})",
+              f"({check.panels} {_elements(other)})",
               ["derivative", fid, other, f"{other} - {fid}", "% of the larger"], rows)
     rep.text("The two potential-flow methods model different surfaces and converge "
              "differently. The panel method has the sections' thickness, so its sideslip "
@@ -373,15 +385,16 @@ def _loading_figure(rep: Report, loading: dict, mesh_words: str) -> None:
                "stalls first")
 
 
-def _effector_figure(rep: Report, res: dict, effectors: list, mesh_words: str) -> None:
+def _effector_figure(rep: Report, study: StudyResult, effectors: list, mesh_words: str) -> None:
     """Change of CL, Cm, Cl, Cn for the 30-deg effector deflections against alpha."""
     fig, axes = plt.subplots(1, 4, figsize=(16, 4))
     for effector in effectors:
         deltas = []
         for a in DERIVATIVE_SWEEP_DEG:
-            on = res[f"{effector} {EFFECTOR_DEFLECTION_DEG:g} alpha {a:g}"]["coefficients"]
-            off = res[f"sweep alpha {a:g}"]["coefficients"]
-            deltas.append({k: on[k] - off[k] for k in ("CL", "Cm", "Cl", "Cn")})
+            on = study.effectors[(effector, a)].coefficients
+            off = study.sweep[a].coefficients
+            deltas.append({k: getattr(on, k) - getattr(off, k) for k in ("CL", "Cm", "Cl",
+                                                                         "Cn")})
         for ax, key in zip(axes, ("CL", "Cm", "Cl", "Cn")):
             ax.plot(DERIVATIVE_SWEEP_DEG, [d[key] for d in deltas], "o-", ms=3, label=effector)
             ax.set_title(f"delta {key}")
@@ -394,15 +407,15 @@ def _effector_figure(rep: Report, res: dict, effectors: list, mesh_words: str) -
                f"{mesh_words} (potential flow: see the caveats under the control derivatives)")
 
 
-def _eigenvalue_map(dyn: dict, category: str):
-    """Every condition's eigenvalues (both roots of a split pair), framed to show them all,
-    with the category's Level-1 rays (short period and Dutch roll zeta) and Dutch roll
-    zeta wn line."""
+def _eigenvalue_map(modes: dict, category: str):
+    """Every condition's eigenvalues (``modes``: condition name -> its modes; both roots of a
+    split pair), framed to show them all, with the category's Level-1 rays (short period and
+    Dutch roll zeta) and Dutch roll zeta wn line."""
     fig, ax = plt.subplots(figsize=(8, 6))
     every = []
-    for n, d in dyn.items():
-        ev = [m.eigenvalue for m in d["modes"] if not m.neutral]
-        ev += [complex(m.partner) for m in d["modes"] if m.partner is not None]
+    for n, found in modes.items():
+        ev = [m.eigenvalue for m in found if not m.neutral]
+        ev += [complex(m.partner) for m in found if m.partner is not None]
         ev = np.array(ev + [e.conjugate() for e in ev if abs(e.imag) > 1e-12])
         every.extend(ev)
         ax.plot(ev.real, ev.imag, "o", label=n)

@@ -12,39 +12,64 @@ from __future__ import annotations
 
 import hashlib
 import json
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, fields
+from typing import ClassVar
 
 from ..conditions import FlightCondition
 from ..version import __version__
 from .fingerprint import code_fingerprint
 
 KINDS = ("solve", "derivatives", "trim")
+REQUESTS = {"solve": ("keep_surface",), "derivatives": ("controls",), "trim": ("pitch",)}
+
+
+@dataclass(frozen=True)
+class CaseId:
+    """What a case is within its study: a frozen (hashable) dataclass per kind of case, whose
+    ``LABEL`` formats its fields into the ``label`` people and the store read."""
+
+    LABEL: ClassVar[str]
+
+    @property
+    def label(self) -> str:
+        return self.LABEL.format(**{f.name: getattr(self, f.name) for f in fields(self)})
 
 
 @dataclass(frozen=True)
 class Case:
-    """kind: solve | derivatives | trim; label: a readable name; condition: the flight
-    condition in file form (degrees); fidelity; options: mesh and solver settings."""
+    """One unit of work: ``kind`` (solve | derivatives | trim), the ``condition`` in file form
+    (degrees), the ``fidelity``, its solver ``options``, and the ``request`` of the kind beyond
+    them (a solve's ``keep_surface``, the ``controls`` of a derivative set, a trim's ``pitch``
+    gains); ``id`` says what it is in its study and is not part of its key."""
 
+    id: CaseId
     kind: str
-    label: str
     condition: dict
     fidelity: str
     options: dict = field(default_factory=dict)
+    request: dict = field(default_factory=dict)
 
     @classmethod
-    def make(cls, kind: str, label: str, condition: FlightCondition, fidelity: str,
-             **options) -> "Case":
+    def make(cls, case_id: CaseId, kind: str, condition: FlightCondition, fidelity: str,
+             options: dict, **request) -> "Case":
         if kind not in KINDS:
             raise ValueError(f"case kind: got {kind!r}; expected one of {KINDS}")
-        return cls(kind, label, condition.to_file_dict(), fidelity, options)
+        unknown = set(request) - set(REQUESTS[kind])
+        if unknown:
+            raise ValueError(f"{kind} case: got {sorted(unknown)}; expected only "
+                             f"{REQUESTS[kind]}")
+        return cls(case_id, kind, condition.to_file_dict(), fidelity, dict(options), request)
+
+    @property
+    def label(self) -> str:
+        return self.id.label
 
     def flight_condition(self) -> FlightCondition:
         return FlightCondition(**self.condition)
 
     def key(self, aircraft_data: dict) -> str:
         payload = {"aircraft": aircraft_data, "case": {k: v for k, v in asdict(self).items()
-                                                       if k != "label"},
+                                                       if k != "id"},
                    "version": __version__, "code": code_fingerprint()}
         text = json.dumps(payload, sort_keys=True, default=float)
         return hashlib.sha256(text.encode()).hexdigest()
@@ -65,31 +90,18 @@ def _run_case(aircraft_data: dict, case: Case) -> dict:
     from ..derivatives.compute import derivatives
     from ..dynamics.trim import trim
     from ..io.files import aircraft_from_dict
+    from .records import SolveRecord, TrimRecord
 
     aircraft = aircraft_from_dict(dict(aircraft_data), source="study aircraft")
     cond = case.flight_condition()
-    opts = dict(case.options)
     if case.kind == "solve":
-        keep_surface = opts.pop("keep_surface", False)
-        res = solve(aircraft, cond, case.fidelity, **opts)
-        out = {"coefficients": res.coefficients.to_dict(), "CL_trefftz": res.loading.CL,
-               "settings": _plain(res.settings), "diagnostics": res.diagnostics.to_dict(),
-               "timings": res.timings}
-        if keep_surface:
-            out["loading"] = {k: getattr(res.loading, k).tolist() for k in ("y", "cl",
-                                                                            "c_cl_cref")}
-            if "cp" in res.surface:
-                out["cp"] = res.surface["cp"].tolist()
-        return out
+        res = solve(aircraft, cond, case.fidelity, **case.options)
+        return SolveRecord.of(res, case.request.get("keep_surface", False)).to_dict()
     if case.kind == "derivatives":
-        der = derivatives(aircraft, cond, case.fidelity, **opts)
+        der = derivatives(aircraft, cond, case.fidelity, controls=case.request.get("controls"),
+                          **case.options)
         return der.to_dict()
-    pitch = opts.pop("pitch")
-    result = trim(aircraft, cond, pitch=pitch, fidelity=case.fidelity, **opts)
-    return {"feasible": result.feasible, "reason": result.reason, "alpha": result.alpha,
-            "deflections": result.deflections, "CL": result.CL, "Cm": result.Cm,
-            "iterations": result.iterations}
+    result = trim(aircraft, cond, pitch=case.request["pitch"], fidelity=case.fidelity,
+                  **case.options)
+    return TrimRecord.of(result).to_dict()
 
-
-def _plain(d: dict) -> dict:
-    return json.loads(json.dumps(d, default=lambda v: v.item() if hasattr(v, "item") else str(v)))

@@ -8,27 +8,25 @@ from __future__ import annotations
 import multiprocessing
 import os
 from concurrent.futures import ProcessPoolExecutor, as_completed
-from typing import Callable
 
 from rich.progress import (BarColumn, MofNCompleteColumn, Progress, TextColumn,
                            TimeElapsedColumn, TimeRemainingColumn)
 
-from .cases import Case, run_case
+from .cases import Case, CaseId, run_case
 from .store import ResultsStore
 
 
 def run_cases(aircraft_data: dict, cases: list[Case], store: ResultsStore, workers: int = 2,
-              scheduler: str | None = None, show_progress: bool = True,
-              on_done: Callable[[Case], None] | None = None) -> dict[str, dict]:
-    """Results by case label; runs only what the store lacks."""
-    keys = {case.label: case.key(aircraft_data) for case in cases}
+              scheduler: str | None = None, show_progress: bool = True) -> dict[CaseId, dict]:
+    """Results (plain records) by case id; runs only what the store lacks."""
+    keys = {case.id: case.key(aircraft_data) for case in cases}
     results, todo = {}, []
     for case in cases:
-        stored = store.get(keys[case.label])
+        stored = store.get(keys[case.id])
         if stored is None:
             todo.append(case)
         else:
-            results[case.label] = stored
+            results[case.id] = stored
     columns = (TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
                TimeElapsedColumn(), TextColumn("remaining"), TimeRemainingColumn())
     with Progress(*columns, disable=not show_progress, transient=False) as bar:
@@ -36,11 +34,9 @@ def run_cases(aircraft_data: dict, cases: list[Case], store: ResultsStore, worke
                             completed=len(results))
 
         def finish(case, value):
-            store.put(keys[case.label], case.label, case.kind, value)
-            results[case.label] = value
+            store.put(keys[case.id], case.label, case.kind, value)
+            results[case.id] = value
             bar.advance(task)
-            if on_done:
-                on_done(case)
 
         if not todo:
             return results

@@ -17,12 +17,14 @@ condition's alpha, with the aircraft's mass and inertias scaled so that weight e
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
 from ..conditions import FlightCondition
 from ..units import deg
-from .cases import Case
+from .cases import Case, CaseId
+from .records import TrimRecord
 
 SARL = dict(mach=0.3, density=1.10557, temperature=287.371)
 PAPER_CONDITIONS = {"trim": (1.63, 0.0), "climb": (9.97, 0.0), "sideslip": (3.76, 5.0)}
@@ -62,52 +64,100 @@ def condition(alpha_deg: float, beta_deg: float = 0.0, **changes) -> FlightCondi
     return FlightCondition(alpha=deg(alpha_deg), beta=deg(beta_deg), **SARL, **changes)
 
 
-def derivative_conditions(trim: dict | None) -> dict[str, FlightCondition]:
-    """The conditions of the study's derivative sets: the paper's three, and 'our trim' at the
-    trim result ``trim`` (alpha [rad], deflections [rad]; None if infeasible)."""
+# -- the study's cases, by what they are ------------------------------------------------------
+@dataclass(frozen=True)
+class TrimCase(CaseId):
+    """The trim of the aircraft's mass at the paper's speed."""
+
+    LABEL = "trim of the aircraft mass"
+
+
+@dataclass(frozen=True)
+class SweepPoint(CaseId):
+    """A solve of the alpha sweep at ``alpha_deg``."""
+
+    alpha_deg: float
+    LABEL = "sweep alpha {alpha_deg:g}"
+
+
+@dataclass(frozen=True)
+class Table2Point(CaseId):
+    """The solve at the paper's Table 2 condition, its surface kept."""
+
+    LABEL = "table 2"
+
+
+@dataclass(frozen=True)
+class DerivativeSet(CaseId):
+    """The full derivative set (every control) at a named condition of the study."""
+
+    condition: str
+    LABEL = "derivatives {condition}"
+
+
+@dataclass(frozen=True)
+class DerivativeSweepPoint(CaseId):
+    """Flow derivatives (no controls) at ``alpha_deg`` of the derivative sweep."""
+
+    alpha_deg: float
+    LABEL = "derivative sweep alpha {alpha_deg:g}"
+
+
+@dataclass(frozen=True)
+class EffectorPoint(CaseId):
+    """A solve with ``effector`` at EFFECTOR_DEFLECTION_DEG at ``alpha_deg``."""
+
+    effector: str
+    alpha_deg: float
+    LABEL = "{effector} " + f"{EFFECTOR_DEFLECTION_DEG:g}" + " alpha {alpha_deg:g}"
+
+
+@dataclass(frozen=True)
+class CrossCheck(CaseId):
+    """Flow derivatives at the paper's trim by another ``fidelity``."""
+
+    fidelity: str
+    LABEL = f"derivatives {CROSS_CHECK}, " + "{fidelity} cross-check"
+
+
+def derivative_conditions(trim: TrimRecord) -> dict[str, FlightCondition]:
+    """The conditions of the study's derivative sets: the paper's three, and 'our trim' at a
+    feasible ``trim`` (its alpha and deflections)."""
     out = {name: condition(a, b) for name, (a, b) in PAPER_CONDITIONS.items()}
-    if trim is not None:
-        out["our trim"] = condition(math.degrees(trim["alpha"]),
-                                    deflections=dict(trim["deflections"]))
+    if trim.feasible:
+        out["our trim"] = condition(math.degrees(trim.alpha),
+                                    deflections=dict(trim.deflections))
     return out
 
 
-def trim_case(fidelity: str, resolution: dict, pitch: dict) -> Case:
-    return Case.make("trim", "trim of the aircraft mass", condition(2.0), fidelity,
-                     pitch=pitch, **resolution)
+def trim_case(fidelity: str, options: dict, pitch: dict) -> Case:
+    return Case.make(TrimCase(), "trim", condition(2.0), fidelity, options, pitch=pitch)
 
 
-def cross_check_case(fidelity: str, resolution: dict) -> Case:
+def cross_check_case(fidelity: str, options: dict) -> Case:
     """Flow derivatives (no controls) at the paper's trim condition by ``fidelity``, the
     method the study does not use, to set beside the study's own there."""
     a, b = PAPER_CONDITIONS[CROSS_CHECK]
-    return Case.make("derivatives", f"derivatives {CROSS_CHECK}, {fidelity} cross-check",
-                     condition(a, b), fidelity, controls=(), **resolution)
+    return Case.make(CrossCheck(fidelity), "derivatives", condition(a, b), fidelity, options,
+                     controls=())
 
 
-def study_cases(aircraft, fidelity: str, resolution: dict, trim: dict | None) -> list[Case]:
-    """Every case of the study but the trim, whose result ``trim`` (alpha [rad], deflections
-    [rad]; None if infeasible) is an input here: the derivatives at our trim are taken at its
-    alpha with its deflections."""
-    cases = []
-    for a in SWEEP_DEG:
-        cases.append(Case.make("solve", f"sweep alpha {a:g}", condition(a), fidelity,
-                               **resolution))
-    cases.append(Case.make("solve", "table 2", condition(TABLE2_ALPHA), fidelity,
-                           keep_surface=True, **resolution))
+def study_cases(aircraft, fidelity: str, options: dict, trim: TrimRecord) -> list[Case]:
+    """Every case of the study but the trim, whose result ``trim`` is an input here: the
+    derivatives at our trim are taken at its alpha with its deflections."""
+    cases = [Case.make(SweepPoint(a), "solve", condition(a), fidelity, options)
+             for a in SWEEP_DEG]
+    cases.append(Case.make(Table2Point(), "solve", condition(TABLE2_ALPHA), fidelity, options,
+                           keep_surface=True))
     for name, cond in derivative_conditions(trim).items():
-        cases.append(Case.make("derivatives", f"derivatives {name}", cond, fidelity,
-                               **resolution))
+        cases.append(Case.make(DerivativeSet(name), "derivatives", cond, fidelity, options))
     for a in DERIVATIVE_SWEEP_DEG:
-        cases.append(Case.make("derivatives", f"derivative sweep alpha {a:g}", condition(a),
-                               fidelity, controls=(), **resolution))
+        cases.append(Case.make(DerivativeSweepPoint(a), "derivatives", condition(a), fidelity,
+                               options, controls=()))
     names = set(aircraft.control_names)
     for effector in (e for e in EFFECTORS if e in names):
         for a in DERIVATIVE_SWEEP_DEG:
             defl = {effector: math.radians(EFFECTOR_DEFLECTION_DEG)}
-            cases.append(Case.make("solve", f"{effector} {EFFECTOR_DEFLECTION_DEG:g} alpha {a:g}",
-                                   condition(a, deflections=defl), fidelity, **resolution))
-    unique = {}
-    for case in cases:
-        unique.setdefault(case.label, case)
-    return list(unique.values())
+            cases.append(Case.make(EffectorPoint(effector, a), "solve",
+                                   condition(a, deflections=defl), fidelity, options))
+    return cases

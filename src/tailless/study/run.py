@@ -1,28 +1,73 @@
 """The paper's study end to end: cases through the store and an executor, then the flight
-dynamics at each condition, then the report (:mod:`tailless.report.study_report`)."""
+dynamics at each condition (:func:`~tailless.dynamics.analysis.analyse`), gathered in one
+:class:`StudyResult` for the report (:mod:`tailless.report.study_report`)."""
 
 from __future__ import annotations
 
-import math
 import time
+from dataclasses import dataclass
 from pathlib import Path
 
 from ..aero.registry import fidelities, get_fidelity
+from ..conditions import G0
 from ..derivatives.table import StabilityDerivatives
-from ..dynamics.handling import check_category, handling_qualities
-from ..dynamics.linear import linearize
-from ..dynamics.static import static_stability
+from ..dynamics.analysis import FlightAnalysis, analyse
+from ..dynamics.handling import check_category
 from ..dynamics.trim import symmetric_pitch_controls
 from ..errors import InputError, TaillessError
-from ..conditions import G0
 from ..geometry.aircraft import Aircraft, MassProperties
+from .cases import CaseId
 from .executor import run_cases
-from .paper import cross_check_case, derivative_conditions, study_cases, trim_case
+from .paper import (DERIVATIVE_SWEEP_DEG, EFFECTORS, SWEEP_DEG, DerivativeSet, DerivativeSweepPoint, EffectorPoint, SweepPoint,
+                    Table2Point, cross_check_case, derivative_conditions, study_cases,
+                    trim_case)
+from .records import SolveRecord, TrimRecord
 from .store import ResultsStore
 
 
+@dataclass(frozen=True)
+class CrossCheckResult:
+    """The other fidelity's flow derivatives at the paper's trim: its name, and its
+    ``derivatives`` with the ``panels`` they were computed on, or the ``error`` that stopped it
+    (the study goes on without it)."""
 
-def _balanced_mass(aircraft: Aircraft, der: StabilityDerivatives, cond) -> MassProperties:
+    fidelity: str | None
+    derivatives: StabilityDerivatives | None = None
+    panels: int | None = None
+    error: str = ""
+
+
+@dataclass(frozen=True)
+class StudyResult:
+    """Everything the study computed: the ``aircraft`` (moments about its c.g.), the
+    ``fidelity`` and its solver ``options``; the ``trim`` of its mass; the alpha ``sweep``
+    (alpha [deg] -> solve), the ``table2`` solve (surface kept), the full ``derivative_sets``
+    by condition name, the ``derivative_sweep`` (alpha [deg] -> flow derivatives), the
+    ``effectors`` ((effector, alpha [deg]) -> solve at its 30-deg deflection); the
+    ``cross_check``; the flight-dynamics ``analyses`` by condition name at MIL-F-8785C
+    ``category``; the stored ``records`` of those cases (the trim's and the cross-check's
+    apart) by case; its wall time ``elapsed_s``, the number of ``cases`` and how many came
+    from the store (``reused``)."""
+
+    aircraft: Aircraft
+    fidelity: str
+    options: dict
+    trim: TrimRecord
+    sweep: dict[float, SolveRecord]
+    table2: SolveRecord
+    derivative_sets: dict[str, StabilityDerivatives]
+    derivative_sweep: dict[float, StabilityDerivatives]
+    effectors: dict[tuple[str, float], SolveRecord]
+    cross_check: CrossCheckResult
+    analyses: dict[str, FlightAnalysis]
+    category: str
+    records: dict[CaseId, dict]
+    elapsed_s: float
+    cases: int
+    reused: int
+
+
+def balanced_mass(aircraft: Aircraft, der: StabilityDerivatives, cond) -> MassProperties:
     """The aircraft's mass properties scaled so that its weight equals the lift at ``cond``
     (mass and inertias by one factor), making the paper's conditions equilibria; the paper
     gives no mass. A condition without positive lift keeps the real mass."""
@@ -60,69 +105,63 @@ def study_options(fidelity: str, quick: bool, settings: dict) -> dict:
 
 
 def _cross_check(data: dict, fidelity: str, quick: bool, store, scheduler, show_progress
-                 ) -> dict:
-    """The other fidelity's flow derivatives at the paper's trim: {"fidelity", "derivatives"
-    (a StabilityDerivatives), "panels"}, or {"fidelity", "error"} where that method refuses the
-    geometry (the study goes on without it)."""
+                 ) -> CrossCheckResult:
+    """The other fidelity's flow derivatives at the paper's trim (:class:`CrossCheckResult`)."""
     other = cross_check_fidelity(fidelity)
     if other is None:
-        return {"fidelity": None, "error": "no other fidelity is registered"}
+        return CrossCheckResult(None, error="no other fidelity is registered")
     case = cross_check_case(other, _resolution(other, quick))
     try:
-        record = run_cases(data, [case], store, 1, scheduler, show_progress)[case.label]
+        record = run_cases(data, [case], store, 1, scheduler, show_progress)[case.id]
     except TaillessError as exc:
-        return {"fidelity": other, "error": str(exc)}
-    return {"fidelity": other, "derivatives": StabilityDerivatives.from_record(record),
-            "panels": record["notes"]["panels"]}
+        return CrossCheckResult(other, error=str(exc))
+    return CrossCheckResult(other, StabilityDerivatives.from_record(record),
+                            record["notes"]["panels"])
 
 
 def run_study(aircraft: Aircraft, out: str | Path, fidelity: str = "panel", workers: int = 2,
               scheduler: str | None = None, quick: bool = False, show_progress: bool = True,
-              category: str = "A", **settings) -> dict:
-    """Run (or resume) the study into ``out``; returns everything the report shows.
-    ``settings``: solver options for every case of ``fidelity`` (:func:`study_options`)."""
+              category: str = "A", **settings) -> StudyResult:
+    """Run (or resume) the study into ``out``. ``settings``: solver options for every case of
+    ``fidelity`` (:func:`study_options`)."""
     if aircraft.mass is None:
         raise InputError("aircraft.mass", None, "mass properties (the study trims the aircraft "
                          "and computes its modes)")
     check_category(category)
     aircraft = aircraft.about_cg()   # trim, derivatives and modes take moments at the c.g.
-    out = Path(out)
     t0 = time.perf_counter()
-    resolution = study_options(fidelity, quick, settings)
-    store = ResultsStore(out / "results.sqlite")
+    options = study_options(fidelity, quick, settings)
+    store = ResultsStore(Path(out) / "results.sqlite")
     data = aircraft.to_file_dict()
     try:
         pitch = symmetric_pitch_controls(aircraft)
         if pitch is None:
-            trim = {"feasible": False, "reason": "the aircraft has no symmetric pitch control",
-                    "alpha": math.nan, "deflections": {}, "CL": math.nan, "Cm": math.nan,
-                    "iterations": 0}
+            trim = TrimRecord(False, "the aircraft has no symmetric pitch control", float("nan"))
         else:
-            trim = run_cases(data, [trim_case(fidelity, resolution, pitch)], store, 1,
-                             scheduler, show_progress)["trim of the aircraft mass"]
-        cases = study_cases(aircraft, fidelity, resolution, trim if trim["feasible"] else None)
-        results = run_cases(data, cases, store, workers, scheduler, show_progress)
+            case = trim_case(fidelity, options, pitch)
+            trim = TrimRecord.from_dict(run_cases(data, [case], store, 1, scheduler,
+                                                  show_progress)[case.id])
+        cases = study_cases(aircraft, fidelity, options, trim)
+        records = run_cases(data, cases, store, workers, scheduler, show_progress)
         cross_check = _cross_check(data, fidelity, quick, store, scheduler, show_progress)
         reused = store.hits
     finally:
         store.close()
-    dynamics = {}
-    for name, cond in derivative_conditions(trim if trim["feasible"] else None).items():
-        der = StabilityDerivatives.from_record(results[f"derivatives {name}"])
-        a, b = math.degrees(cond.alpha), math.degrees(cond.beta)
-        mass = aircraft.mass if name == "our trim" else _balanced_mass(aircraft, der, cond)
-        lin = linearize(der, mass, cond)
-        modes = lin.modes()
-        n_alpha = cond.dynamic_pressure * aircraft.reference.area * der["CL_alpha"] / (
-            mass.mass * 9.80665)
-        dynamics[name] = {"alpha_deg": a, "beta_deg": b, "derivatives": der, "linear": lin,
-                          "mass": mass.mass,
-                          "modes": modes, "static": static_stability(der,
-                                                                     cg_x=aircraft.mass.cg[0]),
-                          "handling": handling_qualities(modes, category, n_alpha=n_alpha)}
-    return {"aircraft": aircraft, "fidelity": fidelity, "resolution": resolution,
-            "results": results, "trim": trim, "dynamics": dynamics, "category": category,
-            "cross_check": cross_check,
-            "elapsed_s": time.perf_counter() - t0,
-            "cases": len(cases) + (pitch is not None) + ("derivatives" in cross_check),
-            "reused": reused}
+    derivative_sets, analyses = {}, {}
+    for name, cond in derivative_conditions(trim).items():
+        der = StabilityDerivatives.from_record(records[DerivativeSet(name)])
+        mass = aircraft.mass if name == "our trim" else balanced_mass(aircraft, der, cond)
+        derivative_sets[name] = der
+        analyses[name] = analyse(der, mass, cond, category=category, cg_x=aircraft.mass.cg[0])
+    present = [e for e in EFFECTORS if e in aircraft.control_names]
+    return StudyResult(
+        aircraft, fidelity, options, trim,
+        {a: SolveRecord.from_dict(records[SweepPoint(a)]) for a in SWEEP_DEG},
+        SolveRecord.from_dict(records[Table2Point()]), derivative_sets,
+        {a: StabilityDerivatives.from_record(records[DerivativeSweepPoint(a)])
+         for a in DERIVATIVE_SWEEP_DEG},
+        {(e, a): SolveRecord.from_dict(records[EffectorPoint(e, a)])
+         for e in present for a in DERIVATIVE_SWEEP_DEG},
+        cross_check, analyses, category, records, time.perf_counter() - t0,
+        len(cases) + (pitch is not None) + (cross_check.derivatives is not None), reused)
+
