@@ -8,7 +8,7 @@ correction), horseshoes along the body x axis in both, cosine chordwise spacing:
 - flat delta wing AR 1 at 10 deg (attached flow, no vortex lift), CL;
 - ICE 101 planform at alpha 3.76 deg: CL, Cm, and derivatives by the same central differences
   in both codes (alpha, beta +-0.5 deg; p, q, r hat +-0.01), wind-axes CL and CY, body-axis
-  moments about the moment reference point, per radian and per unit rate hat (DESIGN.md);
+  moments about the moment reference point, per radian and per unit rate hat (docs/conventions.md);
 - time for one condition, and for the 11 solves of a derivative set, at about 1,150 and 3,200
   vortices (tailless reuses one LU factorization over the conditions; AeroSandbox assembles
   and solves each run).

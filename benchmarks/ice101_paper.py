@@ -17,7 +17,7 @@ import numpy as np  # noqa: E402
 
 import tailless as tl  # noqa: E402
 
-SARL = dict(mach=0.3, density=1.10557, temperature=287.371)      # METHOD.md Table 3
+SARL = dict(mach=0.3, density=1.10557, temperature=287.371)      # Park et al. (2017) Table 3
 PAPER_TABLE2 = {"panel": (0.122787, -0.0005133), "Euler": (0.122184, -0.0044026),
                 "RANS": (0.123002, 0.0030484)}
 PANELS, VORTICES = 5000, 1152

@@ -18,23 +18,11 @@ import tailless as tl
 from tailless.aero.motion import freestream_geometry
 from tailless.aero.panel.steady import PanelSolver
 from tailless.aero.vlm.solver import VortexLatticeSolver
+from timing import best_of
 
-REPEAT = 3
 CONDITION = tl.FlightCondition(mach=0.3, alpha=tl.deg(3.76), density=1.10557,
                                temperature=287.371)
 WAKE = freestream_geometry(CONDITION) / CONDITION.V     # tl.solve's default panel wake
-
-
-def best_of(run):
-    """The fastest of REPEAT runs of ``run() -> result``: (wall time [s], result)."""
-    best = None
-    for _ in range(REPEAT):
-        t0 = time.perf_counter()
-        result = run()
-        wall = time.perf_counter() - t0
-        if best is None or wall < best[0]:
-            best = (wall, result)
-    return best
 
 
 def main():

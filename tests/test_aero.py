@@ -1,4 +1,4 @@
-"""The solver interface and the physics bookkeeping: signs (DESIGN.md), moment transfer,
+"""The solver interface and the physics bookkeeping: signs (docs/conventions.md), moment transfer,
 Goethert's rule, profile-drag correction, factorization reuse, and the errors."""
 
 import math

@@ -23,7 +23,7 @@ def test_isa_table(h, rho, t, p):
 
 
 def test_sarl_condition_of_table3():
-    # METHOD.md Table 3: M 0.3, rho 1.10557, T 287.371 -> q 5745.63 Pa (Table 3 prints V
+    # Park et al. (2017) Table 3: M 0.3, rho 1.10557, T 287.371 -> q 5745.63 Pa (Table 3 prints V
     # 101.851 m/s, 0.1 % below M a(T) = 101.95 m/s; its q matches the latter)
     fc = tl.FlightCondition(mach=0.3, alpha=tl.deg(3.76), density=1.10557, temperature=287.371)
     assert fc.dynamic_pressure == pytest.approx(5745.63, rel=1e-4)

@@ -1,5 +1,5 @@
 """Control deflections as geometry, against the rigid rotations they must be (analytic), with
-DESIGN.md's signs: flap trailing edge down, leading-edge flap leading edge down, spoiler up,
+The signs of docs/conventions.md: flap trailing edge down, leading-edge flap leading edge down, spoiler up,
 all-moving tip trailing edge down, all for positive deflection."""
 
 import math

@@ -1,4 +1,4 @@
-"""The geometry-to-body transform (DESIGN.md section 1): x_b = -(x_g - x_ref),
+"""The geometry-to-body transform (docs/conventions.md): x_b = -(x_g - x_ref),
 y_b = y_g - y_ref, z_b = -(z_g - z_ref)."""
 
 import numpy as np

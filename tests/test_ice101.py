@@ -1,4 +1,5 @@
-"""The built-in ICE 101 against Park et al. (2017) Table 1 as corrected in METHOD.md section 2
+"""The built-in ICE 101 against Park et al. (2017) Table 1 with its MAC and LEMAC
+entries swapped back (src/tailless/geometry/ice101.py)
 (S 75.125 m^2, b 11.43 m, MAC 8.763 m, LEMAC 4.085 m), and the reference triangle exactly."""
 
 import math

@@ -1,6 +1,6 @@
 """tailless: stability and control of tailless aircraft at variable fidelity.
 
-The public API (DESIGN.md section 3) as it exists today::
+The public API (README.md, Use)::
 
     import tailless as tl
     ac = tl.ice101()                      # or tl.load_aircraft("my.yaml" | "my.avl")

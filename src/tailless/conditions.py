@@ -52,11 +52,12 @@ def sutherland_viscosity(temperature: float) -> float:
 class FlightCondition(FrozenModel):
     """A flight condition. Give ``mach`` or ``speed`` (true airspeed [m/s]); the atmosphere as
     ``altitude`` [m] (ISA) or ``density`` [kg/m^3] and ``temperature`` [K] (``pressure`` [Pa]
-    optional, else rho R T); alpha, beta [rad]; body rates p, q, r [rad/s] (DESIGN.md signs);
+    optional, else rho R T); alpha, beta [rad]; body rates p, q, r [rad/s] (signs of
+    docs/conventions.md);
     control deflections [rad] by name; ``reynolds_length`` [m] for the Reynolds number (default:
     the aircraft's reference chord, supplied by the solver).
 
-    Example: the SARL tunnel condition of METHOD.md Table 3:
+    Example: the SARL tunnel condition of Park et al. (2017), Table 3:
     ``FlightCondition(mach=0.3, alpha=deg(3.76), density=1.10557, temperature=287.371)``.
     """
 

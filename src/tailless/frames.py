@@ -1,4 +1,4 @@
-"""The geometry-to-body frame transform of DESIGN.md section 1, written once.
+"""The geometry-to-body frame transform (docs/conventions.md), written once.
 
 Geometry frame: origin at the nose/apex, x aft, y right, z up (m).
 Body frame: origin at the moment reference point, x forward, y right, z down (m).

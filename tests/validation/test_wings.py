@@ -3,7 +3,7 @@
 Elliptic wing AR 6.37 at alpha = atan(0.1) = 5.71 deg (span 5, root chord 1: the case of
 A. van Garrel, ECN-C-03-079, 2003, p. 29, a lifting-line code's check). Its CL 0.4765 is
 Prandtl's lifting line 2 pi A / (A + 2); Helmbold's lifting-surface approximation
-CL_alpha = 2 pi A / (2 + sqrt(A^2 + 4)) gives 0.4597 (DESIGN.md sec. 4, "for low A"). A converged
+CL_alpha = 2 pi A / (2 + sqrt(A^2 + 4)) gives 0.4597 (Helmbold 1942, for low A). A converged
 lifting surface lies below both (our VLM: 0.4473 at 768 vortices, 0.4463 at 1,520): lifting-line
 theory ignores the chordwise loading and overestimates by about 6 % at this aspect ratio, so
 Helmbold is the reference tested. That the lattice converges to the lifting-surface solution is

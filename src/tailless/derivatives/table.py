@@ -1,4 +1,4 @@
-"""The stability-derivative table (DESIGN.md conventions: per rad, per unit nondimensional rate).
+"""The stability-derivative table (docs/conventions.md: per rad, per unit nondimensional rate).
 
 Canonical storage is the stability axes of the reference condition (x along the projection of
 the velocity on the symmetry plane, z down; fixed at the reference alpha0, as Etkin & Reid):

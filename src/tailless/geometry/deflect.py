@@ -7,7 +7,7 @@ spoiler the upper-surface nodes between its hinge line and hinge + extent. The p
 control's side edges take up the shear, so the mesh stays closed; beyond each interior side
 edge a short blend zone ramps the deflection to zero
 (:func:`~tailless.geometry.stations.control_weight`) so that no panel folds. Positive deflection
-is the working direction of DESIGN.md: the rotation angle about
+is the working direction (docs/conventions.md): the rotation angle about
 the root-to-tip hinge axis is +delta for flaps and all-moving tips (trailing edge down on a right
 wing) and -delta for leading-edge flaps (leading edge down) and spoilers (plate up). The mirror
 half is deflected in the defining half's frame and then reflected, so equal deflections on both

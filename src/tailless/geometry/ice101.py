@@ -1,7 +1,9 @@
 """The built-in ICE 101 (Lockheed Martin Innovative Control Effector 101) tailless aircraft.
 
 Sources. Reference values: Park et al. (J. Aircraft 54(6), 2017) Table 1, with its MAC and
-LEMAC entries swapped back (METHOD.md section 2): S = 75.125 m^2, b = 11.43 m, MAC 8.763 m,
+LEMAC entries swapped back (the table prints 4.085 m as the MAC: a triangle of root chord
+13.145 m and semispan 5.715 m has MAC 2/3 x 13.145 = 8.763 m at y = 1.905 m, where the 65-deg
+leading edge is at x = 4.085 m): S = 75.125 m^2, b = 11.43 m, MAC 8.763 m,
 LEMAC 4.085 m, body length 13.145 m, leading-edge sweep 65 deg, moment reference at 38 % MAC
 (x = 7.415 m) and waterline 100 (z = 0.357 m). Mass and inertia: 14,855 kg, Ixx 48,103,
 Iyy 106,365, Izz 149,990, Ixz -712 kg m^2; these are second-hand public values quoted in the
@@ -24,7 +26,7 @@ Documented choices (public data does not give these numbers):
   -10/+40 deg; spoiler-slot deflector (SSD) 2.6-3.9 m, upper surface, hinge at 55 % chord,
   plate 10 % chord, 0-60 deg; all-moving tip (AMT) outboard of 4.6 m, rotating about the axis at
   50 % of the local chord, 0-60 deg (the ICE AMT deflects trailing edge down only). Positive
-  deflections are DESIGN.md's working directions.
+  deflections are the working directions of docs/conventions.md.
 * c.g. at the moment reference point.
 """
 
@@ -110,7 +112,7 @@ def ice101(planform: Literal["ice101", "reference"] = "ice101", n_chord: int = 1
     """The ICE 101 (see the module docstring for sources and choices).
 
     planform: ``ice101`` (sawtooth trailing edge, cropped tips, controls AMT, DLEF, SSD and
-    elevons, left and right) or ``reference`` (METHOD.md's triangle: apex at 0, root chord
+    elevons, left and right) or ``reference`` (the reference triangle: apex at 0, root chord
     13.145 m, semispan 5.715 m, 65 deg sweep, pointed tip, no controls), the planform every peer
     code can model identically. n_chord, n_span: default panel counts (per side, per half span).
     """

@@ -103,9 +103,9 @@ def share_joint_rows(grids: list[np.ndarray], rests: list[np.ndarray]) -> list[n
     two hinge axes) and where the two sections' twists differ.
     Apart, two surfaces' legs at a joint of different camber lines (other airfoils, or a left
     wing built towards -y, whose 'up' is down) part by up to the camber's height: a cambered
-    right wing beside a symmetric left one, the two built from their common root, had CL
-    0.3634 against AVL's 0.3744 (AVL, with a flat lattice, 0.3616 with the roots 1 mm apart);
-    shared, 0.3751."""
+    right wing beside a symmetric left one, the two built from their common root, has CL
+    0.3751 shared and 0.3634 apart, against AVL's 0.3744 (AVL, with a flat lattice, 0.3616 with
+    the roots 1 mm apart)."""
     grids = [g.copy() for g in grids]
     for (a, end_a), (b, end_b) in combinations([(g, e) for g in range(len(grids))
                                                 for e in (0, -1)], 2):

@@ -165,7 +165,7 @@ def camber_angles(grid: np.ndarray, strip_centre: np.ndarray, control_fraction: 
     ``control_fraction`` (M - 1, N) of their panels. A panel's own normal is that
     of its chord, the mean slope over the panel; the tangent at the control point is what
     thin-airfoil theory asks (AVL's normals): with the chord's slope a NACA 2412 strip's
-    camber lift was 10 % low at 10 chordwise panels, converging at first order."""
+    camber lift would be 10 % low at 10 chordwise panels, converging at first order."""
     n_strips, n_chord = grid.shape[0] - 1, grid.shape[1] - 1
     out = np.zeros((n_strips, n_chord))
     if n_chord < 2:

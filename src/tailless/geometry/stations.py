@@ -20,18 +20,18 @@ width ``BLEND_FRACTION`` x semispan centred on the edge, meshed with equally spa
 of them each side of the edge), across
 which the deflection ramps smoothly from full to zero: a short fairing, watertight, with every
 station a rigidly rotated section. :func:`control_weight` gives that ramp. Centred, it deflects
-as much of the span as the nominal edge does (the ramp is antisymmetric about it); laid on the
-fixed side it added half its width to every edge, and the lattice's control derivatives of the
-ICE 101 stood 11 % (elevon), 18 % (all-moving tip) and 12 % (leading-edge flap) above AVL's,
-against 0.7 / 0.9 / 2 % centred. A root or tip where another surface's end section stands (a
-winglet on the tip: :meth:`~tailless.geometry.aircraft.Aircraft.junctions`) is such an edge
-too, but with nothing beyond it: there the zone lies inside the control's span and the ramp
-ends at zero on the junction, so the two surfaces stay joined. Deflected to the tip instead,
-the edge of a flying wing's elevon moved its trailing legs 4 mm off the winglet's root, 1 to
-2 mm from the winglet's first control points: Cm_delta was half AVL's, and the response to
--2 deg twice that to +2 deg. (The vortex lattice ramps only where the two end sections
-differ in leading edge or chord; where they match it gives the two end rows their mean,
-:mod:`~tailless.geometry.joints`, and the elevon's lift stays within 1.1 % of AVL's.) A control
+as much of the span as the nominal edge does (the ramp is antisymmetric about it): the
+lattice's control derivatives of the ICE 101 lie within 0.7 % (elevon), 0.9 % (all-moving tip)
+and 2 % (leading-edge flap) of AVL's, where a zone laid on the fixed side would add half its
+width to every edge and 11, 18 and 12 %. A root or tip where another surface's end section
+stands (a winglet on the tip: :meth:`~tailless.geometry.aircraft.Aircraft.junctions`) is such
+an edge too, but with nothing beyond it: there the zone lies inside the control's span and the
+ramp ends at zero on the junction, so the two surfaces stay joined (a flying wing's elevon
+deflected to its tip would move its trailing legs 4 mm off the winglet's root, 1 to 2 mm from
+the winglet's first control points, and halve Cm_delta against AVL's). The vortex lattice
+ramps only where the two end sections differ in leading edge or chord; where they match it
+gives the two end rows their mean (:mod:`~tailless.geometry.joints`), and the elevon's lift
+stays within 1.1 % of AVL's. A control
 the other surface continues (the same name up to the junction, as a flap over an inner and an
 outer wing) is not ramped, nor is an edge where
 another part of the same control continues it (:func:`continued_ends`: an AVL control whose
@@ -41,15 +41,15 @@ turn.
 Joints. Each section is laid in the plane normal to its span direction: the surface's own at a
 root or tip, the bisector of the two neighbouring segments at an interior section, and the
 bisector of the two surfaces' directions at a junction with one other surface, so that the two
-end sections coincide (the panel mesh then joins the surfaces into one closed piece). Square to
-each surface's own direction instead, an inner and an outer wing with a dihedral break had
-their cambered end sections apart: the lattice's CL stood 6.6 % above AVL's. Between sections
-the lattice's stations lie square to their interval (the bisector only at the section itself);
-the panel mesh's turn from the interval's plane to a section's within one chord of it (half
-the interval at most), so that a thick surface turning 90 deg into a winglet stays unfolded.
-Turning across the whole interval, a cambered wing's lattice with a winglet at its tip had CL
-0.9 % and Cm 2.6 % below AVL's (0.02 % and 0.1 % square), and an AVL round trip (which adds
-sections) changed the panel mesh: 22 % in small lateral coefficients on random wings, 5 % now.
+end sections coincide (the panel mesh then joins the surfaces into one closed piece; square to
+each surface's own direction, the cambered end sections of an inner and an outer wing with a
+dihedral break would stand apart, and the lattice's CL 6.6 % above AVL's). Between sections
+the lattice's stations lie square to their interval (the bisector only at the section itself):
+a cambered wing's lattice with a winglet at its tip is then within 0.02 % (CL) and 0.1 % (Cm)
+of AVL's. The panel mesh's stations turn from the interval's plane to a section's within one
+chord of it (half the interval at most), so that a thick surface turning 90 deg into a winglet
+stays unfolded, and an AVL round trip, which adds sections, moves small lateral coefficients
+of random wings by 5 % at most.
 """
 
 from __future__ import annotations
@@ -281,8 +281,8 @@ def sample_surface(surface: LiftingSurface, controls: tuple[ControlSurface, ...]
     twists = np.array([sec.twist for sec in surface.sections])
     # the airfoils blend as on a surface ruled between the sections (AVL weights its camber
     # slopes so, by chord): the next section's share of the heights is f c1 / ((1 - f) c0 + f c1)
-    # (by f alone, a wing tapering to half its chord and from NACA 2412 to 0012 had 17 % less
-    # camber lift than AVL)
+    # (by f alone, a wing tapering to half its chord and from NACA 2412 to 0012 would have 17 %
+    # less camber lift than AVL's)
     ruled = (1 - f) * chords[k] + f * chords[k + 1]
     airfoil_weight = np.where(ruled > 0, f * chords[k + 1] / np.where(ruled > 0, ruled, 1.0), f)
     # the chord line is ruled between sections, as AVL interpolates it (its chord x and z
@@ -374,7 +374,7 @@ def span_intervals(surface: LiftingSurface, controls, n_span=None,
                                             continued_ends(c, controls))]
     edges = [e for c in controls for e in c.span] + [e for z in zones for e in z[:2]]
     # an edge within BREAK_TOL of a section or of an edge already taken is that one (a
-    # blend-zone edge 1e-8 m from a section, as an exported file has them, had made an
+    # blend-zone edge 1e-8 m from a section, as an exported file has them, would make an
     # interval of that length with three strips in it: a singular lattice)
     tol = BREAK_TOL * semispan
     breaks = list(s_sec)

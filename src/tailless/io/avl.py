@@ -402,8 +402,8 @@ def _straight_hinge_runs(present: list, surface: LiftingSurface, start: int, end
     section of each stretch whose hinge points (the leading edge plus |Xhinge| of the chord's
     x extent, as a control's hinge fraction is read, :class:`~tailless.geometry.aircraft.
     ControlSurface`) are in line. AVL turns each section interval about its own hinge line; one
-    straight axis from end to end gave a flap over a crank in the trailing edge more chord at
-    the crank (CL +1.6 % at 10 deg)."""
+    straight axis from end to end would give a flap over a crank in the trailing edge more
+    chord at the crank (CL +1.6 % at 10 deg)."""
     le = surface.leading_edges()
     points = {m: le[m] + [abs(present[m][2]) * surface.sections[m].chord
                           * math.cos(surface.sections[m].twist), 0.0, 0.0]

@@ -1,4 +1,4 @@
-"""The paper's study (METHOD.md sections 7-8) as cases, and its post-processing.
+"""The paper's study (Park et al. 2017, Sec. V and Tables 2-9) as cases.
 
 Atmosphere: the SARL tunnel condition of Table 3 (M 0.3, rho 1.10557 kg/m^3, T 287.371 K).
 Cases: an alpha sweep -4 to 30 deg (2-deg steps); the Table 2 condition (alpha 3.76 deg,
@@ -36,7 +36,7 @@ CROSS_CHECK = "trim"   # the condition at which the other fidelity's derivatives
 TABLE2_ALPHA = 3.76
 
 
-# the paper's numbers (METHOD.md section 8)
+# the paper's numbers: Tables 2, 6, 7 and 9 and the modes of Sec. V
 PAPER = {
     "table2": {"panel": {"CN": 0.122787, "CA": -0.0005133},
                "Euler": {"CN": 0.122184, "CA": -0.0044026},

@@ -6,10 +6,11 @@ doublet strength jumps by the wake strength. Each neighbour offset is unfolded i
 plane: its direction is the projection of the centroid offset, its length the path over the
 shared edge (centroid to edge midpoint to the neighbour's centroid), the distance along the
 surface that the straight offset cuts short where the surface turns tightly (a thin section's
-leading edge). Measured against the straight offset: 4 % thick wing, 16 panels a side, CL from
-pressures +10.1 % -> +1.1 % of the wake's; sphere max Cp error 0.0050 -> 0.0037 at 512 panels.
-Not adopted, sphere at 512 to 4,608 panels, against the straight-offset linear fit: quadratic
-fits over the two-ring (1.6-2.3 times its error) or the four edge neighbours (1.4-1.7 times).
+leading edge). Beside the straight offset, on a 4 % thick wing with 16 panels a side, the
+pressure-integrated CL stands 1.1 % from the wake's instead of 10.1 %, and the sphere's largest
+Cp error at 512 panels is 0.0037 instead of 0.0050. Quadratic fits, over the two-ring or the
+four edge neighbours, give the sphere (512 to 4,608 panels) 1.6-2.3 and 1.4-1.7 times the
+error of this linear fit.
 """
 
 from __future__ import annotations
