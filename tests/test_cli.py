@@ -154,3 +154,21 @@ def test_convert_to_avl(tmp_path):
     assert {c.name for c in back.controls} == {"elevon_left", "elevon_right", "amt_left",
                                                "amt_right", "dlef_left", "dlef_right"}
     assert back.mass.mass == pytest.approx(tl.ice101().mass.mass, rel=1e-8)
+
+
+def test_fidelities_and_solver_options_come_from_the_registry():
+    result = runner.invoke(app, ["fidelities"])
+    assert result.exit_code == 0, result.output
+    assert result.output.startswith("vlm: vortex-lattice method") and "\npanel: " in result.output
+    assert "wake_length    default 50.0" in result.output
+    # every solving command takes every fidelity's options; the chosen one refuses another's
+    result = runner.invoke(app, ["solve", "--fidelity", "panel", "--n-chord", "6", "--n-span",
+                                 "6", "--vortex-lift"])
+    assert result.exit_code == 2
+    assert "vortex_lift: got True; expected an option of fidelity 'panel'" in result.output
+    result = runner.invoke(app, ["derivatives", "--fidelity", "euler"])
+    assert result.exit_code == 2 and "vlm" in result.output and "panel" in result.output
+    result = runner.invoke(app, ["trim", "--n-chord", "6", "--n-span", "6", "--wake", "x",
+                                 "--fidelity", "panel", "--dcd0", "0.01", "--json"])
+    assert result.exit_code == 0, result.output
+    assert json.loads(result.output)["feasible"]

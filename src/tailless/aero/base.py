@@ -74,10 +74,6 @@ class SolverOptions:
         """A copy with fields changed (checked again)."""
         return dataclasses.replace(self, **changes)
 
-    def to_dict(self) -> dict[str, Any]:
-        """The options as plain data (for files and the results store)."""
-        return dataclasses.asdict(self)
-
     @classmethod
     def fields(cls) -> tuple[dataclasses.Field, ...]:
         return dataclasses.fields(cls)
@@ -166,3 +162,6 @@ class Fidelity(ABC):
 
     def __str__(self) -> str:
         return f"{self.name}: {self.title} ({', '.join(self.capabilities.words())})"
+
+    def __repr__(self) -> str:
+        return f"<fidelity {self.name!r}: {self.title}>"

@@ -73,10 +73,6 @@ class PanelBody:
         self.gradient = SurfaceGradient(self.centroids_s, self.normals_s,
                                         stretch(mesh.nodes, b), *neighbours(mesh))
 
-    @property
-    def n_panels(self) -> int:
-        return self.mesh.n_panels
-
     def wake_influence(self, corners) -> np.ndarray:
         """(N, M) doublet potential influence at the collocation points of M unit wake panels
         with ``corners`` (M, 4, 3) [m] in physical space, their images included."""
