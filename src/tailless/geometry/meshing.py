@@ -17,7 +17,6 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.interpolate import CubicSpline
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
@@ -161,7 +160,8 @@ def camber_angles(grid: np.ndarray, strip_centre: np.ndarray, control_fraction: 
                   ) -> np.ndarray:
     """(M - 1, N) [rad]: how far the camber line's tangent at each panel's control point turns
     from the panel's chord (positive towards the upper side), from the chordwise line of nodes
-    (M, N + 1, 3) at each strip's centre, through a cubic spline, at the control points'
+    (M, N + 1, 3) at each strip's centre, through a cubic spline (not-a-knot, as scipy's
+    CubicSpline; all strips at once, :func:`not_a_knot_slopes`), at the control points'
     ``control_fraction`` (M - 1, N) of their panels. A panel's own normal is that
     of its chord, the mean slope over the panel; the tangent at the control point is what
     thin-airfoil theory asks (AVL's normals): with the chord's slope a NACA 2412 strip's
@@ -171,23 +171,59 @@ def camber_angles(grid: np.ndarray, strip_centre: np.ndarray, control_fraction: 
     if n_chord < 2:
         return out
     lines = (1.0 - strip_centre)[:, None, None] * grid[:-1] + strip_centre[:, None, None] * grid[1:]
-    for j, line in enumerate(lines):
-        chord = line[-1] - line[0]
-        length = np.linalg.norm(chord)
-        across = line[1:] - line[:-1]
-        upward = np.cross(chord, grid[j + 1, 0] - grid[j, 0])      # as the panels' normals
-        if length == 0.0 or np.linalg.norm(upward) == 0.0:
-            continue
-        e_c = chord / length
-        e_n = upward - np.dot(upward, e_c) * e_c
-        e_n /= np.linalg.norm(e_n)
-        xi, eta = (line - line[0]) @ e_c, (line - line[0]) @ e_n
-        if np.any(np.diff(xi) <= 0.0):
-            continue
-        x_cp = xi[:-1] + control_fraction[j] * np.diff(xi)
-        tangent = CubicSpline(xi, eta).derivative()(x_cp)
-        out[j] = np.arctan(tangent) - np.arctan((across @ e_n) / (across @ e_c))
+    chord = lines[:, -1] - lines[:, 0]
+    length = np.linalg.norm(chord, axis=1)
+    upward = np.cross(chord, grid[1:, 0] - grid[:-1, 0])      # as the panels' normals
+    ok = (length > 0.0) & (np.linalg.norm(upward, axis=1) > 0.0)
+    e_c = chord[ok] / length[ok, None]
+    e_n = upward[ok] - np.einsum("ij,ij->i", upward[ok], e_c)[:, None] * e_c
+    e_n /= np.linalg.norm(e_n, axis=1, keepdims=True)
+    rel = lines[ok] - lines[ok, :1]
+    xi, eta = np.einsum("snk,sk->sn", rel, e_c), np.einsum("snk,sk->sn", rel, e_n)
+    rising = np.all(np.diff(xi, axis=1) > 0.0, axis=1)
+    strips = np.flatnonzero(ok)[rising]
+    xi, eta, e_c, e_n = xi[rising], eta[rising], e_c[rising], e_n[rising]
+    slopes = not_a_knot_slopes(xi, eta)
+    h = np.diff(xi, axis=1)
+    secant = np.diff(eta, axis=1) / h
+    s0, s1 = slopes[:, :-1], slopes[:, 1:]
+    u = control_fraction[strips] * h
+    tangent = (3.0 * (s0 + s1 - 2.0 * secant) / h**2 * u
+               + 2.0 * (3.0 * secant - 2.0 * s0 - s1) / h) * u + s0
+    across = np.diff(lines[strips], axis=1)
+    chordwise = np.einsum("snk,sk->sn", across, e_c)
+    normalwise = np.einsum("snk,sk->sn", across, e_n)
+    out[strips] = np.arctan(tangent) - np.arctan(normalwise / chordwise)
     return out
+
+
+def not_a_knot_slopes(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """(S, n) first derivatives at the knots of S not-a-knot cubic splines through
+    (x, y) (S, n), n >= 3, x rising along each row: the equations of scipy's CubicSpline
+    (a parabola for n = 3), solved for all splines at once."""
+    s_count, n = x.shape
+    dx = np.diff(x, axis=1)
+    slope = np.diff(y, axis=1) / dx
+    a = np.zeros((s_count, n, n))
+    b = np.empty((s_count, n))
+    rows = np.arange(1, n - 1)
+    a[:, rows, rows] = 2.0 * (dx[:, :-1] + dx[:, 1:])
+    a[:, rows, rows + 1] = dx[:, :-1]
+    a[:, rows, rows - 1] = dx[:, 1:]
+    b[:, 1:-1] = 3.0 * (dx[:, 1:] * slope[:, :-1] + dx[:, :-1] * slope[:, 1:])
+    if n == 3:
+        a[:, 0, :2] = 1.0
+        a[:, 2, 1:] = 1.0
+        b[:, 0], b[:, 2] = 2.0 * slope[:, 0], 2.0 * slope[:, 1]
+    else:
+        d0, d1 = x[:, 2] - x[:, 0], x[:, -1] - x[:, -3]
+        a[:, 0, 0], a[:, 0, 1] = dx[:, 1], d0
+        b[:, 0] = ((dx[:, 0] + 2.0 * d0) * dx[:, 1] * slope[:, 0]
+                   + dx[:, 0]**2 * slope[:, 1]) / d0
+        a[:, -1, -1], a[:, -1, -2] = dx[:, -2], d1
+        b[:, -1] = ((dx[:, -1]**2 * slope[:, -2]
+                     + (2.0 * d1 + dx[:, -1]) * dx[:, -2] * slope[:, -1]) / d1)
+    return np.linalg.solve(a, b[..., None])[..., 0]
 
 
 # -- assembly of ring grids into a closed mesh --------------------------------------------------

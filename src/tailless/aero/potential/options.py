@@ -3,6 +3,7 @@ correction), the mesh counts for a budget of panels, and the memory check of a d
 
 from __future__ import annotations
 
+import functools
 import math
 import os
 from dataclasses import dataclass
@@ -82,6 +83,7 @@ def counts_for(aircraft: Aircraft, panels: int, per_strip: int) -> tuple[int, in
     def chordwise(n_span: int) -> int:
         return max(MIN_CHORDWISE, int(round(ratio * n_span)))
 
+    @functools.cache
     def count(n_span: int) -> int:
         return vortex_lattice(aircraft, chordwise(n_span), n_span).n_panels * per_strip
 
