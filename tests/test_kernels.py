@@ -57,6 +57,45 @@ def test_horseshoe_kernels_agree(ice):
     assert all(np.array_equal(x, y) for x, y in zip(e0, e1))
 
 
+def test_mirror_pair_and_matrix_kernels(ice, mesh):
+    # the pair kernels give, for each element and its image, the sum and the difference of the
+    # whole kernel's two columns (the own panel's doublet -1/2); numba against numpy to 1e-12
+    from tailless.aero.potential.symmetry import Mirror
+    mirror = Mirror.find(mesh.centroids, 0.0, 20.0, point_sets=(mesh.corners,),
+                         vectors=(mesh.normals,), clouds=(mesh.nodes,))
+    assert mirror is not None and 2 * len(mirror.right) == mesh.n_panels
+    pts = mesh.centroids[mirror.right]
+    own = np.arange(len(pts))
+    parts0, parts1 = both(kernels.panel_influence_pairs, pts, own, mesh.corners,
+                          mesh.is_triangle, mirror.right, mirror.left)
+    assert all(rel(a, b) < 1e-12 for a, b in zip(parts0, parts1))
+    dub, src = kernels.panel_influence(pts, mesh.corners, mesh.is_triangle)
+    dub[own, mirror.right] = -0.5
+    for (even, odd), whole in (((parts1[0], parts1[1]), dub), ((parts1[2], parts1[3]), src)):
+        assert rel(even, whole[:, mirror.right] + whole[:, mirror.left]) < 1e-14
+        assert rel(odd, whole[:, mirror.right] - whole[:, mirror.left]) < 1e-14
+    lattice = tl.vortex_lattice(ice, 6, 8)
+    legs = vortex_rows(lattice)
+    centres = lattice.corners.mean(1)
+    lmirror = Mirror.find(centres, 0.0, 20.0)
+    normals = np.tile([0.1, 0.2, 1.0], (len(centres), 1))
+    d = np.array([1.0, 0.0, 0.0])
+    p0, p1 = both(kernels.horseshoe_normalwash_pairs, centres, normals, legs, d, lmirror.right,
+                  lmirror.left)
+    assert all(rel(a, b) < 1e-12 for a, b in zip(p0, p1))
+    m0, m1 = both(kernels.horseshoe_velocity_matrix, centres, legs, d)
+    assert m1.shape == (3, len(centres), len(centres)) and rel(m0, m1) < 1e-12
+    gamma = np.random.default_rng(2).normal(size=len(centres))
+    assert rel(np.einsum("kmn,n->mk", m1, gamma),
+               kernels.horseshoe_velocity(centres, legs, d, gamma)) < 1e-12
+    v0, v1 = both(kernels.horseshoe_velocity_pairs, centres, legs, d, lmirror.right,
+                  lmirror.left)
+    assert all(rel(a, b) < 1e-12 for a, b in zip(v0, v1))
+    assert rel(v1[0], m1[..., lmirror.right] + m1[..., lmirror.left]) < 1e-14
+    wash = np.einsum("kmn,mk->mn", m1, normals)
+    assert rel(p1[1], wash[:, lmirror.right] - wash[:, lmirror.left]) < 1e-12
+
+
 def test_segment_biot_savart_closed_form():
     # infinite-line limit: a long segment along y, point at distance h: v = 1 / (2 pi h)
     h = 0.7

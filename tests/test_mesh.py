@@ -271,3 +271,12 @@ def test_span_breaks_within_a_micron_of_a_section_are_the_section():
     with_flap = plane.model_copy(update={"controls": (flap,)})
     assert tl.solve(with_flap, cond, "vlm").CL == pytest.approx(
         tl.solve(plane, cond, "vlm").CL, rel=0.01)
+
+
+def test_lattice_size_counts_without_building():
+    # the count the panel budget searches over (panels=N) equals the lattice's own
+    from tailless.geometry.meshing import lattice_size
+    for ac in (tl.ice101(), tl.ice101("reference")):
+        for n_chord, n_span in ((6, 4), (9, 17), (20, 30)):
+            assert lattice_size(ac, n_chord, n_span) == tl.vortex_lattice(ac, n_chord,
+                                                                           n_span).n_panels

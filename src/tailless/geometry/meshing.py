@@ -27,7 +27,7 @@ from .deflect import check_deflections, deflect_grid, half_deflections
 from .joints import Part, check_unjoined_ends, join_end_to_end, share_joint_rows
 from .mesh import EdgeSet, Lattice, LatticeSurface, SurfaceMesh
 from .spacing import is_count
-from .stations import Side, sample_surface
+from .stations import Side, sample_surface, span_stations
 
 _MERGE_TOL = 1e-9  # nodes closer than this times the piece size are one node
 
@@ -154,6 +154,21 @@ def vortex_lattice(aircraft: Aircraft, n_chord: int | None = None, n_span: int |
     return Lattice(tuple(LatticeSurface(piece.name, grid, piece.strip_centre,
                                         *piece.chord_fractions, piece.camber)
                          for piece, grid in zip(pieces, grids)))
+
+
+def lattice_size(aircraft: Aircraft, n_chord: int | None = None,
+                 n_span: int | None = None) -> int:
+    """The number of panels :func:`vortex_lattice` gives (undeflected), from the surfaces'
+    span stations alone: strips times chordwise panels, both halves of a mirrored surface."""
+    check_counts(n_chord, n_span)
+    total = 0
+    for surface in aircraft.surfaces:
+        stations, _ = span_stations(surface, tuple(c for c in aircraft.controls
+                                                   if c.surface == surface.name),
+                                    n_span, lattice_junctions(aircraft, surface.name))
+        total += ((len(stations) - 1) * (n_chord or surface.n_chord)
+                  * (2 if surface.mirrored else 1))
+    return total
 
 
 def camber_angles(grid: np.ndarray, strip_centre: np.ndarray, control_fraction: np.ndarray

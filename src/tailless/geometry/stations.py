@@ -267,7 +267,7 @@ def sample_surface(surface: LiftingSurface, controls: tuple[ControlSurface, ...]
     section's plane takes."""
     controls = tuple(c for c in controls if c.surface == surface.name)
     s_sec = surface.span_coordinates()
-    s_stations, centres = _span_stations(surface, controls, n_span, junctions)
+    s_stations, centres = span_stations(surface, controls, n_span, junctions)
     le_sec = surface.leading_edges()
 
     k = np.clip(np.searchsorted(s_sec, s_stations, side="right") - 1, 0, len(s_sec) - 2)
@@ -407,7 +407,7 @@ def span_intervals(surface: LiftingSurface, controls, n_span=None,
     return out
 
 
-def _span_stations(surface, controls, n_span, junctions) -> tuple[np.ndarray, np.ndarray]:
+def span_stations(surface, controls, n_span, junctions) -> tuple[np.ndarray, np.ndarray]:
     """Station span coordinates over :func:`span_intervals`, and each strip's centre fraction
     (:class:`SurfaceStations`)."""
     out, centres = [0.0], []

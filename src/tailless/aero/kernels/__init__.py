@@ -58,6 +58,45 @@ def horseshoe_velocity(points, legs, d, gamma) -> np.ndarray:
                                        CORE)
 
 
+def horseshoe_normalwash_pairs(points, normals, legs, d, right, left):
+    """(M, H) twice: the normalwash at points of the horseshoes ``right`` (H,) plus and minus
+    that of their mirror images ``left`` (H,) (:mod:`tailless.aero.potential.symmetry`)."""
+    rows, is_te, at_a, at_b = _legs(legs)
+    right, left = _ints(right), _ints(left)
+    if _BACKEND["name"] == "numpy":
+        v = reference.horseshoe_velocity(_f(points), rows, is_te, at_a, at_b, _f(d), CORE)
+        wash = np.einsum("mnk,mk->mn", v, normals)
+        return wash[:, right] + wash[:, left], wash[:, right] - wash[:, left]
+    return compiled.horseshoe_normalwash_pairs(_f(points), _f(normals), rows, is_te, at_a,
+                                               at_b, _f(d), CORE, right, left)
+
+
+def horseshoe_velocity_matrix(points, legs, d) -> np.ndarray:
+    """(3, M, N): the velocity components at points of unit horseshoes."""
+    rows, is_te, at_a, at_b = _legs(legs)
+    if _BACKEND["name"] == "numpy":
+        return np.moveaxis(reference.horseshoe_velocity(_f(points), rows, is_te, at_a, at_b,
+                                                        _f(d), CORE), 2, 0).copy()
+    return compiled.horseshoe_velocity_matrix(_f(points), rows, is_te, at_a, at_b, _f(d), CORE)
+
+
+def horseshoe_velocity_pairs(points, legs, d, right, left):
+    """(3, M, H) twice: the velocity at points of the horseshoes ``right`` plus and minus that
+    of their mirror images ``left``."""
+    rows, is_te, at_a, at_b = _legs(legs)
+    right, left = _ints(right), _ints(left)
+    if _BACKEND["name"] == "numpy":
+        v = np.moveaxis(reference.horseshoe_velocity(_f(points), rows, is_te, at_a, at_b,
+                                                     _f(d), CORE), 2, 0)
+        return v[..., right] + v[..., left], v[..., right] - v[..., left]
+    return compiled.horseshoe_velocity_pairs(_f(points), rows, is_te, at_a, at_b, _f(d), CORE,
+                                             right, left)
+
+
+def _ints(x):
+    return np.ascontiguousarray(x, dtype=np.int64)
+
+
 def _legs(legs):
     rows, is_te, at_a, at_b = legs
     return (_f(rows), np.ascontiguousarray(is_te, dtype=np.bool_),
@@ -76,6 +115,26 @@ def panel_influence(points, corners, is_triangle) -> tuple[np.ndarray, np.ndarra
     proj = corners - offset[..., None] * normal[:, None]
     return compiled.panel_influence(_f(points), corners, is_triangle, _f(centroid), _f(normal),
                                     _f(area), _f(diam), _f(proj), FAR_FIELD)
+
+
+def panel_influence_pairs(points, own, corners, is_triangle, right, left):
+    """(M, H) four times: the doublet potential at points of the panels ``right`` (H,) plus
+    and minus that of their mirror images ``left`` (H,), then the source potential likewise;
+    a point's ``own`` pair (M,) (-1: none) has its right member's doublet potential -1/2."""
+    corners, is_triangle = _f(corners), np.ascontiguousarray(is_triangle, dtype=np.bool_)
+    right, left, own = _ints(right), _ints(left), _ints(own)
+    if _BACKEND["name"] == "numpy":
+        dub, src = reference.influence(_f(points), corners, is_triangle, FAR_FIELD)
+        mine = np.flatnonzero(own >= 0)
+        dub[mine, right[own[mine]]] = -0.5
+        return (dub[:, right] + dub[:, left], dub[:, right] - dub[:, left],
+                src[:, right] + src[:, left], src[:, right] - src[:, left])
+    centroid, normal, area, diam = reference.panel_geometry(corners, is_triangle)
+    offset = np.einsum("njk,nk->nj", corners - centroid[:, None], normal)
+    proj = corners - offset[..., None] * normal[:, None]
+    return compiled.panel_influence_pairs(_f(points), own, corners, is_triangle, _f(centroid),
+                                          _f(normal), _f(area), _f(diam), _f(proj), FAR_FIELD,
+                                          right, left)
 
 
 def strong_entries(matrix, threshold: float):

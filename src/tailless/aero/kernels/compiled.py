@@ -87,6 +87,59 @@ def horseshoe_normalwash(points, normals, rows, is_te, at_a, at_b, d, core):
 
 
 @njit(parallel=True, **_OPTS)
+def horseshoe_normalwash_pairs(points, normals, rows, is_te, at_a, at_b, d, core, right, left):
+    """(M, H) twice: the normalwash at points of horseshoe right[k] plus and minus that of its
+    mirror image left[k]."""
+    m, h = points.shape[0], right.shape[0]
+    even = np.empty((m, h))
+    odd = np.empty((m, h))
+    for i in prange(m):
+        px, py, pz = points[i, 0], points[i, 1], points[i, 2]
+        nx, ny, nz = normals[i, 0], normals[i, 1], normals[i, 2]
+        tail = _tails(px, py, pz, rows, is_te, d, core)
+        for k in range(h):
+            u, v, w = _horseshoe(px, py, pz, rows, tail, at_a[right[k]], at_b[right[k]], core)
+            wr = u * nx + v * ny + w * nz
+            u, v, w = _horseshoe(px, py, pz, rows, tail, at_a[left[k]], at_b[left[k]], core)
+            wl = u * nx + v * ny + w * nz
+            even[i, k], odd[i, k] = wr + wl, wr - wl
+    return even, odd
+
+
+@njit(parallel=True, **_OPTS)
+def horseshoe_velocity_matrix(points, rows, is_te, at_a, at_b, d, core):
+    """(3, M, N): the velocity components at points of unit horseshoes."""
+    m, n = points.shape[0], at_a.shape[0]
+    out = np.empty((3, m, n))
+    for i in prange(m):
+        px, py, pz = points[i, 0], points[i, 1], points[i, 2]
+        tail = _tails(px, py, pz, rows, is_te, d, core)
+        for j in range(n):
+            u, v, w = _horseshoe(px, py, pz, rows, tail, at_a[j], at_b[j], core)
+            out[0, i, j], out[1, i, j], out[2, i, j] = u, v, w
+    return out
+
+
+@njit(parallel=True, **_OPTS)
+def horseshoe_velocity_pairs(points, rows, is_te, at_a, at_b, d, core, right, left):
+    """(3, M, H) twice: the velocity at points of horseshoe right[k] plus and minus that of its
+    mirror image left[k]."""
+    m, h = points.shape[0], right.shape[0]
+    even = np.empty((3, m, h))
+    odd = np.empty((3, m, h))
+    for i in prange(m):
+        px, py, pz = points[i, 0], points[i, 1], points[i, 2]
+        tail = _tails(px, py, pz, rows, is_te, d, core)
+        for k in range(h):
+            ur, vr, wr = _horseshoe(px, py, pz, rows, tail, at_a[right[k]], at_b[right[k]],
+                                    core)
+            ul, vl, wl = _horseshoe(px, py, pz, rows, tail, at_a[left[k]], at_b[left[k]], core)
+            even[0, i, k], even[1, i, k], even[2, i, k] = ur + ul, vr + vl, wr + wl
+            odd[0, i, k], odd[1, i, k], odd[2, i, k] = ur - ul, vr - vl, wr - wl
+    return even, odd
+
+
+@njit(parallel=True, **_OPTS)
 def horseshoe_velocity(points, rows, is_te, at_a, at_b, d, gamma, core):
     """(M, 3): velocity at points of horseshoes with circulations gamma (N,)."""
     m, n = points.shape[0], at_a.shape[0]
@@ -119,6 +172,47 @@ def _tri_solid_angle(px, py, pz, c1, c2, c3):
     return -2.0 * math.atan2(num, den)
 
 
+@njit(inline="always", **_OPTS)
+def _panel_potentials(px, py, pz, j, corners, is_triangle, centroid, normal, area, diam, proj,
+                      far):
+    """(doublet, source) potential at (px, py, pz) of unit panel j."""
+    rx, ry, rz = px - centroid[j, 0], py - centroid[j, 1], pz - centroid[j, 2]
+    dist = math.sqrt(rx * rx + ry * ry + rz * rz)
+    nx, ny, nz = normal[j, 0], normal[j, 1], normal[j, 2]
+    if dist > far * diam[j]:
+        return (area[j] * (rx * nx + ry * ny + rz * nz) / (FOUR_PI * dist**3),
+                -area[j] / (FOUR_PI * dist))
+    c = corners[j]
+    tri = is_triangle[j]
+    omega = _tri_solid_angle(px, py, pz, c[0], c[1], c[2])
+    if not tri:
+        omega += _tri_solid_angle(px, py, pz, c[0], c[2], c[3])
+    q = proj[j]
+    z = rx * nx + ry * ny + rz * nz
+    ppx, ppy, ppz = px - z * nx, py - z * ny, pz - z * nz
+    omega_p = _tri_solid_angle(px, py, pz, q[0], q[1], q[2])
+    k = 3 if tri else 4
+    if not tri:
+        omega_p += _tri_solid_angle(px, py, pz, q[0], q[2], q[3])
+    total = -z * omega_p
+    for e in range(k):
+        f = (e + 1) % k
+        ex, ey, ez = q[f, 0] - q[e, 0], q[f, 1] - q[e, 1], q[f, 2] - q[e, 2]
+        length = math.sqrt(ex * ex + ey * ey + ez * ez)
+        if length == 0.0:
+            continue
+        ox = (ey * nz - ez * ny) / length
+        oy = (ez * nx - ex * nz) / length
+        oz = (ex * ny - ey * nx) / length
+        d = (q[e, 0] - ppx) * ox + (q[e, 1] - ppy) * oy + (q[e, 2] - ppz) * oz
+        ra = math.sqrt((px - q[e, 0])**2 + (py - q[e, 1])**2 + (pz - q[e, 2])**2)
+        rb = math.sqrt((px - q[f, 0])**2 + (py - q[f, 1])**2 + (pz - q[f, 2])**2)
+        s = ra + rb
+        if s - length > 1e-14 * length:
+            total += d * math.log((s + length) / (s - length))
+    return omega / FOUR_PI, -total / FOUR_PI
+
+
 @njit(parallel=True, **_OPTS)
 def panel_influence(points, corners, is_triangle, centroid, normal, area, diam, proj, far):
     """Doublet and source potential (M, N) of unit panels at points (see reference.influence);
@@ -129,44 +223,32 @@ def panel_influence(points, corners, is_triangle, centroid, normal, area, diam, 
     for i in prange(m):
         px, py, pz = points[i, 0], points[i, 1], points[i, 2]
         for j in range(n):
-            rx, ry, rz = px - centroid[j, 0], py - centroid[j, 1], pz - centroid[j, 2]
-            dist = math.sqrt(rx * rx + ry * ry + rz * rz)
-            nx, ny, nz = normal[j, 0], normal[j, 1], normal[j, 2]
-            if dist > far * diam[j]:
-                dub[i, j] = area[j] * (rx * nx + ry * ny + rz * nz) / (FOUR_PI * dist**3)
-                src[i, j] = -area[j] / (FOUR_PI * dist)
-                continue
-            c = corners[j]
-            tri = is_triangle[j]
-            omega = _tri_solid_angle(px, py, pz, c[0], c[1], c[2])
-            if not tri:
-                omega += _tri_solid_angle(px, py, pz, c[0], c[2], c[3])
-            dub[i, j] = omega / FOUR_PI
-            q = proj[j]
-            z = rx * nx + ry * ny + rz * nz
-            ppx, ppy, ppz = px - z * nx, py - z * ny, pz - z * nz
-            omega_p = _tri_solid_angle(px, py, pz, q[0], q[1], q[2])
-            k = 3 if tri else 4
-            if not tri:
-                omega_p += _tri_solid_angle(px, py, pz, q[0], q[2], q[3])
-            total = -z * omega_p
-            for e in range(k):
-                f = (e + 1) % k
-                ex, ey, ez = q[f, 0] - q[e, 0], q[f, 1] - q[e, 1], q[f, 2] - q[e, 2]
-                length = math.sqrt(ex * ex + ey * ey + ez * ez)
-                if length == 0.0:
-                    continue
-                ox = (ey * nz - ez * ny) / length
-                oy = (ez * nx - ex * nz) / length
-                oz = (ex * ny - ey * nx) / length
-                d = (q[e, 0] - ppx) * ox + (q[e, 1] - ppy) * oy + (q[e, 2] - ppz) * oz
-                ra = math.sqrt((px - q[e, 0])**2 + (py - q[e, 1])**2 + (pz - q[e, 2])**2)
-                rb = math.sqrt((px - q[f, 0])**2 + (py - q[f, 1])**2 + (pz - q[f, 2])**2)
-                s = ra + rb
-                if s - length > 1e-14 * length:
-                    total += d * math.log((s + length) / (s - length))
-            src[i, j] = -total / FOUR_PI
+            dub[i, j], src[i, j] = _panel_potentials(px, py, pz, j, corners, is_triangle,
+                                                     centroid, normal, area, diam, proj, far)
     return dub, src
+
+
+@njit(parallel=True, **_OPTS)
+def panel_influence_pairs(points, own, corners, is_triangle, centroid, normal, area, diam,
+                          proj, far, right, left):
+    """(M, H) four times: the doublet potential at points of panel right[k] plus and minus
+    that of its mirror image left[k], then the source potential likewise; a point's ``own``
+    pair (-1: none) has its right member's doublet potential -1/2 (just inside the panel)."""
+    m, h = points.shape[0], right.shape[0]
+    dub_even, dub_odd = np.empty((m, h)), np.empty((m, h))
+    src_even, src_odd = np.empty((m, h)), np.empty((m, h))
+    for i in prange(m):
+        px, py, pz = points[i, 0], points[i, 1], points[i, 2]
+        for k in range(h):
+            dr, sr = _panel_potentials(px, py, pz, right[k], corners, is_triangle, centroid,
+                                       normal, area, diam, proj, far)
+            dl, sl = _panel_potentials(px, py, pz, left[k], corners, is_triangle, centroid,
+                                       normal, area, diam, proj, far)
+            if k == own[i]:
+                dr = -0.5
+            dub_even[i, k], dub_odd[i, k] = dr + dl, dr - dl
+            src_even[i, k], src_odd[i, k] = sr + sl, sr - sl
+    return dub_even, dub_odd, src_even, src_odd
 
 
 @njit(parallel=True, **_OPTS)

@@ -40,18 +40,17 @@ def check_coincident_panels(mesh: SurfaceMesh) -> None:
                         "wing to its winglet), or use the vortex lattice (fidelity 'vlm')")
 
 
-def overlap_warnings(mesh: SurfaceMesh, doublet: np.ndarray) -> list[SolverWarning]:
+def overlap_warnings(mesh: SurfaceMesh, winding: np.ndarray) -> list[SolverWarning]:
     """Warnings for components that reach into one another: panel centroids inside another
-    closed component, where the unit doublets of that component's panels (``doublet``, the
-    (N, N) potential influence with -1/2 on the diagonal) sum to -1 (0 outside). Each
-    component's inside is held at zero perturbation potential, so overlapping volumes make
-    the solution void (a fin whose root lies inside a 12 % wing raises CL by 15 % at beta
-    0)."""
+    closed component, where the unit doublets of that component's panels sum to -1 (0
+    outside; ``winding`` (N, components): those sums at every centroid, the panel's own -1/2
+    included). Each component's inside is held at zero perturbation potential, so overlapping
+    volumes make the solution void (a fin whose root lies inside a 12 % wing raises CL by 15 %
+    at beta 0)."""
     out, names = [], mesh.component_names
     for k in range(len(names)) if len(names) > 1 else ():
         mine = mesh.component == k
-        winding = doublet @ mine.astype(float)
-        inside = ~mine & (winding < -0.5)
+        inside = ~mine & (winding[:, k] < -0.5)
         for j in np.unique(mesh.component[inside]):
             panels = tuple(int(p) for p in np.flatnonzero(inside & (mesh.component == j)))
             out.append(SolverWarning(

@@ -83,12 +83,11 @@ class PanelSolver(Solver):
             raise InputError("wake", "along " + ", ".join(f"{v:.3g}" for v in self.wake.direction),
                              "a wake along x over a z image plane (wake='x'; one along the "
                              "freestream would pass through it)")
-        self.body = PanelBody(aircraft, mesh, mach)
+        self.body = PanelBody(aircraft, mesh, mach, self.wake)
         self.beta = self.body.beta
         self.warnings = wake_crossings(mesh, self.wake) + self.body.warnings
         self._trefftz_ends = [trefftz_plane(self.wake.edge[:, k], self.wake.direction)
                               for k in (0, 1)]
-        self.system = self.body.kutta_system(self.wake)
         for warning in self.warnings:
             warnings.warn(warning.message, stacklevel=2)
         self.assembly_time = time.perf_counter() - t0
@@ -107,12 +106,18 @@ class PanelSolver(Solver):
         """Source strengths (K, N) for flow tangency under each stretched wind (N, 3)."""
         return np.stack([-np.einsum("ij,ij->i", w, self.body.normals_s) for w in winds])
 
+    def _doublets(self, sigma: np.ndarray, direct: bool = False) -> tuple[np.ndarray, dict]:
+        """Doublet strengths (K, N) for source strengths (K, N) (:meth:`~tailless.aero.
+        potential.system.InfluenceSystem.solve`)."""
+        return self.body.system.solve(-self.body.source.matvec(sigma), direct)
+
     def solve(self, conditions: Sequence[FlightCondition]) -> list[AeroResult]:
-        """One result per condition; up to two by GMRES, more by one LU (:mod:`.body`)."""
+        """One result per condition; up to two by GMRES, more by one LU
+        (:mod:`..potential.system`)."""
         t0 = time.perf_counter()
         winds = [self._stretched_wind(c) for c in conditions]
         sigma = self._sources(winds)
-        mu, info = self.system.doublets(sigma)
+        mu, info = self._doublets(sigma)
         t_solve = (time.perf_counter() - t0) / len(conditions)
         out = []
         for k, condition in enumerate(conditions):
@@ -186,7 +191,7 @@ class PanelSolver(Solver):
                   wind_derivatives(self.mesh.centroids, condition, ref).items()}
         base_wind = self._stretched_wind(condition)
         winds = [base_wind] + [d_wind[v] for v in FLOW_VARIABLES]
-        mus, _ = self.system.doublets(self._sources(winds), direct=True)
+        mus, _ = self._doublets(self._sources(winds), direct=True)
         out = {}
         for k, var in enumerate(FLOW_VARIABLES, start=1):
             df, dm, dd = directional(lambda m, w: self._loads(m, w, condition), mus[0], mus[k],

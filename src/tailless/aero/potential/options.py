@@ -13,7 +13,7 @@ import numpy as np
 
 from ...errors import InputError
 from ...geometry.aircraft import Aircraft
-from ...geometry.meshing import check_counts, vortex_lattice
+from ...geometry.meshing import check_counts, lattice_size
 from ...geometry.spacing import is_count
 from ..base import SolverOptions, option
 
@@ -85,7 +85,7 @@ def counts_for(aircraft: Aircraft, panels: int, per_strip: int) -> tuple[int, in
 
     @functools.cache
     def count(n_span: int) -> int:
-        return vortex_lattice(aircraft, chordwise(n_span), n_span).n_panels * per_strip
+        return lattice_size(aircraft, chordwise(n_span), n_span) * per_strip
 
     lo, hi = 2, 4
     while count(hi) < panels and hi < 4096:

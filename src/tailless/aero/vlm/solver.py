@@ -45,32 +45,24 @@ from __future__ import annotations
 import time
 import warnings
 from collections.abc import Sequence
-from functools import cached_property
 
 import numpy as np
-from scipy.linalg import lu_factor, lu_solve
 
 from ...conditions import FlightCondition
 from ...geometry.aircraft import Aircraft
 from ...geometry.mesh import Lattice
-from .. import kernels
 from ..base import FLOW_VARIABLES, Solver
 from ..coefficients import coefficients
 from ..diagnostics import Diagnostics
 from ..loading import span_loading
 from ..motion import SteadyFlight
-from ..potential.compressibility import beta as pg_beta
-from ..potential.compressibility import stretch
-from ..potential.images import add_image, image_plane, reflect
 from ..potential.sensitivity import body_coefficient_derivatives, directional, wind_derivatives
-from ..potential.trefftz import trefftz_forces
 from ..potential.viscous import ProfileDrag
 from ..result import AeroResult
 from .checks import wake_plane_warnings
-from .horseshoes import surface_legs, tangent_normals, vortex_rows
+from .geometry import LatticeGeometry
+from .influence import LatticeInfluence
 from .options import VortexLatticeOptions
-
-_WAKE = np.array([1.0, 0.0, 0.0])
 
 
 class VortexLatticeSolver(Solver):
@@ -87,69 +79,49 @@ class VortexLatticeSolver(Solver):
         self.profile_drag = profile_drag or (aircraft.cdp, (0.0, 0.0, 0.0))
         self.aircraft, self.lattice, self.mach = aircraft, lattice, mach
         self.options = options
-        self.vortex_lift, trailing_legs = options.vortex_lift, options.trailing_legs
-        self.beta = pg_beta(mach, "vlm")
-        c = lattice.corners                       # (P, 4, 3): LE j, LE j+1, TE j+1, TE j
-        rows, is_te, at_a, at_b = vortex_rows(lattice)
-        self.a, self.b = rows[at_a], rows[at_b]   # the bound vortices' ends
-        self._centre = lattice.strip_centres[:, None]
-        self.trailing_legs = trailing_legs
-        self._legs = surface_legs(lattice, rows, is_te, at_a, at_b, trailing_legs)
-        at = lattice.control_fractions[:, None]
-        edge_a, edge_b = c[:, 0] + at * (c[:, 3] - c[:, 0]), c[:, 1] + at * (c[:, 2] - c[:, 1])
-        self.control = (1.0 - self._centre) * edge_a + self._centre * edge_b
-        self.warnings = wake_plane_warnings(lattice, self.control, edge_a, edge_b, rows, is_te)
+        self.vortex_lift = options.vortex_lift
+        self.geometry = g = LatticeGeometry(lattice, options.trailing_legs)
+        rows, is_te = g.legs[:2]
+        self.warnings = wake_plane_warnings(lattice, g.control, *g.control_edges, rows, is_te)
         for warning in self.warnings:
             warnings.warn(warning.message, stacklevel=2)
-        normal = np.cross(c[:, 3] - c[:, 1], c[:, 2] - c[:, 0])
-        self.area = 0.5 * np.linalg.norm(normal, axis=1)
-        chord = (1.0 - self._centre) * (c[:, 3] - c[:, 0]) + self._centre * (c[:, 2] - c[:, 1])
-        self.normal = tangent_normals(normal, chord, lattice.camber_angles)
-        scaled_normal = self.normal * np.array([1.0 / self.beta, 1.0, 1.0])
-        s = self.beta
-        self._rows = (stretch(rows, s), is_te, at_a, at_b)
-        control = stretch(self.control, s)
-        aic = kernels.horseshoe_normalwash(control, scaled_normal, self._rows, _WAKE)
-        # the image of a horseshoe carries -iZsym times its circulation in the same order of
-        # its points (AVL's VVOR: the reflected points in reverse, times iZsym)
-        self._image = image_plane(aircraft, rows)
-        if self._image:
-            self._image_sign = -float(self._image[1])
-            self._image_rows = (stretch(reflect(rows, self._image[0]), s), is_te, at_a, at_b)
-            add_image(aic, kernels.horseshoe_normalwash(control, scaled_normal,
-                                                        self._image_rows, _WAKE),
-                      self._image_sign)
-        self._lu = lu_factor(aic)
+        self.influence = LatticeInfluence(aircraft, g, mach)
+        self.beta = self.influence.beta
+        self.influence.system.factorize()
         self.assembly_time = time.perf_counter() - t0
 
     @property
     def n_panels(self) -> int:
-        return len(self.a)
+        return self.geometry.n
 
-    def _strip_sums(self, values: np.ndarray):
-        """Per lattice surface: (surface, values (P, ...) summed over each chordwise strip)."""
-        offset = 0
-        for surf in self.lattice.surfaces:
-            n_strips, n_chord = surf.shape
-            block = values[offset:offset + n_strips * n_chord]
-            yield surf, block.reshape(n_strips, n_chord, *values.shape[1:]).sum(1)
-            offset += n_strips * n_chord
+    def _circulations(self, winds: np.ndarray) -> np.ndarray:
+        """(K, P) bound circulations [m^2/s] for relative winds (K, P, 3) at the control
+        points."""
+        rhs = -np.einsum("kij,ij->ki", winds, self.geometry.normal)
+        return self.influence.system.solve(rhs, direct=True)[0]
 
     def circulation(self, condition: FlightCondition) -> np.ndarray:
         """Bound circulations (P,) [m^2/s]."""
-        wind = SteadyFlight(condition, self.aircraft.reference).relative_wind(self.control)
-        return lu_solve(self._lu, -np.einsum("ij,ij->i", wind, self.normal))
+        wind = SteadyFlight(condition, self.aircraft.reference).relative_wind(
+            self.geometry.control)
+        return self._circulations(wind[None])[0]
 
     def solve(self, conditions: Sequence[FlightCondition]) -> list[AeroResult]:
         """One result per condition, each on the one factorization."""
         return [self._solve_one(c) for c in conditions]
 
+    def _loads(self, gamma, wind, condition, per_panel=False):
+        """:meth:`~.geometry.LatticeGeometry.loads` with this lattice's induced velocity."""
+        return self.geometry.loads(gamma, self.influence.induced(gamma), wind, condition,
+                                   self.aircraft.reference.point, self.vortex_lift,
+                                   self.influence.image, per_panel)
+
     def _solve_one(self, condition: FlightCondition) -> AeroResult:
         t0 = time.perf_counter()
         gamma = self.circulation(condition)
         t1 = time.perf_counter()
-        ref, s = self.aircraft.reference, self.beta
-        wind = SteadyFlight(condition, ref).relative_wind(self._force_points)
+        ref, s, g = self.aircraft.reference, self.beta, self.geometry
+        wind = SteadyFlight(condition, ref).relative_wind(g.force_points)
         force_total, moment_total, drag, force = self._loads(gamma, wind, condition, True)
         qs = condition.dynamic_pressure * ref.area
         coeffs = coefficients(force_total, moment_total, condition, ref, cdi=drag / qs,
@@ -158,124 +130,34 @@ class VortexLatticeSolver(Solver):
         q = condition.dynamic_pressure
         # per panel: its bound vortex's force [N] and loading; the legs' forces are in the totals
         surface = {"gamma": gamma, "force": force,
-                   "delta_cp": np.einsum("ij,ij->i", force, self.normal) / (q * self.area)}
+                   "delta_cp": np.einsum("ij,ij->i", force, g.normal) / (q * g.area)}
         timings = {"assembly": self.assembly_time, "solve": t1 - t0,
                    "forces": time.perf_counter() - t1}
         options = self.options
         settings = {"panels": self.n_panels, "mach": self.mach, "beta": s,
-                    "vortex_lift": self.vortex_lift, "trailing_leg_forces": self.trailing_legs,
+                    "vortex_lift": self.vortex_lift, "trailing_leg_forces": g.trailing_legs,
                     "wake": "horseshoe legs along +x", "n_chord": options.n_chord,
                     "n_span": options.n_span, "viscous": options.viscous,
                     "dCD0": self.profile_drag[0] - self.aircraft.cdp}
-        ends_a, ends_b, chord, centres = self._wake_geometry
-        loading = span_loading(ends_a, ends_b, self._strip_circulation(gamma), chord,
+        ends_a, ends_b, chord, centres = g.wake_strips
+        loading = span_loading(ends_a, ends_b, g.strip_circulation(gamma), chord,
                                condition.V, ref, centres)
         return AeroResult(coeffs, condition, "vlm", self.lattice, surface, settings, timings,
                           loading, Diagnostics(warnings=tuple(self.warnings)))
 
-    @cached_property
-    def _mid(self) -> np.ndarray:
-        """Where each bound vortex takes its force: at its strip's centre."""
-        return (1.0 - self._centre) * self.a + self._centre * self.b
-
-    @cached_property
-    def _mid_stretched(self) -> np.ndarray:
-        """:attr:`_mid` in the Prandtl-Glauert space of the influence kernels."""
-        return stretch(self._mid, self.beta)
-
-    @cached_property
-    def _force_points(self) -> np.ndarray:
-        """Where the loads take the relative wind: bound-vortex midpoints, then legs."""
-        return np.concatenate([self._mid, self._legs[0]])
-
-    def _loads(self, gamma, wind, condition, per_panel=False):
-        """(force [N], moment about the reference [N m], Trefftz drag [N]) in geometry axes for
-        circulations and the relative wind at :attr:`_force_points`; quadratic in both unless
-        the suction analogy is on. ``per_panel`` adds the bound vortices' forces (P, 3)."""
-        rho, s, n = condition.rho, self.beta, self.n_panels
-        ref = np.asarray(self.aircraft.reference.point)
-        induced = kernels.horseshoe_velocity(self._mid_stretched, self._rows, _WAKE, gamma)
-        if self._image:
-            add_image(induced, kernels.horseshoe_velocity(self._mid_stretched, self._image_rows,
-                                                          _WAKE, gamma), self._image_sign)
-        induced[:, 0] /= s
-        force = rho * gamma[:, None] * np.cross(wind[:n] + induced, self.b - self.a)
-        moment = np.cross(self._mid - ref, force)
-        force_total, moment_total = force.sum(0), moment.sum(0)
-        mid, vec, circulation = self._legs
-        if len(mid):
-            leg_force = rho * (circulation @ gamma)[:, None] * np.cross(wind[n:], vec)
-            force_total = force_total + leg_force.sum(0)
-            moment_total = moment_total + np.cross(mid - ref, leg_force).sum(0)
-        if self.vortex_lift:
-            extra_f, extra_m = self._suction_analogy(force)
-            force_total, moment_total = force_total + extra_f, moment_total + extra_m
-        drag = self._trefftz(gamma, condition)[2]
-        if per_panel:
-            return force_total, moment_total, drag, force
-        return force_total, moment_total, np.array(drag)
-
     def flow_sensitivities(self, condition: FlightCondition) -> dict:
-        """Exact d(body coefficients)/dx for the flow variables (:mod:`.sensitivity`)."""
-        ref = self.aircraft.reference
+        """Exact d(body coefficients)/dx for the flow variables (:mod:`..potential.
+        sensitivity`): the five directions on the one factorization."""
+        ref, g = self.aircraft.reference, self.geometry
         gamma = self.circulation(condition)
-        wind = SteadyFlight(condition, ref).relative_wind(self._force_points)
-        d_cp = wind_derivatives(self.control, condition, ref)
-        d_mid = wind_derivatives(self._force_points, condition, ref)
+        wind = SteadyFlight(condition, ref).relative_wind(g.force_points)
+        d_cp = wind_derivatives(g.control, condition, ref)
+        d_mid = wind_derivatives(g.force_points, condition, ref)
+        d_gammas = self._circulations(np.stack([d_cp[var] for var in FLOW_VARIABLES]))
         out = {}
-        for var in FLOW_VARIABLES:
-            d_gamma = lu_solve(self._lu, -np.einsum("ij,ij->i", d_cp[var], self.normal))
-            df, dm, dd = directional(lambda g, w: self._loads(g, w, condition), gamma, d_gamma,
-                                     wind, d_mid[var], quadratic=not self.vortex_lift)
+        for var, d_gamma in zip(FLOW_VARIABLES, d_gammas):
+            df, dm, dd = directional(lambda gm, w: self._loads(gm, w, condition), gamma,
+                                     d_gamma, wind, d_mid[var], quadratic=not self.vortex_lift)
             out[var] = body_coefficient_derivatives(df, dm, float(dd), condition, ref,
                                                     self.profile_drag, var)
         return out
-
-    @cached_property
-    def _wake_geometry(self):
-        """(end points a, b (K, 2) as (y, z) [m], chords (K,) [m], centre fractions (K,)) of
-        the wake strips, one per lattice strip, from its trailing-edge stations."""
-        ends_a, ends_b, chord, centre = [], [], [], []
-        for surf in self.lattice.surfaces:
-            te = surf.grid[:, -1, 1:]
-            station_chord = np.linalg.norm(surf.grid[:, -1] - surf.grid[:, 0], axis=1)
-            ends_a.append(te[:-1])
-            ends_b.append(te[1:])
-            chord.append(0.5 * (station_chord[:-1] + station_chord[1:]))
-            centre.append(surf.strip_centre)
-        return tuple(np.concatenate(v) for v in (ends_a, ends_b, chord, centre))
-
-    def _strip_circulation(self, gamma):
-        """(K,) circulation of each wake strip [m^2/s]: its panels' sum."""
-        return np.concatenate([g for _, g in self._strip_sums(gamma)])
-
-    def _trefftz(self, gamma, condition):
-        ends_a, ends_b, _, centres = self._wake_geometry
-        return trefftz_forces(ends_a, ends_b, self._strip_circulation(gamma), condition.V,
-                              condition.rho, self._image, centres)
-
-    def _suction_analogy(self, force):
-        """Extra (force, moment) of the Polhamus suction analogy (module docstring)."""
-        ref = np.asarray(self.aircraft.reference.point)
-        extra_f, extra_m = np.zeros(3), np.zeros(3)
-        for surf, f in self._strip_sums(force):
-            g = surf.grid
-            le_mid = 0.5 * (g[:-1, 0] + g[1:, 0])
-            te_mid = 0.5 * (g[:-1, -1] + g[1:, -1])
-            chord = te_mid - le_mid
-            length = np.linalg.norm(chord, axis=1)
-            ok = length > 0
-            e_c = np.zeros_like(chord)
-            e_c[ok] = chord[ok] / length[ok, None]
-            le = g[1:, 0] - g[:-1, 0]
-            e_le = le / np.maximum(np.linalg.norm(le, axis=1, keepdims=True), 1e-300)
-            cos_sweep = np.sqrt(np.clip(1.0 - np.einsum("ij,ij->i", e_le, e_c) ** 2, 1e-12, 1))
-            normal = np.cross(e_c, e_le)
-            normal /= np.maximum(np.linalg.norm(normal, axis=1, keepdims=True), 1e-300)
-            normal *= np.sign(np.einsum("ij,ij->i", f, normal))[:, None]
-            thrust = -np.einsum("ij,ij->i", f, e_c)
-            thrust = np.where(ok & (thrust > 0), thrust, 0.0)
-            df = thrust[:, None] * e_c + (thrust / cos_sweep)[:, None] * normal
-            extra_f += df.sum(0)
-            extra_m += np.cross(le_mid - ref, df).sum(0)
-        return extra_f, extra_m
