@@ -50,7 +50,7 @@ class External(tl.Fidelity):
     def prepare(self, aircraft, options):
         return VLM.prepare(aircraft, options)
 
-    def build_solver(self, aircraft, condition, options):
+    def build_solver(self, aircraft, condition, options, like=None):
         return OneAtATime(VLM.build_solver(aircraft, condition, options))
 
 
@@ -112,12 +112,14 @@ def test_diagnostics_say_how_the_solve_went():
 def test_a_fidelity_without_exact_sensitivities_gets_finite_differences(external):
     # the derivatives module chooses its method from the capabilities: central differences of
     # one solve per condition, which match the lattice's exact sensitivities to the steps'
-    # truncation (steps 1e-3: relative error ~1e-6 measured; tolerance 1e-4)
+    # truncation (steps 1e-3: relative error ~1e-6 measured; tolerance 1e-4), and its
+    # linearized control derivative to the 0.5-deg step's (2.4e-4 measured; tolerance 1e-3)
     fd = tl.derivatives(ICE, FC, "vlm-external", n_chord=6, n_span=6, controls=("elevon_left",))
     exact = tl.derivatives(ICE, FC, "vlm", n_chord=6, n_span=6, controls=("elevon_left",))
     assert fd.method == "fd" and exact.method == "linear" and fd.fidelity == "vlm-external"
-    for name in ("CL_alpha", "Cm_alpha", "Cm_q", "Cl_p", "Cn_r", "Cl_beta", "Cm_elevon_left"):
+    for name in ("CL_alpha", "Cm_alpha", "Cm_q", "Cl_p", "Cn_r", "Cl_beta"):
         assert fd[name] == pytest.approx(exact[name], rel=1e-4), name
+    assert fd["Cm_elevon_left"] == pytest.approx(exact["Cm_elevon_left"], rel=1e-3)
     with pytest.raises(tl.InputError, match="method: got 'linear'; expected 'fd': fidelity "
                                             "'vlm-external' has no exact sensitivities"):
         tl.derivatives(ICE, FC, "vlm-external", method="linear", n_chord=6, n_span=6)

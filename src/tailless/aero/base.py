@@ -15,7 +15,8 @@ from __future__ import annotations
 
 import dataclasses
 from abc import ABC, abstractmethod
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
+from types import MappingProxyType
 from typing import TYPE_CHECKING, Any, ClassVar
 
 from ..conditions import FlightCondition
@@ -35,13 +36,18 @@ class Capabilities:
 
     batch: many conditions cost about one solve (one factorization serves every right-hand
     side). exact_sensitivities: :meth:`Solver.flow_sensitivities` gives the exact derivatives
-    of the coefficients with respect to alpha, beta and the rates. unsteady: time-accurate
+    of the coefficients with respect to alpha, beta and the rates. shared_factorization:
+    :meth:`Fidelity.build_solver` with ``like`` builds the solver of a nearby configuration
+    (the same geometry at another Mach number, or a small deflection) on ``like``'s
+    factorization, so Mach and control derivatives and trim iterations need no factorization
+    of their own. unsteady: time-accurate
     solutions of a prescribed motion. external: an external engine that runs in a working
     folder, takes minutes and may fail to converge (its results say so in their diagnostics).
     """
 
     batch: bool
     exact_sensitivities: bool
+    shared_factorization: bool = False
     unsteady: bool = False
     external: bool = False
 
@@ -49,6 +55,7 @@ class Capabilities:
         """The capabilities as short phrases, for listings."""
         phrases = {"batch": "many conditions on one factorization",
                    "exact_sensitivities": "exact flow sensitivities",
+                   "shared_factorization": "nearby geometries on one factorization",
                    "unsteady": "unsteady", "external": "external engine"}
         return [text for name, text in phrases.items() if getattr(self, name)]
 
@@ -86,6 +93,8 @@ class Solver(ABC):
     prescribed wake's direction, stays as built)."""
 
     fidelity: ClassVar[str]
+    deflections: Mapping[str, float] = MappingProxyType({})   # [rad] its geometry carries
+                                                              # (set by build_solver)
 
     @property
     @abstractmethod
@@ -156,9 +165,12 @@ class Fidelity(ABC):
 
     @abstractmethod
     def build_solver(self, aircraft: Aircraft, condition: FlightCondition,
-                     options: SolverOptions) -> Solver:
+                     options: SolverOptions, like: Solver | None = None) -> Solver:
         """The solver for ``condition``'s deflections and Mach number with prepared
-        ``options``."""
+        ``options``, its ``deflections`` set. ``like``: a solver of this fidelity built for a
+        nearby configuration (the same deflections at another Mach number, or other
+        deflections at the same one), whose mesh and factorization the new one may reuse
+        (``capabilities.shared_factorization``; otherwise ignored)."""
 
     def __str__(self) -> str:
         return f"{self.name}: {self.title} ({', '.join(self.capabilities.words())})"

@@ -4,17 +4,29 @@
 derivatives (alpha, beta, p^, q^, r^) are the solver's exact sensitivities
 (:mod:`tailless.aero.potential.sensitivity` for the potential-flow solvers: superposed
 right-hand sides on the one factorization and the exact derivative of the quadratic force
-integration). ``method="fd"`` (the default otherwise, e.g. for an external CFD engine):
-central differences of full solves (steps ``STEPS``; :func:`step_study` shows the range where
-they are good), on one solver, so on one factorization where the fidelity has one. In both,
-the speed and Mach derivatives (a solver at M +- dM) and the control derivatives (a solver for
-each deflected geometry) are central differences; a control at a deflection limit (such as a
-spoiler at 0) gets the one-sided second-order difference (-3 f0 + 4 f1 - f2) / 2h. The speed
-derivative is C_u = V dC/dV at constant alpha = M dC/dM (potential flow depends on speed only
-through the Mach number; rates held at constant p^, q^, r^). Unsteady derivatives (alphadot,
-betadot) need the unsteady solvers and are reported missing. What a solver lays for its
-condition (the panel method's wake along the freestream) stays as laid for the perturbed flows
-and deflections, as a quasi-steady derivative should have it.
+integration). Where the fidelity also shares its factorization (``shared_factorization``), the
+Mach and control derivatives linearize the solve: a one-sided difference (towards the side a
+control's limits allow) of solves on the base factorization, refined to round-off
+(:class:`~tailless.aero.potential.system.RefinedSystem`), of the Mach number's whole assembly
+or of only the rows and columns of the panels a deflection moves, both keeping the base's
+far-field branch (:mod:`tailless.aero.panel.body`); the steps (LINEAR_STEPS: 1e-5 in M^2,
+1e-6 rad) balance the truncation error against the round-off of the panel kernels (1e-13 of
+an entry near a thin trailing edge) over the step. Against central differences of the same
+smooth branch (Richardson-extrapolated), they agree within 1e-4 relative on the ICE 101 and a
+swept wing (measured worst 5e-5; ``tests/test_linearized_derivatives.py``); one
+factorization serves the whole set. ``method="fd"``
+(the default otherwise, e.g. for an external CFD engine): central differences of full solves at
+STEPS (:func:`step_study` shows the range where they are good), on one solver for the flow
+variables, a solver at M +- dM and a geometric solver for each deflected geometry; a control at
+a deflection limit (such as a spoiler at 0) gets the one-sided second-order difference (-3 f0 +
+4 f1 - f2) / 2h. Those carry the steps' truncation error (1e-4 relative at dM = 0.01 and 0.5
+deg) and, in the panel method, the jumps of the far-field switch between the solves (up to
+16 % of a small Cm_M). The speed derivative is C_u = V dC/dV at constant alpha = M dC/dM
+(potential flow depends on speed only through the Mach number; rates held at constant p^, q^,
+r^). Unsteady derivatives (alphadot, betadot) need the unsteady solvers and are reported
+missing. What a solver lays for its condition (the panel method's wake along the freestream)
+stays as laid for the perturbed flows and deflections, as a quasi-steady derivative should
+have it.
 """
 
 from __future__ import annotations
@@ -35,6 +47,7 @@ from .table import COEFFICIENTS, StabilityDerivatives
 
 STEPS = {"alpha": 1e-3, "beta": 1e-3, "p": 1e-3, "q": 1e-3, "r": 1e-3, "mach": 1e-2,
          "control": math.radians(0.5)}
+LINEAR_STEPS = {"mach_squared": 1e-5, "control": 1e-6}   # [-], [rad] (module docstring)
 METHODS = ("linear", "fd")
 BODY = COEFFICIENTS + ("CL", "CD")
 # What potential flow (VLM, panel) misses for some kinds of control: a note on every table
@@ -115,64 +128,94 @@ def derivatives(aircraft: Aircraft, condition: FlightCondition, fidelity: str | 
             progress(done[0], steps, label)
         done[0] += 1
 
-    def solver_for(cond):   # Mach and control solves keep the condition's flow angles (wake)
-        return fid.build_solver(aircraft, cond, prepared)
+    def solver_for(cond, like=None):   # Mach and control solves keep the condition's flow
+        if like is None:                 # angles (its wake)
+            return fid.build_solver(aircraft, cond, prepared)
+        return fid.build_solver(aircraft, cond, prepared, like)
 
     solver = solver_for(condition)
-    base_result = solver.solve_one(condition)
-    base = _body(base_result)
     table: dict = {}
     tick("flow derivatives")
-    if method == "linear":
+    if method == "linear":   # the base then solved on the factorization, as its neighbours
         exact = solver.flow_sensitivities(condition)
         for var in FLOW_VARIABLES:
-            d = {k: exact[var][k] for k in COEFFICIENTS}
-            table[var] = d
+            table[var] = {k: exact[var][k] for k in COEFFICIENTS}
     else:
         conds = [perturbed(condition, v, s * STEPS[v], aircraft) for v in FLOW_VARIABLES
                  for s in (1, -1)]
         res = [_body(r) for r in solver.solve(conds)]
         for k, var in enumerate(FLOW_VARIABLES):
             table[var] = _central(res[2 * k], res[2 * k + 1], STEPS[var])
+    base_result = solver.solve_one(condition)
+    base = _body(base_result)
+    linear = method == "linear" and fid.capabilities.shared_factorization
     tick("Mach derivatives")
-    h = STEPS["mach"]
-    if condition.M - h <= 0:
-        raise InputError("mach", condition.M, f"> {h} for the Mach derivative")
-    v0 = condition.V
-    mach_res = []
-    for m in (condition.M + h, condition.M - h):
-        c_m = condition.replace(mach=m)
-        ratio = c_m.V / v0
-        c_m = c_m.replace(p=condition.p * ratio, q=condition.q * ratio, r=condition.r * ratio)
-        mach_res.append(_body(solver_for(c_m).solve_one(c_m)))
-    table["mach"] = _central(mach_res[0], mach_res[1], h)
+    table["mach"] = _mach_derivative(condition, solver, solver_for, base, linear)
     table["u"] = {k: condition.M * v for k, v in table["mach"].items()}
     for name in controls:
         tick(f"control {name}")
-        table[name] = _control_derivative(aircraft, condition, name, solver_for, base)
+        table[name] = _control_derivative(aircraft, condition, name, solver, solver_for, base,
+                                          linear)
     if progress:
         progress(steps, steps, "done")
     for var in table:
         table[var] = {k: table[var][k] for k in COEFFICIENTS}
     warnings = tuple(base_result.warnings) + tuple(control_caveats(aircraft, controls))
+    steps_used = {**STEPS, **LINEAR_STEPS} if linear else dict(STEPS)
     return StabilityDerivatives.from_body(
         table, base, aircraft.reference, condition.alpha, method=method, fidelity=fid.name,
         warnings=warnings,
         notes={"n_chord": prepared.n_chord, "n_span": prepared.n_span,
-               "panels": base_result.settings["panels"], "steps": dict(STEPS),
+               "panels": base_result.settings["panels"], "steps": steps_used,
                "mach": condition.M})
 
 
-def _control_derivative(aircraft, condition, name, solver_for, base: dict) -> dict:
+def _mach_condition(condition: FlightCondition, mach: float) -> FlightCondition:
+    """``condition`` at Mach ``mach``, its body rates scaled with the speed (constant p^, q^,
+    r^)."""
+    c_m = condition.replace(mach=mach)
+    ratio = c_m.V / condition.V
+    return c_m.replace(p=condition.p * ratio, q=condition.q * ratio, r=condition.r * ratio)
+
+
+def _mach_derivative(condition, solver, solver_for, base: dict, linear: bool) -> dict:
+    """d(body coefficients)/dM: forward in M^2 on the base factorization (``linear``; the
+    compressibility scaling's variable, 1 - beta^2, in which the coefficients are nearly
+    linear), or central between two solvers."""
+    mach = condition.M
+    if linear:   # the condition itself on the solver at the new M: the same speed, so that
+        # nothing scales with it (the coefficients depend on speed only through M)
+        ds = LINEAR_STEPS["mach_squared"]
+        c_m = _mach_condition(condition, math.sqrt(mach * mach + ds))
+        plus = _body(solver_for(c_m, solver).solve_one(condition))
+        return {k: 2.0 * mach * (plus[k] - base[k]) / ds for k in base}
+    h = STEPS["mach"]
+    if mach - h <= 0:
+        raise InputError("mach", mach, f"> {h} for the Mach derivative by finite differences "
+                         "(method 'fd')")
+    plus, minus = (_body(solver_for(c).solve_one(c)) for c in
+                   (_mach_condition(condition, mach + s * h) for s in (1, -1)))
+    return _central(plus, minus, h)
+
+
+def _control_derivative(aircraft, condition, name, solver, solver_for, base: dict,
+                        linear: bool) -> dict:
+    """d(body coefficients)/d(deflection of ``name``) [1/rad] at the condition's deflection:
+    forward on the base factorization (``linear``), or the central (one-sided second-order at
+    a limit) difference of geometric solves."""
     parts = aircraft.control_parts(name)
     lo, hi = max(p.limits[0] for p in parts), min(p.limits[1] for p in parts)
     d0 = condition.deflections.get(name, 0.0)
-    h = STEPS["control"]
+    h = LINEAR_STEPS["control"] if linear else STEPS["control"]
 
     def at(delta):
         c = condition.replace(deflections={**condition.deflections, name: delta})
-        return _body(solver_for(c).solve_one(c))
+        return _body(solver_for(c, solver if linear else None).solve_one(c))
 
+    if linear:
+        sign = 1.0 if d0 + h <= hi + 1e-12 else -1.0
+        moved = at(d0 + sign * h)
+        return {k: sign * (moved[k] - base[k]) / h for k in base}
     if d0 - h >= lo - 1e-12 and d0 + h <= hi + 1e-12:
         return _central(at(d0 + h), at(d0 - h), h)
     sign = 1.0 if d0 + 2 * h <= hi + 1e-12 else -1.0

@@ -104,37 +104,71 @@ def _legs(legs):
             np.ascontiguousarray(at_b, dtype=np.int64))
 
 
-def panel_influence(points, corners, is_triangle) -> tuple[np.ndarray, np.ndarray]:
-    """(doublet, source) potential influence (M, N) of unit panels (corners (N, 4, 3), a
-    triangle repeating its third corner) at points (M, 3)."""
+def _branch(points, corners, is_triangle, branch, centroid, diam):
+    """(points, centroids, reaches) that set the far-field choice: of ``branch`` (points,
+    corners) where given, else of the layout itself."""
+    if branch is None:
+        return _f(points), centroid, FAR_FIELD * diam
+    b_points, b_corners = _f(branch[0]), _f(branch[1])
+    if b_points.shape != np.shape(points) or b_corners.shape != corners.shape:
+        raise ValueError("panel kernel: the branch layout must have the shape of the layout")
+    b_centroid, _, _, b_diam = reference.panel_geometry(b_corners, is_triangle)
+    return b_points, _f(b_centroid), _f(FAR_FIELD * b_diam)
+
+
+def _panel_arrays(corners, is_triangle):
+    """The compiled panel kernels' per-panel arrays: corners, triangle flags, centroids,
+    normals, areas, diameters, corners projected on the mean plane, the projected edges'
+    lengths (N, 4) and in-plane outward unit normals (N, 4, 3) (zero for a triangle's
+    repeated corner)."""
     corners, is_triangle = _f(corners), np.ascontiguousarray(is_triangle, dtype=np.bool_)
-    if _BACKEND["name"] == "numpy":
-        return reference.influence(_f(points), corners, is_triangle, FAR_FIELD)
     centroid, normal, area, diam = reference.panel_geometry(corners, is_triangle)
     offset = np.einsum("njk,nk->nj", corners - centroid[:, None], normal)
     proj = corners - offset[..., None] * normal[:, None]
-    return compiled.panel_influence(_f(points), corners, is_triangle, _f(centroid), _f(normal),
-                                    _f(area), _f(diam), _f(proj), FAR_FIELD)
+    nxt = np.where(is_triangle[:, None], [1, 2, 0, 0], [1, 2, 3, 0])
+    edge = np.take_along_axis(proj, nxt[:, :, None], axis=1) - proj
+    length = np.linalg.norm(edge, axis=2)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        outward = np.where(length[..., None] > 0.0,
+                           np.cross(edge, normal[:, None]) / length[..., None], 0.0)
+    return (corners, is_triangle, _f(centroid), _f(normal), _f(area), _f(diam), _f(proj),
+            _f(length), _f(outward))
 
 
-def panel_influence_pairs(points, own, corners, is_triangle, right, left):
+def panel_influence(points, corners, is_triangle, branch=None) -> tuple[np.ndarray, np.ndarray]:
+    """(doublet, source) potential influence (M, N) of unit panels (corners (N, 4, 3), a
+    triangle repeating its third corner) at points (M, 3). ``branch``: (points, corners) of a
+    layout of the same shape (the same panels before a small motion) whose choice of which
+    pairs are far enough for point singularities (FAR_FIELD diameters) is kept, so that the
+    influence varies smoothly between the two."""
+    corners, is_triangle, centroid, normal, area, diam, proj, length, outward = \
+        _panel_arrays(corners, is_triangle)
+    if _BACKEND["name"] == "numpy":
+        return reference.influence(_f(points), corners, is_triangle, FAR_FIELD, branch)
+    return compiled.panel_influence(_f(points), corners, is_triangle, centroid, normal, area,
+                                    proj, length, outward,
+                                    *_branch(points, corners, is_triangle, branch, centroid,
+                                             diam))
+
+
+def panel_influence_pairs(points, own, corners, is_triangle, right, left, branch=None):
     """(M, H) four times: the doublet potential at points of the panels ``right`` (H,) plus
     and minus that of their mirror images ``left`` (H,), then the source potential likewise;
-    a point's ``own`` pair (M,) (-1: none) has its right member's doublet potential -1/2."""
-    corners, is_triangle = _f(corners), np.ascontiguousarray(is_triangle, dtype=np.bool_)
+    a point's ``own`` pair (M,) (-1: none) has its right member's doublet potential -1/2.
+    ``branch`` as :func:`panel_influence`."""
+    corners, is_triangle, centroid, normal, area, diam, proj, length, outward = \
+        _panel_arrays(corners, is_triangle)
     right, left, own = _ints(right), _ints(left), _ints(own)
     if _BACKEND["name"] == "numpy":
-        dub, src = reference.influence(_f(points), corners, is_triangle, FAR_FIELD)
+        dub, src = reference.influence(_f(points), corners, is_triangle, FAR_FIELD, branch)
         mine = np.flatnonzero(own >= 0)
         dub[mine, right[own[mine]]] = -0.5
         return (dub[:, right] + dub[:, left], dub[:, right] - dub[:, left],
                 src[:, right] + src[:, left], src[:, right] - src[:, left])
-    centroid, normal, area, diam = reference.panel_geometry(corners, is_triangle)
-    offset = np.einsum("njk,nk->nj", corners - centroid[:, None], normal)
-    proj = corners - offset[..., None] * normal[:, None]
-    return compiled.panel_influence_pairs(_f(points), own, corners, is_triangle, _f(centroid),
-                                          _f(normal), _f(area), _f(diam), _f(proj), FAR_FIELD,
-                                          right, left)
+    return compiled.panel_influence_pairs(_f(points), own, corners, is_triangle, centroid,
+                                          normal, area, proj, length, outward,
+                                          *_branch(points, corners, is_triangle, branch,
+                                                   centroid, diam), right, left)
 
 
 def strong_entries(matrix, threshold: float):

@@ -25,8 +25,12 @@ def _segment(px, py, pz, ax, ay, az, bx, by, bz, core):
     r0x, r0y, r0z = bx - ax, by - ay, bz - az
     if c2 <= (r0x * r0x + r0y * r0y + r0z * r0z) * core * core or n1 <= core or n2 <= core:
         return 0.0, 0.0, 0.0
-    k = (r0x * (r1x / n1 - r2x / n2) + r0y * (r1y / n1 - r2y / n2)
-         + r0z * (r1z / n1 - r2z / n2)) / (FOUR_PI * c2)
+    dot = r1x * r2x + r1y * r2y + r1z * r2z
+    if dot >= 0.0:   # off the ends: the form without cancellation (:mod:`.reference`)
+        k = (n1 + n2) / (FOUR_PI * n1 * n2 * (n1 * n2 + dot))
+    else:
+        k = (r0x * (r1x / n1 - r2x / n2) + r0y * (r1y / n1 - r2y / n2)
+             + r0z * (r1z / n1 - r2z / n2)) / (FOUR_PI * c2)
     return cx * k, cy * k, cz * k
 
 
@@ -35,11 +39,13 @@ def _semi_infinite(px, py, pz, ax, ay, az, dx, dy, dz, core):
     r1x, r1y, r1z = px - ax, py - ay, pz - az
     n1 = math.sqrt(r1x * r1x + r1y * r1y + r1z * r1z)
     along = r1x * dx + r1y * dy + r1z * dz
-    h2 = n1 * n1 - along * along
+    cx, cy, cz = dy * r1z - dz * r1y, dz * r1x - dx * r1z, dx * r1y - dy * r1x
+    h2 = cx * cx + cy * cy + cz * cz
     if h2 <= core * core or n1 <= core:
         return 0.0, 0.0, 0.0
-    k = (1.0 + along / n1) / (FOUR_PI * h2)
-    return ((dy * r1z - dz * r1y) * k, (dz * r1x - dx * r1z) * k, (dx * r1y - dy * r1x) * k)
+    gap = h2 / (n1 + along) if along > 0.0 else n1 - along
+    k = 1.0 / (FOUR_PI * n1 * gap)
+    return cx * k, cy * k, cz * k
 
 
 @njit(inline="always", **_OPTS)
@@ -158,79 +164,94 @@ def horseshoe_velocity(points, rows, is_te, at_a, at_b, d, gamma, core):
 
 
 @njit(inline="always", **_OPTS)
-def _tri_solid_angle(px, py, pz, c1, c2, c3):
-    r1x, r1y, r1z = c1[0] - px, c1[1] - py, c1[2] - pz
-    r2x, r2y, r2z = c2[0] - px, c2[1] - py, c2[2] - pz
-    r3x, r3y, r3z = c3[0] - px, c3[1] - py, c3[2] - pz
-    n1 = math.sqrt(r1x * r1x + r1y * r1y + r1z * r1z)
-    n2 = math.sqrt(r2x * r2x + r2y * r2y + r2z * r2z)
-    n3 = math.sqrt(r3x * r3x + r3y * r3y + r3z * r3z)
-    num = (r1x * (r2y * r3z - r2z * r3y) + r1y * (r2z * r3x - r2x * r3z)
-           + r1z * (r2x * r3y - r2y * r3x))
-    den = (n1 * n2 * n3 + (r1x * r2x + r1y * r2y + r1z * r2z) * n3
-           + (r1x * r3x + r1y * r3y + r1z * r3z) * n2 + (r2x * r3x + r2y * r3y + r2z * r3z) * n1)
+def _tri_solid_angle(r, n, a, b, c):
+    """Solid angle of the triangle of points a, b, c, given as rows of r (K, 3) (corner minus
+    point) with their lengths n (K,) (van Oosterom & Strackee)."""
+    num = (r[a, 0] * (r[b, 1] * r[c, 2] - r[b, 2] * r[c, 1])
+           + r[a, 1] * (r[b, 2] * r[c, 0] - r[b, 0] * r[c, 2])
+           + r[a, 2] * (r[b, 0] * r[c, 1] - r[b, 1] * r[c, 0]))
+    ab = r[a, 0] * r[b, 0] + r[a, 1] * r[b, 1] + r[a, 2] * r[b, 2]
+    ac = r[a, 0] * r[c, 0] + r[a, 1] * r[c, 1] + r[a, 2] * r[c, 2]
+    bc = r[b, 0] * r[c, 0] + r[b, 1] * r[c, 1] + r[b, 2] * r[c, 2]
+    den = n[a] * n[b] * n[c] + ab * n[c] + ac * n[b] + bc * n[a]
     return -2.0 * math.atan2(num, den)
 
 
 @njit(inline="always", **_OPTS)
-def _panel_potentials(px, py, pz, j, corners, is_triangle, centroid, normal, area, diam, proj,
-                      far):
-    """(doublet, source) potential at (px, py, pz) of unit panel j."""
+def _is_far(i, j, branch_points, branch_centroid, branch_reach):
+    """Whether point i takes panel j as a point singularity: beyond its reach (far x its
+    diameter) in the layout that sets the branch."""
+    rx = branch_points[i, 0] - branch_centroid[j, 0]
+    ry = branch_points[i, 1] - branch_centroid[j, 1]
+    rz = branch_points[i, 2] - branch_centroid[j, 2]
+    return rx * rx + ry * ry + rz * rz > branch_reach[j] * branch_reach[j]
+
+
+@njit(inline="always", **_OPTS)
+def _panel_potentials(px, py, pz, j, corners, is_triangle, centroid, normal, area, proj,
+                      edge_length, outward, far_field, rc, nc, rq, nq):
+    """(doublet, source) potential at (px, py, pz) of unit panel j, as a point doublet and
+    source where ``far_field``; rc, nc, rq, nq (4, 3), (4,): work space for the corners' and
+    projected corners' offsets from the point and their lengths."""
     rx, ry, rz = px - centroid[j, 0], py - centroid[j, 1], pz - centroid[j, 2]
-    dist = math.sqrt(rx * rx + ry * ry + rz * rz)
     nx, ny, nz = normal[j, 0], normal[j, 1], normal[j, 2]
-    if dist > far * diam[j]:
-        return (area[j] * (rx * nx + ry * ny + rz * nz) / (FOUR_PI * dist**3),
-                -area[j] / (FOUR_PI * dist))
-    c = corners[j]
-    tri = is_triangle[j]
-    omega = _tri_solid_angle(px, py, pz, c[0], c[1], c[2])
-    if not tri:
-        omega += _tri_solid_angle(px, py, pz, c[0], c[2], c[3])
-    q = proj[j]
     z = rx * nx + ry * ny + rz * nz
-    ppx, ppy, ppz = px - z * nx, py - z * ny, pz - z * nz
-    omega_p = _tri_solid_angle(px, py, pz, q[0], q[1], q[2])
+    if far_field:
+        dist = math.sqrt(rx * rx + ry * ry + rz * rz)
+        return area[j] * z / (FOUR_PI * dist * dist * dist), -area[j] / (FOUR_PI * dist)
+    tri = is_triangle[j]
     k = 3 if tri else 4
+    for e in range(k):
+        ax, ay, az = corners[j, e, 0] - px, corners[j, e, 1] - py, corners[j, e, 2] - pz
+        bx, by, bz = proj[j, e, 0] - px, proj[j, e, 1] - py, proj[j, e, 2] - pz
+        rc[e, 0], rc[e, 1], rc[e, 2] = ax, ay, az
+        rq[e, 0], rq[e, 1], rq[e, 2] = bx, by, bz
+        nc[e] = math.sqrt(ax * ax + ay * ay + az * az)
+        nq[e] = math.sqrt(bx * bx + by * by + bz * bz)
+    omega = _tri_solid_angle(rc, nc, 0, 1, 2)
+    omega_p = _tri_solid_angle(rq, nq, 0, 1, 2)
     if not tri:
-        omega_p += _tri_solid_angle(px, py, pz, q[0], q[2], q[3])
+        omega += _tri_solid_angle(rc, nc, 0, 2, 3)
+        omega_p += _tri_solid_angle(rq, nq, 0, 2, 3)
     total = -z * omega_p
     for e in range(k):
-        f = (e + 1) % k
-        ex, ey, ez = q[f, 0] - q[e, 0], q[f, 1] - q[e, 1], q[f, 2] - q[e, 2]
-        length = math.sqrt(ex * ex + ey * ey + ez * ez)
+        length = edge_length[j, e]
         if length == 0.0:
             continue
-        ox = (ey * nz - ez * ny) / length
-        oy = (ez * nx - ex * nz) / length
-        oz = (ex * ny - ey * nx) / length
-        d = (q[e, 0] - ppx) * ox + (q[e, 1] - ppy) * oy + (q[e, 2] - ppz) * oz
-        ra = math.sqrt((px - q[e, 0])**2 + (py - q[e, 1])**2 + (pz - q[e, 2])**2)
-        rb = math.sqrt((px - q[f, 0])**2 + (py - q[f, 1])**2 + (pz - q[f, 2])**2)
-        s = ra + rb
+        f = (e + 1) % k
+        d = rq[e, 0] * outward[j, e, 0] + rq[e, 1] * outward[j, e, 1] + rq[e, 2] * outward[j, e, 2]
+        s = nq[e] + nq[f]
         if s - length > 1e-14 * length:
             total += d * math.log((s + length) / (s - length))
     return omega / FOUR_PI, -total / FOUR_PI
 
 
 @njit(parallel=True, **_OPTS)
-def panel_influence(points, corners, is_triangle, centroid, normal, area, diam, proj, far):
+def panel_influence(points, corners, is_triangle, centroid, normal, area, proj, edge_length,
+                    outward, branch_points, branch_centroid, branch_reach):
     """Doublet and source potential (M, N) of unit panels at points (see reference.influence);
-    ``proj`` (N, 4, 3): corners projected on each panel's mean plane."""
+    ``proj`` (N, 4, 3): corners projected on each panel's mean plane, ``edge_length`` (N, 4)
+    and ``outward`` (N, 4, 3) its edges' lengths and in-plane outward unit normals; the
+    far-field choice from ``branch_points`` (M, 3), ``branch_centroid`` (N, 3),
+    ``branch_reach`` (N,)."""
     m, n = points.shape[0], corners.shape[0]
     dub = np.empty((m, n))
     src = np.empty((m, n))
     for i in prange(m):
         px, py, pz = points[i, 0], points[i, 1], points[i, 2]
+        rc, rq, nc, nq = np.empty((4, 3)), np.empty((4, 3)), np.empty(4), np.empty(4)
         for j in range(n):
+            far_field = _is_far(i, j, branch_points, branch_centroid, branch_reach)
             dub[i, j], src[i, j] = _panel_potentials(px, py, pz, j, corners, is_triangle,
-                                                     centroid, normal, area, diam, proj, far)
+                                                     centroid, normal, area, proj, edge_length,
+                                                     outward, far_field, rc, nc, rq, nq)
     return dub, src
 
 
 @njit(parallel=True, **_OPTS)
-def panel_influence_pairs(points, own, corners, is_triangle, centroid, normal, area, diam,
-                          proj, far, right, left):
+def panel_influence_pairs(points, own, corners, is_triangle, centroid, normal, area, proj,
+                          edge_length, outward, branch_points, branch_centroid, branch_reach,
+                          right, left):
     """(M, H) four times: the doublet potential at points of panel right[k] plus and minus
     that of its mirror image left[k], then the source potential likewise; a point's ``own``
     pair (-1: none) has its right member's doublet potential -1/2 (just inside the panel)."""
@@ -239,11 +260,17 @@ def panel_influence_pairs(points, own, corners, is_triangle, centroid, normal, a
     src_even, src_odd = np.empty((m, h)), np.empty((m, h))
     for i in prange(m):
         px, py, pz = points[i, 0], points[i, 1], points[i, 2]
+        rc, rq, nc, nq = np.empty((4, 3)), np.empty((4, 3)), np.empty(4), np.empty(4)
         for k in range(h):
-            dr, sr = _panel_potentials(px, py, pz, right[k], corners, is_triangle, centroid,
-                                       normal, area, diam, proj, far)
-            dl, sl = _panel_potentials(px, py, pz, left[k], corners, is_triangle, centroid,
-                                       normal, area, diam, proj, far)
+            r, lf = right[k], left[k]
+            dr, sr = _panel_potentials(px, py, pz, r, corners, is_triangle, centroid, normal,
+                                       area, proj, edge_length, outward,
+                                       _is_far(i, r, branch_points, branch_centroid,
+                                               branch_reach), rc, nc, rq, nq)
+            dl, sl = _panel_potentials(px, py, pz, lf, corners, is_triangle, centroid, normal,
+                                       area, proj, edge_length, outward,
+                                       _is_far(i, lf, branch_points, branch_centroid,
+                                               branch_reach), rc, nc, rq, nq)
             if k == own[i]:
                 dr = -0.5
             dub_even[i, k], dub_odd[i, k] = dr + dl, dr - dl

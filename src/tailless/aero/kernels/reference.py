@@ -3,9 +3,14 @@
 Formulas (unit strengths, point P, all lengths in m):
 
 * Straight vortex segment A -> B (Katz & Plotkin, Low-Speed Aerodynamics, 2nd ed., eq. 10.115):
-  v = (r1 x r2) / (4 pi |r1 x r2|^2) * r0 . (r1/|r1| - r2/|r2|), r0 = B - A, r1 = P - A, r2 = P - B.
-* Semi-infinite segment from A along unit d: v = (d x r1) / (4 pi h^2) (1 + d . r1 / |r1|),
-  h^2 = |r1|^2 - (d . r1)^2.
+  v = (r1 x r2) / (4 pi |r1 x r2|^2) * r0 . (r1/|r1| - r2/|r2|), r0 = B - A, r1 = P - A, r2 = P - B,
+  written where r1 . r2 >= 0 (P off the segment's ends, near its line's extensions) in the
+  equal form v = (r1 x r2) (|r1| + |r2|) / (4 pi |r1| |r2| (|r1| |r2| + r1 . r2)), whose terms do
+  not cancel there (the first loses all its digits at a point 1e-8 m off the extension of a
+  neighbouring strip's bound vortex, where a deflected lattice's force points lie).
+* Semi-infinite segment from A along unit d: v = (d x r1) / (4 pi |r1| (|r1| - d . r1)),
+  |r1| - d . r1 taken as h^2 / (|r1| + d . r1) downstream (d . r1 > 0), h = |d x r1| the distance
+  from the line: the same cancellation avoided.
 * Horseshoe: bound A -> B plus legs that follow the lattice's node rows from B aft to the
   trailing edge and on to infinity along d, and from infinity to A likewise.
 * Doublet sheet (normal n, unit strength): potential = Omega / (4 pi), Omega the solid angle of
@@ -38,8 +43,12 @@ def segment_velocity(p, a, b, core=1e-10):
     n1, n2 = np.linalg.norm(r1, axis=-1), np.linalg.norm(r2, axis=-1)
     scale2 = np.einsum("nk,nk->n", r0, r0)[None] * core**2
     ok = (c2 > scale2) & (n1 > core) & (n2 > core)
+    dot = np.einsum("mnk,mnk->mn", r1, r2)
     with np.errstate(invalid="ignore", divide="ignore"):
-        k = np.einsum("nk,mnk->mn", r0, r1 / n1[..., None] - r2 / n2[..., None]) / (FOUR_PI * c2)
+        beside = np.einsum("nk,mnk->mn", r0, r1 / n1[..., None] - r2 / n2[..., None]) / (
+            FOUR_PI * c2)
+        off_ends = (n1 + n2) / (FOUR_PI * n1 * n2 * (n1 * n2 + dot))
+    k = np.where(dot >= 0.0, off_ends, beside)
     return np.where(ok[..., None], cross * k[..., None], 0.0)
 
 
@@ -48,11 +57,13 @@ def semi_infinite_velocity(p, a, d, core=1e-10):
     r1 = p[:, None, :] - a[None]
     n1 = np.linalg.norm(r1, axis=-1)
     along = r1 @ d
-    h2 = n1**2 - along**2
+    cross = np.cross(d, r1)
+    h2 = np.einsum("mnk,mnk->mn", cross, cross)
     ok = (h2 > core**2) & (n1 > core)
     with np.errstate(invalid="ignore", divide="ignore"):
-        k = (1.0 + along / n1) / (FOUR_PI * h2)
-    return np.where(ok[..., None], np.cross(d, r1) * k[..., None], 0.0)
+        gap = np.where(along > 0.0, h2 / (n1 + along), n1 - along)
+        k = 1.0 / (FOUR_PI * n1 * gap)
+    return np.where(ok[..., None], cross * k[..., None], 0.0)
 
 
 def tails(p, rows, is_te, d, core=1e-10):
@@ -99,9 +110,16 @@ def panel_geometry(corners, is_triangle):
     return centroid, normal, area, diam
 
 
-def influence(points, corners, is_triangle, far=6.0):
-    """Doublet (M, N) and source (M, N) potential influence of unit-strength panels at points."""
+def influence(points, corners, is_triangle, far=6.0, branch=None):
+    """Doublet (M, N) and source (M, N) potential influence of unit-strength panels at points;
+    a point beyond ``far`` diameters of a panel sees it as a point doublet and source, the
+    distances measured in ``branch`` (points, corners: a layout of the same shape) where
+    given."""
     centroid, normal, area, diam = panel_geometry(corners, is_triangle)
+    b_points, b_centroid, b_diam = points, centroid, diam
+    if branch is not None:
+        b_points = branch[0]
+        b_centroid, _, _, b_diam = panel_geometry(branch[1], is_triangle)
     m, n = len(points), len(corners)
     dub = np.zeros((m, n))
     src = np.zeros((m, n))
@@ -109,7 +127,7 @@ def influence(points, corners, is_triangle, far=6.0):
         c = corners[j]
         rel = points - centroid[j]
         dist = np.linalg.norm(rel, axis=1)
-        farfield = dist > far * diam[j]
+        farfield = np.linalg.norm(b_points - b_centroid[j], axis=1) > far * b_diam[j]
         near = ~farfield
         dub[farfield, j] = area[j] * (rel[farfield] @ normal[j]) / (FOUR_PI * dist[farfield]**3)
         src[farfield, j] = -area[j] / (FOUR_PI * dist[farfield])

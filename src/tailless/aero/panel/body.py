@@ -12,11 +12,18 @@ are mu_upper - mu_lower, the Kutta condition), so that
 
     (C + C_kutta) mu = -B sigma,
 
-an :class:`~tailless.aero.potential.system.InfluenceSystem`. Rows of known strength behind
-the first (time marching) add -C_w mu_w to the right-hand side (:meth:`PanelBody.
-wake_influence`). Where the mesh and the wake row are their own mirror images in y = 0 (a
-mirrored wing in a flow at beta 0), only the right-hand panels' rows are computed and the
-system splits into its even and odd halves (:mod:`..potential.symmetry`).
+an :class:`~tailless.aero.potential.system.InfluenceSystem`. Where the mesh and the wake row
+are their own mirror images in y = 0 (a mirrored wing in a flow at beta 0), only the
+right-hand panels' rows are computed and the system splits into its even and odd halves
+(:mod:`..potential.symmetry`).
+
+A nearby configuration (the same mesh at another Mach number, or with a deflection's panels
+moved) is solved on this factorization (``PanelBody(..., near=...)``): a deflection assembles
+only the rows and columns of the panels it moves, and both keep the base's choice of which
+panel pairs are far enough to be point singularities (FAR_FIELD diameters): where that choice
+flips with the geometry, the influence jumps by the far-field formula's error (CL of the ICE
+101 at 3,160 panels jumps by about 2e-7 between Mach numbers 0.0025 apart), which a
+derivative taken across it would see as a slope.
 """
 
 from __future__ import annotations
@@ -30,7 +37,7 @@ from ..potential.compressibility import beta as pg_beta
 from ..potential.compressibility import stretch
 from ..potential.images import add_image, image_plane, reflect
 from ..potential.symmetry import Mirror
-from ..potential.system import InfluenceSystem
+from ..potential.system import InfluenceSystem, RefinedSystem, updated
 from .checks import check_coincident_panels, overlap_warnings
 from .gradient import SurfaceGradient, neighbours
 from .wake import Wake
@@ -43,51 +50,116 @@ class PanelBody:
     ``source`` influence B, the surface ``gradient`` operator, and the body's ``warnings``
     (overlapping components)."""
 
-    def __init__(self, aircraft: Aircraft, mesh: SurfaceMesh, mach: float, kutta: Wake):
+    def __init__(self, aircraft: Aircraft, mesh: SurfaceMesh, mach: float, kutta: Wake,
+                 near: "PanelBody | None" = None):
+        """``near``: the body of a nearby configuration whose factorization serves this one's
+        solves (:class:`~tailless.aero.potential.system.RefinedSystem`) and whose choice of
+        far-field pairs this one keeps (the influence then varies smoothly between the two):
+        the same mesh at another Mach number (assembled whole), or the same Mach number with
+        panels a deflection moved (only their rows and columns assembled)."""
         check_coincident_panels(mesh)
         self.mesh, self.mach = mesh, mach
         self.beta = b = pg_beta(mach, "panel")
         self.image = image_plane(aircraft, mesh.nodes)
         self.mirror = mirror_of(mesh, kutta)
-        corners = stretch(mesh.corners, b)
+        self.corners_s = corners = stretch(mesh.corners, b)
+        self.kutta_s = stretch(kutta.corners(0), b) if len(kutta) else np.zeros((0, 4, 3))
         self.centroids_s = stretch(mesh.centroids, b)
         va = 0.5 * np.cross(corners[:, 2] - corners[:, 0], corners[:, 3] - corners[:, 1])
         self.normals_s = va / np.linalg.norm(va, axis=1, keepdims=True)
-        self.system, self.source = self._assemble(corners, mesh.is_triangle, kutta)
+        if near is not None and not isinstance(near.system, InfluenceSystem):
+            near = None   # only a system factorized itself serves another
+        moved = moved_panels(mesh, near.mesh) if near is not None else None
+        if moved is None or near.kutta_s.shape != self.kutta_s.shape:
+            near = None
+        self._branch_body = near
+        if near is not None and near.mach == mach:
+            self.warnings = near.warnings
+            self.system, self.source = (
+                self._updated(near, mesh.is_triangle, kutta, moved) if len(moved)
+                else (near.system, near.source))
+        else:
+            self.system, self.source = self._assemble(mesh.is_triangle, kutta)
+            if near is not None:
+                own = self.system
+                self.system = RefinedSystem(own.matvec, near.system, lambda: own)
         self.gradient = SurfaceGradient(self.centroids_s, self.normals_s,
                                         stretch(mesh.nodes, b), *neighbours(mesh))
 
-    def _assemble(self, corners, is_tri, kutta: Wake
-                  ) -> tuple[InfluenceSystem, InfluenceSystem]:
-        """(C + C_kutta, B) of the stretched panels ``corners``, and the overlap warnings: the
-        whole matrices, or the even and odd halves of the right-hand rows."""
+    def _potentials(self, targets, select, is_tri, pairs=None):
+        """:func:`~tailless.aero.kernels.panel_influence` (or, with ``pairs`` (own, right,
+        left), its mirror pairs) at the centroids ``targets`` of the panels ``select(body)``
+        gives, the far-field choice of the branch body's where there is one."""
+        branch = None
+        if self._branch_body is not None:
+            branch = (self._branch_body.centroids_s[targets], select(self._branch_body))
+        points, corners = self.centroids_s[targets], select(self)
+        if pairs is None:
+            return kernels.panel_influence(points, corners, is_tri, branch)
+        return kernels.panel_influence_pairs(points, pairs[0], corners, is_tri, *pairs[1:],
+                                             branch=branch)
+
+    def _assemble(self, is_tri, kutta: Wake) -> tuple[InfluenceSystem, InfluenceSystem]:
+        """(C + C_kutta, B) of the panels, and the overlap warnings: the whole matrices, or
+        the even and odd halves of the right-hand rows."""
         m = self.mirror
-        if m:
-            own = np.arange(len(m.right))
-            de, do, se, so = kernels.panel_influence_pairs(self.centroids_s[m.right], own,
-                                                           corners, is_tri, m.right, m.left)
-            dub, src = [de, do], [se, so]
-        else:
-            full_dub, full_src = kernels.panel_influence(self.centroids_s, corners, is_tri)
-            np.fill_diagonal(full_dub, -0.5)
-            dub, src = [full_dub], [full_src]
+        if not m:
+            every = np.arange(len(is_tri))
+            dub, src = self._entries(is_tri, kutta, every, every)
+            self.warnings = overlap_warnings(self.mesh, self._winding([dub]))
+            return InfluenceSystem((dub,)), InfluenceSystem((src,))
+        own = np.arange(len(m.right))
+        de, do, se, so = self._potentials(m.right, lambda body: body.corners_s, is_tri,
+                                          (own, m.right, m.left))
+        dub, src = [de, do], [se, so]
         self.warnings = overlap_warnings(self.mesh, self._winding(dub))
         if self.image:   # the images carry iZsym times the panels' strengths
-            mirror_corners = mirror_panels(corners, is_tri, self.image[0])
-            if m:
-                none = np.full(len(m.right), -1)
-                parts = kernels.panel_influence_pairs(self.centroids_s[m.right], none,
-                                                      mirror_corners, is_tri, m.right, m.left)
-            else:
-                parts = kernels.panel_influence(self.centroids_s, mirror_corners, is_tri)
+            parts = self._potentials(m.right, lambda body: body.images(body.corners_s, is_tri),
+                                     is_tri, (np.full(len(m.right), -1), m.right, m.left))
             for total, image in zip(dub + src, parts):
                 add_image(total, image, self.image[1])
             del parts
         if len(kutta):
-            influence = self.wake_influence(kutta.corners(0), m.right if m else None)
+            influence = self._wake_potentials(m.right, np.arange(len(kutta)))
             for panels, sign in ((kutta.upper, 1.0), (kutta.lower, -1.0)):
                 self._fold(dub, panels, sign * influence)
         return InfluenceSystem(tuple(dub), m), InfluenceSystem(tuple(src), m)
+
+    def images(self, corners, is_tri) -> np.ndarray:
+        """The image panels of ``corners`` (stretched) in the z image plane."""
+        return mirror_panels(corners, is_tri, self.image[0])
+
+    def _entries(self, is_tri, kutta: Wake, targets, panels) -> tuple[np.ndarray, np.ndarray]:
+        """The entries (T, S) of C + C_kutta and of B in the rows ``targets`` (T,) and the
+        columns ``panels`` (S,) of the whole matrices, images included."""
+        dub, src = self._potentials(targets, lambda body: body.corners_s[panels], is_tri[panels])
+        at = np.full(len(is_tri), -1)
+        at[panels] = np.arange(len(panels))
+        mine = np.flatnonzero(at[targets] >= 0)
+        dub[mine, at[targets[mine]]] = -0.5
+        if self.image:
+            images = self._potentials(
+                targets, lambda body: body.images(body.corners_s[panels], is_tri[panels]),
+                is_tri[panels])
+            for total, image in zip((dub, src), images):
+                add_image(total, image, self.image[1])
+        if len(kutta):
+            shed = np.flatnonzero((at[kutta.upper] >= 0) | (at[kutta.lower] >= 0))
+            influence = self._wake_potentials(targets, shed)
+            for side, sign in ((kutta.upper[shed], 1.0), (kutta.lower[shed], -1.0)):
+                hit = at[side] >= 0
+                np.add.at(dub.T, at[side[hit]], sign * influence[:, hit].T)
+        return dub, src
+
+    def _updated(self, near: "PanelBody", is_tri, kutta: Wake, moved: np.ndarray
+                 ) -> tuple[RefinedSystem, RefinedSystem]:
+        """(C + C_kutta, B) as ``near``'s with the rows and columns of the ``moved`` panels
+        (and of the wake panels they shed) assembled anew."""
+        every = np.arange(len(is_tri))
+        dub_rows, src_rows = self._entries(is_tri, kutta, moved, every)
+        dub_columns, src_columns = self._entries(is_tri, kutta, every, moved)
+        return (updated(near.system, moved, dub_rows, moved, dub_columns),
+                updated(near.source, moved, src_rows, moved, src_columns))
 
     def _fold(self, blocks: list, panels: np.ndarray, influence: np.ndarray) -> None:
         """Add ``influence`` (T, W) into the columns of ``panels`` (W,) of the matrix: of the
@@ -96,24 +168,18 @@ class PanelBody:
         if not m:
             np.add.at(blocks[0].T, panels, influence.T)
             return
-        pair = np.empty(m.n, dtype=int)
-        pair[m.right], pair[m.left] = np.arange(len(m.right)), np.arange(len(m.left))
-        side = np.ones(m.n)
-        side[m.left] = -1.0
-        np.add.at(blocks[0].T, pair[panels], influence.T)
-        np.add.at(blocks[1].T, pair[panels], (side[panels][:, None] * influence.T))
+        pair, side = m.halves(panels)
+        np.add.at(blocks[0].T, pair, influence.T)
+        np.add.at(blocks[1].T, pair, side[:, None] * influence.T)
 
-    def wake_influence(self, corners, targets=None) -> np.ndarray:
-        """(T, M) doublet potential influence at the collocation points of ``targets``
-        (default all) of M unit wake panels with ``corners`` (M, 4, 3) [m] in physical
-        space, their images included."""
-        points = self.centroids_s if targets is None else self.centroids_s[targets]
-        wake_corners = stretch(corners, self.beta)
-        plain = np.zeros(len(wake_corners), dtype=bool)
-        influence, _ = kernels.panel_influence(points, wake_corners, plain)
+    def _wake_potentials(self, targets, strips) -> np.ndarray:
+        """(T, W) doublet potential at the centroids ``targets`` of the Kutta wake's panels
+        ``strips``, images included."""
+        plain = np.zeros(len(strips), dtype=bool)
+        influence, _ = self._potentials(targets, lambda body: body.kutta_s[strips], plain)
         if self.image:
-            add_image(influence, kernels.panel_influence(
-                points, mirror_panels(wake_corners, plain, self.image[0]), plain)[0],
+            add_image(influence, self._potentials(
+                targets, lambda body: body.images(body.kutta_s[strips], plain), plain)[0],
                       self.image[1])
         return influence
 
@@ -132,6 +198,15 @@ class PanelBody:
         out = np.empty((mesh.n_panels, rows.shape[1]))
         out[m.right], out[m.left] = rows, rows[:, images]
         return out
+
+
+def moved_panels(mesh: SurfaceMesh, near: SurfaceMesh) -> np.ndarray | None:
+    """The panels (M,) of ``mesh`` whose corners differ from those of ``near``, a mesh of the
+    same layout (a deflection moves some; none for the same mesh); None where the layouts
+    differ."""
+    if mesh.panels.shape != near.panels.shape or not np.array_equal(mesh.panels, near.panels):
+        return None
+    return np.flatnonzero(np.any(mesh.corners != near.corners, axis=(1, 2)))
 
 
 def mirror_of(mesh: SurfaceMesh, kutta: Wake) -> Mirror | None:

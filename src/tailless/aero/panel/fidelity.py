@@ -34,7 +34,8 @@ class PanelMethod(Fidelity):
     level = 2
     elements = "panels"
     Options = PanelOptions
-    capabilities = Capabilities(batch=True, exact_sensitivities=True)
+    capabilities = Capabilities(batch=True, exact_sensitivities=True,
+                                shared_factorization=True)
     study_resolution = {"default": {"panels": 3000}, "quick": {"panels": 800}}
 
     def prepare(self, aircraft: Aircraft, options: PanelOptions) -> PanelOptions:
@@ -51,10 +52,14 @@ class PanelMethod(Fidelity):
         return key
 
     def build_solver(self, aircraft: Aircraft, condition: FlightCondition,
-                     options: PanelOptions) -> PanelSolver:
+                     options: PanelOptions, like: PanelSolver | None = None) -> PanelSolver:
         """The solver for ``condition``'s deflections and Mach number, its wake laid along
-        ``condition``'s freestream where the options say so."""
-        mesh = panel_mesh(aircraft, options.n_chord, options.n_span, dict(condition.deflections))
+        ``condition``'s freestream where the options say so; ``like``: a nearby
+        configuration's solver (:class:`~.body.PanelBody`), its mesh reused for the same
+        deflections."""
+        deflections = dict(condition.deflections)
+        mesh = (like.mesh if like is not None and dict(like.deflections) == deflections else
+                panel_mesh(aircraft, options.n_chord, options.n_span, deflections))
         check_system_size(mesh.n_panels, f"panels of the mesh (n_chord {options.n_chord}, "
                                          f"n_span {options.n_span})",
                           DENSE_COPIES + (2 if aircraft.z_symmetry else 0))
@@ -62,7 +67,9 @@ class PanelMethod(Fidelity):
                                lateral_centroid_height(mesh))
         direction = (freestream_geometry(condition) / condition.V
                      if default_wake(aircraft, options.wake) == "freestream" else (1.0, 0.0, 0.0))
-        return PanelSolver(aircraft, mesh, condition.M, options, profile, direction)
+        solver = PanelSolver(aircraft, mesh, condition.M, options, profile, direction, like)
+        solver.deflections = deflections
+        return solver
 
 
 def default_wake(aircraft: Aircraft, wake: str | None) -> str:

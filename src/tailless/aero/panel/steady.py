@@ -71,9 +71,11 @@ class PanelSolver(Solver):
 
     def __init__(self, aircraft: Aircraft, mesh: SurfaceMesh, mach: float,
                  options: PanelOptions = PanelOptions(), profile_drag: ProfileDrag | None = None,
-                 wake_direction=(1.0, 0.0, 0.0)):
+                 wake_direction=(1.0, 0.0, 0.0), like: "PanelSolver | None" = None):
         """profile_drag: (CD0, arm [m] from the reference point in body axes) added to every
-        result; default the aircraft's cdp at the reference point."""
+        result; default the aircraft's cdp at the reference point. ``like``: the solver of a
+        nearby configuration (the same layout at another Mach number or with a few panels
+        moved), whose factorization serves this one's solves (:class:`.body.PanelBody`)."""
         t0 = time.perf_counter()
         self.profile_drag = profile_drag or (aircraft.cdp, (0.0, 0.0, 0.0))
         self.aircraft, self.mesh, self.mach, self.options = aircraft, mesh, mach, options
@@ -83,7 +85,8 @@ class PanelSolver(Solver):
             raise InputError("wake", "along " + ", ".join(f"{v:.3g}" for v in self.wake.direction),
                              "a wake along x over a z image plane (wake='x'; one along the "
                              "freestream would pass through it)")
-        self.body = PanelBody(aircraft, mesh, mach, self.wake)
+        self.body = PanelBody(aircraft, mesh, mach, self.wake,
+                              like.body if like is not None else None)
         self.beta = self.body.beta
         self.warnings = wake_crossings(mesh, self.wake) + self.body.warnings
         self._trefftz_ends = [trefftz_plane(self.wake.edge[:, k], self.wake.direction)

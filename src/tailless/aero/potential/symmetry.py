@@ -80,6 +80,16 @@ class Mirror:
             return None
         return cls(right, partner[right], n)
 
+    def halves(self, index) -> tuple[np.ndarray, np.ndarray]:
+        """(pair (K,), side (K,)): the pair of each element of ``index`` (K,) and its side,
+        +1 right, -1 left."""
+        pair = np.empty(self.n, dtype=int)
+        pair[self.right] = pair[self.left] = np.arange(len(self.right))
+        side = np.ones(self.n)
+        side[self.left] = -1.0
+        index = np.asarray(index, dtype=int)
+        return pair[index], side[index]
+
     def even_odd(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(e, o): the even and odd parts (..., H) of x (..., n)."""
         xr, xl = x[..., self.right], x[..., self.left]

@@ -10,6 +10,8 @@ later one. On the ICE 101 with 4,176 panels: Jacobi-preconditioned GMRES takes 1
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 from scipy.linalg import lu_factor, lu_solve
 from scipy.sparse import csc_matrix
@@ -24,6 +26,9 @@ GMRES_RTOL = 1e-10
 PRECONDITIONER_THRESHOLD = 1e-2   # entries kept in the sparse preconditioner
 ZERO_PART = 1e-14    # a part of a right-hand side this small beside the other is zero (the
                      # odd part of a symmetric flow: round-off of the mirrored geometry)
+REFINEMENTS = 12     # iterative-refinement steps on a near system's factorization, at most
+REFINED = 1e-14      # a correction this small beside the solution ends the refinement
+NOISE = 1e-10        # a correction that stops shrinking below this is round-off: the end too
 
 
 class InfluenceSystem:
@@ -45,6 +50,30 @@ class InfluenceSystem:
     def matvec(self, x: np.ndarray) -> np.ndarray:
         """C x for x (n,) or (K, n)."""
         return self._whole([(b @ p.T).T for p, b in zip(self._parts(x), self.blocks)])
+
+    def rows(self, index) -> np.ndarray:
+        """The rows ``index`` (R,) of the whole matrix C, (R, n)."""
+        index = np.asarray(index, dtype=int)
+        m = self.mirror
+        if not m:
+            return self.blocks[0][index]
+        half, side = m.halves(index)
+        even, odd = self.blocks[0][half], side[:, None] * self.blocks[1][half]
+        out = np.empty((len(index), self.n))
+        out[:, m.right], out[:, m.left] = 0.5 * (even + odd), 0.5 * (even - odd)
+        return out
+
+    def columns(self, index) -> np.ndarray:
+        """The columns ``index`` (S,) of the whole matrix C, (n, S)."""
+        index = np.asarray(index, dtype=int)
+        m = self.mirror
+        if not m:
+            return self.blocks[0][:, index]
+        half, side = m.halves(index)
+        even, odd = self.blocks[0][:, half], side * self.blocks[1][:, half]
+        out = np.empty((self.n, len(index)))
+        out[m.right], out[m.left] = 0.5 * (even + odd), 0.5 * (even - odd)
+        return out
 
     def solve(self, rhs: np.ndarray, direct: bool = False) -> tuple[np.ndarray, dict]:
         """x (K, n) for right-hand sides (K, n), and how: {"method": "LU" or "GMRES",
@@ -101,3 +130,75 @@ class InfluenceSystem:
             lu = splu(csc_matrix((vals, (rows, cols)), shape=block.shape), permc_spec="COLAMD")
             self._preconditioner[k] = LinearOperator(block.shape, matvec=lu.solve)
         return self._preconditioner[k]
+
+
+class RefinedSystem:
+    """A matrix A close to a factorized system's (``near``: the same layout at a nearby Mach
+    number, or with a few elements moved by a small deflection), known by its product
+    ``matvec`` and solved by iterative refinement on ``near``'s LU factorization,
+
+        x <- x + C_near^-1 (r - A x),
+
+    each step as costly as a product: the corrections shrink by the factor
+    |C_near^-1 (A - C_near)|, about the relative change of the matrix. The refinement ends
+    when a correction is round-off (below REFINED of the solution, or no longer shrinking
+    below NOISE); a matrix too far from ``near``'s for that within REFINEMENTS steps (a
+    correction not halving) gets its own factorization, ``own()`` (an
+    :class:`InfluenceSystem`), which then serves every later solve."""
+
+    def __init__(self, matvec: Callable[[np.ndarray], np.ndarray], near: InfluenceSystem,
+                 own: Callable[[], InfluenceSystem]):
+        self.matvec, self.near, self._own = matvec, near, own
+        self.n = near.n
+        self._system: InfluenceSystem | None = None
+
+    def solve(self, rhs: np.ndarray, direct: bool = False) -> tuple[np.ndarray, dict]:
+        """x (K, n) for right-hand sides (K, n), and how ({"method", "steps"}); ``direct`` is
+        implied (refinement or an own LU)."""
+        rhs = np.atleast_2d(rhs)
+        if self._system is None:
+            x, steps = self._refined(rhs)
+            if x is not None:
+                return x, {"method": "LU of a near system, refined", "steps": steps}
+            self._system = self._own()
+        return self._system.solve(rhs, direct=True)
+
+    def _refined(self, rhs: np.ndarray) -> tuple[np.ndarray | None, int]:
+        """(x, steps) by refinement on the near system's LU; (None, steps) where it does not
+        converge."""
+        x, _ = self.near.solve(rhs, direct=True)
+        previous = np.inf
+        for step_count in range(1, REFINEMENTS + 1):
+            step, _ = self.near.solve(rhs - self.matvec(x), direct=True)
+            size = float(np.abs(step).max(initial=0.0)) / max(float(np.abs(x).max()), 1e-300)
+            if size > 0.5 * previous and size > NOISE:
+                return None, step_count
+            x = x + step
+            if size <= REFINED or size > 0.5 * previous:
+                return x, step_count
+            previous = size
+        return None, REFINEMENTS
+
+
+def updated(base: InfluenceSystem, rows, new_rows: np.ndarray, columns,
+            new_columns: np.ndarray) -> RefinedSystem:
+    """The system whose matrix is ``base``'s with the rows ``rows`` (R,) replaced by
+    ``new_rows`` (R, n) and then the columns ``columns`` (S,) by ``new_columns`` (n, S) outside
+    those rows (the elements a deflection moved), solved on ``base``'s factorization."""
+    rows, columns = np.asarray(rows, dtype=int), np.asarray(columns, dtype=int)
+    d_rows = new_rows - base.rows(rows)
+    d_columns = new_columns - base.columns(columns)
+    d_columns[rows] = 0.0
+
+    def matvec(x: np.ndarray) -> np.ndarray:
+        y = base.matvec(x)
+        y[..., rows] += x @ d_rows.T
+        return y + x[..., columns] @ d_columns.T
+
+    def own() -> InfluenceSystem:
+        whole = base.columns(np.arange(base.n))
+        whole[rows] += d_rows
+        whole[:, columns] += d_columns
+        return InfluenceSystem((whole,))
+
+    return RefinedSystem(matvec, base, own)

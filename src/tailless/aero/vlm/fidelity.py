@@ -20,7 +20,8 @@ class VortexLattice(Fidelity):
     level = 1
     elements = "vortices"
     Options = VortexLatticeOptions
-    capabilities = Capabilities(batch=True, exact_sensitivities=True)
+    capabilities = Capabilities(batch=True, exact_sensitivities=True,
+                                shared_factorization=True)
     study_resolution = {"default": {"panels": 1200}, "quick": {"panels": 400}}
 
     def prepare(self, aircraft: Aircraft, options: VortexLatticeOptions) -> VortexLatticeOptions:
@@ -28,14 +29,21 @@ class VortexLattice(Fidelity):
         return options.replace(n_chord=n_chord, n_span=n_span, panels=None)
 
     def build_solver(self, aircraft: Aircraft, condition: FlightCondition,
-                     options: VortexLatticeOptions) -> VortexLatticeSolver:
-        lattice = vortex_lattice(aircraft, options.n_chord, options.n_span,
-                                 dict(condition.deflections))
+                     options: VortexLatticeOptions, like: VortexLatticeSolver | None = None
+                     ) -> VortexLatticeSolver:
+        """The solver for ``condition``'s deflections and Mach number; ``like``: a nearby
+        configuration's solver (:class:`~.influence.LatticeInfluence`), its lattice reused for
+        the same deflections."""
+        deflections = dict(condition.deflections)
+        lattice = (like.lattice if like is not None and dict(like.deflections) == deflections
+                   else vortex_lattice(aircraft, options.n_chord, options.n_span, deflections))
         check_system_size(lattice.n_panels, f"panels of the mesh (n_chord {options.n_chord}, "
                                             f"n_span {options.n_span})")
         profile = profile_drag(aircraft, condition, None, options.viscous,
                                lattice.corners[..., 2].mean())
-        return VortexLatticeSolver(aircraft, lattice, condition.M, options, profile)
+        solver = VortexLatticeSolver(aircraft, lattice, condition.M, options, profile, like)
+        solver.deflections = deflections
+        return solver
 
 
 FIDELITY = VortexLattice()

@@ -47,6 +47,28 @@ def vortex_rows(lattice: Lattice):
             np.concatenate(at_b))
 
 
+def moved_downstream(moved: np.ndarray, is_te: np.ndarray) -> np.ndarray:
+    """(K,) for each row point, whether it or a point after it on its chordwise line moved
+    (``moved`` (K,)): whether a leg that starts there moved."""
+    line = np.concatenate([[0], np.cumsum(is_te[:-1])])
+    last = np.flatnonzero(is_te)
+    count = np.cumsum(moved)
+    before = np.concatenate([[0], count[:-1]])
+    return count[last[line]] - before > 0
+
+
+def legs_of(legs, horseshoes):
+    """The legs (rows, is_te, at_a, at_b) of the ``horseshoes`` (S,) alone, on the chordwise
+    lines they run along (so a kernel's cost scales with them)."""
+    rows, is_te, at_a, at_b = legs
+    line = np.concatenate([[0], np.cumsum(is_te[:-1])])
+    used = np.zeros(int(line[-1]) + 1, dtype=bool)
+    used[line[at_a[horseshoes]]] = used[line[at_b[horseshoes]]] = True
+    keep = used[line]
+    index = np.cumsum(keep) - 1
+    return rows[keep], is_te[keep], index[at_a[horseshoes]], index[at_b[horseshoes]]
+
+
 def surface_legs(lattice: Lattice, rows, is_te, at_a, at_b, include: bool = True):
     """The horseshoes' legs on the surface as the straight pieces between consecutive points of
     :func:`vortex_rows`: (midpoints (L, 3) [m], vectors aft (L, 3) [m], the map (L, P) from the

@@ -22,8 +22,9 @@ from ..potential.compressibility import beta as pg_beta
 from ..potential.compressibility import stretch
 from ..potential.images import add_image, image_plane, reflect
 from ..potential.symmetry import REFLECT, Mirror
-from ..potential.system import InfluenceSystem
+from ..potential.system import InfluenceSystem, RefinedSystem, updated
 from .geometry import LatticeGeometry
+from .horseshoes import legs_of, moved_downstream
 
 WAKE = np.array([1.0, 0.0, 0.0])   # the legs leave the trailing edge along +x
 STORED_FRACTION = 0.25   # of the physical memory, at most, for the stored force influence
@@ -32,9 +33,14 @@ STORED_FRACTION = 0.25   # of the physical memory, at most, for the stored force
 class LatticeInfluence:
     """The ``system`` (normalwash at the control points, an :class:`~tailless.aero.potential.
     system.InfluenceSystem`) and :meth:`induced` (the velocity at the bound vortices) of a
-    lattice at Mach ``mach``; ``mirror``: its mirror pairs, or None."""
+    lattice at Mach ``mach``; ``mirror``: its mirror pairs, or None. ``near``: the influence
+    of a nearby configuration whose factorization serves this one's solves
+    (:class:`~tailless.aero.potential.system.RefinedSystem`): the same lattice at another Mach
+    number (assembled whole), or the same Mach number with a deflection's panels moved (only
+    the horseshoes and points that moved assembled anew)."""
 
-    def __init__(self, aircraft: Aircraft, geometry: LatticeGeometry, mach: float):
+    def __init__(self, aircraft: Aircraft, geometry: LatticeGeometry, mach: float,
+                 near: "LatticeInfluence | None" = None):
         self.geometry, self.mach = geometry, mach
         self.beta = s = pg_beta(mach, "vlm")
         rows, is_te, at_a, at_b = geometry.legs
@@ -45,19 +51,52 @@ class LatticeInfluence:
         self._image_rows = None
         if self.image:
             self._image_sign = -float(self.image[1])
-            self._image_rows = (stretch(reflect(rows, self.image[0]), s), is_te, at_a, at_b)
+            self._image_rows = self._imaged(self._rows)
         self.mirror = mirror_of(geometry)
-        control = stretch(geometry.control, s)
-        scaled_normal = geometry.normal * np.array([1.0 / s, 1.0, 1.0])
+        self._control = stretch(geometry.control, s)
+        self._normal = geometry.normal * np.array([1.0 / s, 1.0, 1.0])
+        self._mid = stretch(geometry.mid, s)
+        self._near = None
+        if near is not None and not isinstance(near.system, InfluenceSystem):
+            near = None   # only a system factorized itself serves another
+        moved = moved_elements(geometry, near.geometry) if near is not None else None
+        if moved is not None and near.mach == mach:
+            self._near, self._moved = near, moved
+            self.system = self._updated_system(near, *moved[:2])
+            self._velocity = None
+            return
         m = self.mirror
-        targets = control[m.right] if m else control
-        normals = scaled_normal[m.right] if m else scaled_normal
+        targets = self._control[m.right] if m else self._control
+        normals = self._normal[m.right] if m else self._normal
         self.system = InfluenceSystem(self._blocks(
             lambda legs: (kernels.horseshoe_normalwash_pairs(targets, normals, legs, WAKE,
                                                              m.right, m.left) if m else
                           (kernels.horseshoe_normalwash(targets, normals, legs, WAKE),))), m)
-        self._mid = stretch(geometry.mid, s)
+        if near is not None:
+            own = self.system
+            self.system = RefinedSystem(own.matvec, near.system, lambda: own)
         self._velocity = self._velocity_matrices() if self._stored_fits() else None
+
+    def _updated_system(self, near: "LatticeInfluence", targets: np.ndarray,
+                        horseshoes: np.ndarray) -> RefinedSystem:
+        """``near``'s system with the rows of the moved control points ``targets`` and the
+        columns of the moved ``horseshoes`` assembled anew."""
+        rows = self._normalwash(self._control[targets], self._normal[targets], self._rows)
+        part = legs_of(self._rows, horseshoes)
+        columns = self._normalwash(self._control, self._normal, part)
+        return updated(near.system, targets, rows, horseshoes, columns)
+
+    def _normalwash(self, points, normals, legs) -> np.ndarray:
+        """(M, N): the normalwash at ``points`` of the horseshoes ``legs``, images added."""
+        out = kernels.horseshoe_normalwash(points, normals, legs, WAKE)
+        if self.image:
+            add_image(out, kernels.horseshoe_normalwash(points, normals, self._imaged(legs),
+                                                        WAKE), self._image_sign)
+        return out
+
+    def _imaged(self, legs):
+        """The image legs of ``legs`` in the z image plane."""
+        return (reflect(legs[0], self.image[0]), *legs[1:])
 
     def _blocks(self, kernel) -> tuple[np.ndarray, ...]:
         """The blocks ``kernel(legs)`` gives for the horseshoes, their images added."""
@@ -91,21 +130,64 @@ class LatticeInfluence:
     def induced(self, gamma: np.ndarray) -> np.ndarray:
         """(P, 3) [m/s] the velocity the horseshoes with circulations ``gamma`` (P,) induce at
         the bound vortices (physical: the stretched x component divided by beta)."""
+        out = self._stretched_induced(gamma)
+        out[:, 0] /= self.beta
+        return out
+
+    def _stretched_induced(self, gamma: np.ndarray) -> np.ndarray:
         m = self.mirror
+        if self._near is not None:
+            return self._near._stretched_induced(gamma) + self._induced_change(gamma)
         if self._velocity is None:
-            out = kernels.horseshoe_velocity(self._mid, self._rows, WAKE, gamma)
-            if self.image:
-                add_image(out, kernels.horseshoe_velocity(self._mid, self._image_rows, WAKE,
-                                                          gamma), self._image_sign)
-        elif m:
+            return self._velocity_at(self._mid, self._rows, gamma)
+        if m:
             even, odd = m.even_odd(gamma)
             ve, vo = (np.einsum("kmn,n->mk", v, x) for v, x in zip(self._velocity, (even, odd)))
             out = np.empty((m.n, 3))
             out[m.right], out[m.left] = ve + vo, (ve - vo) * REFLECT
-        else:
-            out = np.einsum("kmn,n->mk", self._velocity[0], gamma)
-        out[:, 0] /= self.beta
+            return out
+        return np.einsum("kmn,n->mk", self._velocity[0], gamma)
+
+    def _velocity_at(self, points, legs, gamma) -> np.ndarray:
+        """(M, 3) stretched velocity at ``points`` of the horseshoes ``legs`` with circulations
+        ``gamma``, images added."""
+        out = kernels.horseshoe_velocity(points, legs, WAKE, gamma)
+        if self.image:
+            add_image(out, kernels.horseshoe_velocity(points, self._imaged(legs), WAKE, gamma),
+                      self._image_sign)
         return out
+
+    def _induced_change(self, gamma: np.ndarray) -> np.ndarray:
+        """(P, 3) this lattice's stretched induced velocity at the bound vortices less the
+        near one's: anew at the moved bound vortices, and from the moved horseshoes at the
+        others."""
+        near, (_, horseshoes, mids) = self._near, self._moved
+        out = np.zeros((self.geometry.n, 3))
+        out[mids] = (self._velocity_at(self._mid[mids], self._rows, gamma)
+                     - near._velocity_at(near._mid[mids], near._rows, gamma))
+        rest = np.setdiff1d(np.arange(self.geometry.n), mids)
+        g = gamma[horseshoes]
+        out[rest] = (self._velocity_at(self._mid[rest], legs_of(self._rows, horseshoes), g)
+                     - near._velocity_at(near._mid[rest], legs_of(near._rows, horseshoes), g))
+        return out
+
+
+def moved_elements(geometry: LatticeGeometry, near: LatticeGeometry
+                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+    """(control points, horseshoes, bound vortices): the indices of those of ``geometry``
+    that differ from ``near``'s, a lattice of the same layout (a deflection moves some; a
+    horseshoe moves with any point of its legs); None where the layouts differ."""
+    rows, is_te, at_a, at_b = geometry.legs
+    near_rows, near_te, near_a, near_b = near.legs
+    if (rows.shape != near_rows.shape or not np.array_equal(is_te, near_te)
+            or not np.array_equal(at_a, near_a) or not np.array_equal(at_b, near_b)):
+        return None
+    targets = np.flatnonzero(np.any(geometry.control != near.control, axis=1)
+                             | np.any(geometry.normal != near.normal, axis=1))
+    moved_after = moved_downstream(np.any(rows != near_rows, axis=1), is_te)
+    horseshoes = np.flatnonzero(moved_after[at_a] | moved_after[at_b])
+    mids = np.flatnonzero(np.any(geometry.mid != near.mid, axis=1))
+    return targets, horseshoes, mids
 
 
 def mirror_of(geometry: LatticeGeometry) -> Mirror | None:

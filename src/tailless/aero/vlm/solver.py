@@ -59,6 +59,7 @@ from ..motion import SteadyFlight
 from ..potential.sensitivity import body_coefficient_derivatives, directional, wind_derivatives
 from ..potential.viscous import ProfileDrag
 from ..result import AeroResult
+from ..potential.system import InfluenceSystem
 from .checks import wake_plane_warnings
 from .geometry import LatticeGeometry
 from .influence import LatticeInfluence
@@ -72,9 +73,13 @@ class VortexLatticeSolver(Solver):
 
     def __init__(self, aircraft: Aircraft, lattice: Lattice, mach: float,
                  options: VortexLatticeOptions = VortexLatticeOptions(),
-                 profile_drag: ProfileDrag | None = None):
+                 profile_drag: ProfileDrag | None = None,
+                 like: "VortexLatticeSolver | None" = None):
         """profile_drag: (CD0, arm [m] from the reference point in body axes) added to every
-        result; default the aircraft's cdp at the reference point."""
+        result; default the aircraft's cdp at the reference point. ``like``: the solver of a
+        nearby configuration (the same lattice at another Mach number or with a few panels
+        moved), whose factorization serves this one's solves (:class:`.influence.
+        LatticeInfluence`)."""
         t0 = time.perf_counter()
         self.profile_drag = profile_drag or (aircraft.cdp, (0.0, 0.0, 0.0))
         self.aircraft, self.lattice, self.mach = aircraft, lattice, mach
@@ -85,9 +90,11 @@ class VortexLatticeSolver(Solver):
         self.warnings = wake_plane_warnings(lattice, g.control, *g.control_edges, rows, is_te)
         for warning in self.warnings:
             warnings.warn(warning.message, stacklevel=2)
-        self.influence = LatticeInfluence(aircraft, g, mach)
+        self.influence = LatticeInfluence(aircraft, g, mach,
+                                          like.influence if like is not None else None)
         self.beta = self.influence.beta
-        self.influence.system.factorize()
+        if isinstance(self.influence.system, InfluenceSystem):
+            self.influence.system.factorize()
         self.assembly_time = time.perf_counter() - t0
 
     @property
