@@ -183,3 +183,27 @@ def test_avl_with_trailing_leg_forces_agrees_on_the_exported_ice101(tmp_path):
         assert ours[name] == pytest.approx(derivs[key], rel=0.01), name
     for name, key in (("Cn_beta", "dCn'/dbeta"), ("Cn_p", "dCn'/dp'"), ("Cn_r", "dCn'/dr'")):
         assert ours[name] == pytest.approx(derivs[key], abs=2e-4), name
+
+
+def test_a_control_to_a_pointed_tip_round_trips(tmp_path):
+    # a full-span elevon on the reference triangle reaches its pointed tip, where the hinge
+    # line has no chord to be a fraction of: the export wrote 'nan' there, which the reader
+    # then passed to the control's validation (a pydantic traceback); the fraction is now the
+    # control's own, and a non-finite number in a CONTROL line is refused naming the line
+    tri = tl.ice101("reference", n_chord=8, n_span=8)
+    wing = tri.surfaces[0]
+    elevon = tl.ControlSurface(name="elevon", kind="flap", surface=wing.name,
+                               span=(0.0, wing.span_coordinates()[-1]), hinge=(0.8, 0.8),
+                               side="both")
+    plane = tri.model_copy(update={"controls": (elevon,)})
+    path, back = export_and_read(plane, tmp_path)
+    assert "nan" not in path.read_text()
+    assert [c.hinge for c in back.controls] == [pytest.approx((0.8, 0.8))]
+    cond = COND.replace(deflections={"elevon": tl.deg(5.0)})
+    a, b = (tl.solve(ac, cond, "vlm") for ac in (plane, back))
+    assert b.CL == pytest.approx(a.CL, rel=1e-6) and b.Cm == pytest.approx(a.Cm, rel=1e-6)
+    broken = path.read_text().replace("elevon 1 0.8", "elevon 1 nan", 1)
+    assert broken != path.read_text()
+    with pytest.raises(tl.FileFormatError, match=r"line \d+: CONTROL: expected .*finite "
+                                                 r"numbers\), got 'elevon 1 nan"):
+        parse_avl(broken)

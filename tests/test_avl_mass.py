@@ -9,7 +9,7 @@ import pytest
 
 import tailless as tl
 from tailless.errors import FileFormatError
-from tailless.io.avl_mass import parse_avl_mass
+from tailless.io.avl_mass import avl_mass_text, parse_avl_mass
 from tests.test_avl import SAMPLE
 
 TWO_ITEMS = """# two point masses and a body of its own inertia
@@ -109,3 +109,30 @@ def test_export_writes_the_mass_file_avl_reads_back(tmp_path):
     assert tl.load_aircraft(yaml_path, mass=tmp_path / "ice.mass").mass.mass == \
         pytest.approx(ice.mass.mass, rel=1e-8)
     assert math.isclose(back.reference.area, ice.reference.area, rel_tol=1e-8)
+
+
+def test_avl_trims_our_exported_mass_file(tmp_path):
+    # AVL's trim by velocity reads g and rho from the mass file (unset: 1 and 1, and a trim
+    # at another speed: 283 m/s for 100 m/s asked, alpha 1.1 deg), so the export writes them
+    # (standard gravity, sea level); AVL then trims the ICE 101 at 100 m/s where we do
+    # (measured alpha 8.880 / 8.879 deg on the reference triangle, 24 x 24)
+    optvl = pytest.importorskip("optvl")
+    text = avl_mass_text(tl.ice101().mass, "ICE 101")
+    assert "g = 9.80665" in text and "rho = 1.225" in text
+    tri = tl.ice101("reference", n_chord=12, n_span=12)
+    wing = tri.surfaces[0]
+    elevon = tl.ControlSurface(name="elevon", kind="flap", surface=wing.name,
+                               span=(0.0, wing.span_coordinates()[-1]), hinge=(0.8, 0.8),
+                               side="both")
+    path = tl.save_aircraft(tri.model_copy(update={"controls": (elevon,)}),
+                            tmp_path / "tri.avl")
+    avl = optvl.OVLSolver(geo_file=str(path), mass_file=str(path.with_suffix(".mass")))
+    for key, value in (("velocity", 100.0), ("dens", 1.225), ("G", 9.80665)):
+        avl.set_trim_condition(key, value)
+    avl.set_constraint("elevon", "Cm", 0.0)
+    avl.execute_run()
+    assert float(avl.get_parameter("velocity")) == pytest.approx(100.0, rel=1e-6)
+    ours = tl.trim(tl.load_aircraft(path), tl.FlightCondition(speed=100.0, density=1.225,
+                                                              temperature=288.15),
+                   pitch={"elevon": 1.0})
+    assert math.degrees(ours.alpha) == pytest.approx(avl.get_variable("alpha"), abs=0.02)

@@ -95,6 +95,8 @@ class Solver(ABC):
     fidelity: ClassVar[str]
     deflections: Mapping[str, float] = MappingProxyType({})   # [rad] its geometry carries
                                                               # (set by build_solver)
+    near_is_exact: ClassVar[bool] = False   # whether one built ``like`` another solves as
+                                            # one built on its own would
 
     @property
     @abstractmethod

@@ -5,12 +5,21 @@ about_cg`), wherever the aircraft's moment reference point is.
 
 Symmetric trim solves CL(alpha, delta) = W cos(gamma) / (q S) and Cm(alpha, delta) = 0 for
 alpha and one pitch command delta, allocated to controls by gains (``pitch={"elevon_left": 1,
-"elevon_right": 1}``), by Newton iterations on full solves: the alpha column of the Jacobian is
-the solver's exact sensitivity, the delta column a central difference. Thrust is taken along
-the flight path (it balances D + W sin gamma and adds no lift). A trim is reported infeasible,
-with the reason, when the iteration does not converge, alpha leaves [alpha_min, alpha_max]
-(the attached-flow range the potential solvers represent; 20 deg by default; an iterate
-more than ALPHA_MARGIN beyond it ends the iteration), or a control leaves its limits.
+"elevon_right": 1}``), by Newton iterations whose Jacobian is taken once at a base solver and
+kept (the alpha column the solver's exact sensitivity, the delta column its linearized
+control derivative, :mod:`..derivatives.compute`; central differences of full solves for a
+fidelity without them). Where the fidelity shares its factorization, each iterate is solved
+on the base's (only the rows and columns of the panels the command moves, or that shed a
+wake re-laid along the iterate's freestream, assembled anew); a new base, with its own
+assembly and factorization, is taken where an iterate's command is more than REBASE from the
+base's, and where a point converged on the base is not converged on a solve of its own (the
+panel method's: the base's far-field branch, :mod:`tailless.aero.panel.body`), so the trim is
+that of the fidelity's own solves.
+Thrust is taken along the flight path (it balances D + W sin gamma and adds no lift). A trim
+is reported infeasible, with the reason, when the iteration does not converge, alpha leaves
+[alpha_min, alpha_max] (the attached-flow range the potential solvers represent; 20 deg by
+default; an iterate more than ALPHA_MARGIN beyond it ends the iteration), or a control leaves
+its limits.
 
 Steady sideslip (beta given) is solved with the derivatives at the trimmed point: roll and yaw
 commands from Cl = Cn = 0, the bank angle from the side-force balance
@@ -27,7 +36,7 @@ import numpy as np
 from ..aero.base import Fidelity, SolverOptions
 from ..aero.registry import get_fidelity
 from ..conditions import G0, FlightCondition
-from ..derivatives.compute import STEPS, perturbed
+from ..derivatives.compute import LINEAR_STEPS, STEPS, perturbed
 from ..derivatives.table import StabilityDerivatives
 from ..errors import InputError
 from ..geometry.aircraft import Aircraft, MassProperties
@@ -37,6 +46,9 @@ from .linear import check_moments_about_cg
 
 ALPHA_STEP = math.radians(5.0)     # the largest Newton step in alpha (a choice)
 ALPHA_MARGIN = ALPHA_STEP          # how far beyond [alpha_min, alpha_max] an iterate may go
+REBASE = math.radians(2.0)         # command change from the base beyond which an iterate gets
+                                   # a base of its own (a choice: the refinement on the base's
+                                   # factorization then takes ~10 steps)
 
 
 def symmetric_pitch_controls(aircraft: Aircraft) -> dict[str, float] | None:
@@ -115,54 +127,49 @@ def trim(aircraft: Aircraft, condition: FlightCondition, mass: MassProperties | 
         raise InputError("pitch", pitch, "at least one control with a nonzero gain")
     ref = aircraft.reference
     cl_req = mass.mass * g * math.cos(gamma) / (condition.dynamic_pressure * ref.area)
-    alpha = condition.alpha
-    command = 0.0
-    step = math.radians(0.5)
+    shared = fid.capabilities.shared_factorization
+    alpha, command = condition.alpha, 0.0
+    base = None                      # (solver, command) the iterates are solved on
+    jacobian = None
 
-    def evaluate(a, cmd):
-        c = condition.replace(alpha=a, beta=0.0, p=0.0, q=0.0, r=0.0,
-                              deflections={**condition.deflections,
-                                           **_allocate(aircraft, pitch, cmd)})
-        solver = fid.build_solver(aircraft, c, prepared)
-        return c, solver.solve_one(c), solver
+    def at(a, cmd) -> FlightCondition:
+        return condition.replace(alpha=a, beta=0.0, p=0.0, q=0.0, r=0.0,
+                                 deflections={**condition.deflections,
+                                              **_allocate(aircraft, pitch, cmd)})
 
-    def alpha_slopes(cond, res, solver) -> tuple[float, float]:
-        """(dCL/dalpha, dCm/dalpha) [per rad] at ``cond``: exact where the fidelity has
-        sensitivities, else a central difference on the same solver."""
-        if fid.capabilities.exact_sensitivities:
-            sens = solver.flow_sensitivities(cond)["alpha"]
-            a = cond.alpha
-            return (sens["CX"] * math.sin(a) - sens["CZ"] * math.cos(a) + res.CX * math.cos(a)
-                    + res.CZ * math.sin(a)), sens["Cm"]
-        h = STEPS["alpha"]
-        plus, minus = solver.solve([perturbed(cond, "alpha", s * h, aircraft) for s in (1, -1)])
-        return (plus.CL - minus.CL) / (2 * h), (plus.Cm - minus.Cm) / (2 * h)
+    def far_from(b, cmd) -> bool:
+        return b is None or abs(cmd - b[1]) > REBASE
 
     for it in range(1, max_iterations + 1):
         violation = _limits_violation(aircraft, _allocate(aircraft, pitch, command))
         if violation:
             return _fail(condition, alpha, command, aircraft, pitch, it, violation)
-        cond, res, solver = evaluate(alpha, command)
+        cond = at(alpha, command)
+        near = shared and not far_from(base, command)
+        solver = (fid.build_solver(aircraft, cond, prepared, base[0]) if near else
+                  fid.build_solver(aircraft, cond, prepared))
+        res = solver.solve_one(cond)
         r = np.array([res.CL - cl_req, res.Cm])
         if progress:
             progress(it, max_iterations, f"alpha {to_deg(alpha):.3f} deg, CL error "
                                          f"{r[0]:+.1e}, Cm {r[1]:+.1e}")
         if abs(r[0]) < tolerance and abs(r[1]) < tolerance:
+            if near and not solver.near_is_exact:
+                base = None              # the point once more, on a solve of its own
+                continue
             if not alpha_min <= alpha <= alpha_max:
                 return _fail(cond, alpha, command, aircraft, pitch, it,
                              f"alpha {to_deg(alpha):.2f} deg outside [{to_deg(alpha_min):.1f}, "
                              f"{to_deg(alpha_max):.1f}] deg", res)
             return TrimResult(True, cond, alpha, command, _allocate(aircraft, pitch, command),
                               res.CL, res.Cm, it)
-        cl_a, cm_a = alpha_slopes(cond, res, solver)
-        _, rp, _ = evaluate(alpha, command + step)
-        _, rm, _ = evaluate(alpha, command - step)
-        jac = np.array([[cl_a, (rp.CL - rm.CL) / (2 * step)],
-                        [cm_a, (rp.Cm - rm.Cm) / (2 * step)]])
-        if abs(np.linalg.det(jac)) < 1e-12:
-            return _fail(cond, alpha, command, aircraft, pitch, it,
-                         "the pitch controls have no pitching effectiveness here", res)
-        da, dc = np.linalg.solve(jac, -r)
+        if not near and (shared or jacobian is None):
+            base = (solver, command)
+            jacobian = _jacobian(fid, aircraft, prepared, pitch, cond, res, solver, command, at)
+            if abs(np.linalg.det(jacobian)) < 1e-12:
+                return _fail(cond, alpha, command, aircraft, pitch, it,
+                             "the pitch controls have no pitching effectiveness here", res)
+        da, dc = np.linalg.solve(jacobian, -r)
         alpha += float(np.clip(da, -ALPHA_STEP, ALPHA_STEP))
         command += float(np.clip(dc, -math.radians(10), math.radians(10)))
         if not alpha_min - ALPHA_MARGIN <= alpha <= alpha_max + ALPHA_MARGIN:
@@ -172,6 +179,36 @@ def trim(aircraft: Aircraft, condition: FlightCondition, mass: MassProperties | 
                          f"{to_deg(ALPHA_MARGIN):g} deg: no trim in that range", res)
     return _fail(condition, alpha, command, aircraft, pitch, max_iterations,
                  f"no convergence in {max_iterations} iterations")
+
+
+def _jacobian(fid, aircraft, prepared, pitch, cond, res, solver, command, at) -> np.ndarray:
+    """d(CL, Cm)/d(alpha, command) at ``cond`` (solved as ``res`` by ``solver``): the alpha
+    column exact where the fidelity has sensitivities, the command column the linearized
+    control derivative on the solver's factorization where it shares it; central differences
+    of full solves otherwise."""
+    if fid.capabilities.exact_sensitivities:
+        sens = solver.flow_sensitivities(cond)["alpha"]
+        a = cond.alpha
+        column_a = (sens["CX"] * math.sin(a) - sens["CZ"] * math.cos(a) + res.CX * math.cos(a)
+                    + res.CZ * math.sin(a)), sens["Cm"]
+    else:
+        h = STEPS["alpha"]
+        plus, minus = solver.solve([perturbed(cond, "alpha", s * h, aircraft) for s in (1, -1)])
+        column_a = (plus.CL - minus.CL) / (2 * h), (plus.Cm - minus.Cm) / (2 * h)
+    if fid.capabilities.shared_factorization and fid.capabilities.exact_sensitivities:
+        h = LINEAR_STEPS["control"]
+        if _limits_violation(aircraft, _allocate(aircraft, pitch, command + h)):
+            h = -h
+        c = at(cond.alpha, command + h)
+        moved = fid.build_solver(aircraft, c, prepared, solver).solve_one(c)
+        base = solver.solve_one(cond)    # on the factorization, as its neighbour
+        column_c = (moved.CL - base.CL) / h, (moved.Cm - base.Cm) / h
+    else:
+        h = math.radians(0.5)
+        plus, minus = (fid.build_solver(aircraft, c, prepared).solve_one(c)
+                       for c in (at(cond.alpha, command + s * h) for s in (1, -1)))
+        column_c = (plus.CL - minus.CL) / (2 * h), (plus.Cm - minus.Cm) / (2 * h)
+    return np.array([[column_a[0], column_c[0]], [column_a[1], column_c[1]]])
 
 
 def _fail(cond, alpha, command, aircraft, pitch, iterations, reason, res=None) -> TrimResult:

@@ -195,7 +195,7 @@ class _Reader:
         """``count`` required numbers and up to ``optional`` more from the next line."""
         line = self.next(what)
         try:
-            values = [float(t) for t in line.tokens[: count + optional]]
+            values = [_finite(t) for t in line.tokens[: count + optional]]
         except ValueError:
             raise FileFormatError(f"{self.source}: line {line.number}: expected {what} (numbers), "
                                   f"got '{' '.join(line.tokens)}'") from None
@@ -278,7 +278,7 @@ def _surface_keyword(key, line, reader, current, source, base_dir) -> None:
             while (nxt := reader.peek()) is not None and nxt.keyword is None:
                 reader.pos += 1
                 try:
-                    points.append((float(nxt.tokens[0]), float(nxt.tokens[1])))
+                    points.append((_finite(nxt.tokens[0]), _finite(nxt.tokens[1])))
                 except (ValueError, IndexError):
                     raise FileFormatError(f"{source}: line {nxt.number}: AIRFOIL: expected "
                                           "'x y'") from None
@@ -301,16 +301,25 @@ def _surface_keyword(key, line, reader, current, source, base_dir) -> None:
             nxt = reader.next("control: name gain Xhinge XYZhvec SgnDup")
             try:
                 name = nxt.tokens[0]
-                gain, xhinge, hx, hy, hz, sgn = (float(t) for t in nxt.tokens[1:7])
+                gain, xhinge, hx, hy, hz, sgn = (_finite(t) for t in nxt.tokens[1:7])
             except (ValueError, IndexError):
                 raise FileFormatError(f"{source}: line {nxt.number}: CONTROL: expected 'name gain "
-                                      "Xhinge Xhvec Yhvec Zhvec SgnDup'") from None
+                                      "Xhinge Xhvec Yhvec Zhvec SgnDup' (finite numbers), got "
+                                      f"'{' '.join(nxt.tokens)}'") from None
             section.controls.append((_identifier(name), gain, xhinge, (hx, hy, hz), sgn))
     elif key in _IGNORED:
         warnings.warn(f"{source}: line {line.number}: {line.tokens[0]} is not modelled; ignored",
                       stacklevel=2)
         if key in ("CDCL", "DESI"):
             reader.pos += 1
+
+
+def _finite(token: str) -> float:
+    """The number ``token`` writes; ValueError where it is none or not finite (nan, inf)."""
+    value = float(token)
+    if not math.isfinite(value):
+        raise ValueError(token)
+    return value
 
 
 def _identifier(name: str) -> str:

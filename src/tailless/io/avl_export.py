@@ -158,13 +158,18 @@ def _hinge_line(st: SurfaceStations, control: ControlSurface):
     """(end points (2, 3) [m] of the control's hinge line on the chord lines at its span ends,
     the hinge chord fraction (M,) at every station along that straight line): AVL's Xhinge is
     a fraction of the chord line, and the control's hinge fractions are its values at the
-    ends."""
+    ends (and, at a pointed station, where the line has no chord to be a fraction of, the
+    fraction between them)."""
     j0, j1 = (int(np.argmin(np.abs(st.s - e))) for e in control.span)
     ends = np.array([st.leading_edge[j] + [h * st.chord[j] * math.cos(st.twist[j]), 0.0, 0.0]
                      for j, h in zip((j0, j1), control.hinge)])
     t = (st.s - st.s[j0]) / (st.s[j1] - st.s[j0])
     x_axis = ends[0, 0] + t * (ends[1, 0] - ends[0, 0])
-    return ends, (x_axis - st.leading_edge[:, 0]) / (st.chord * np.cos(st.twist))
+    length = st.chord * np.cos(st.twist)
+    pointed = length <= 0.0
+    between = control.hinge[0] + t * (control.hinge[1] - control.hinge[0])
+    return ends, np.where(pointed, between, (x_axis - st.leading_edge[:, 0])
+                          / np.where(pointed, 1.0, length))
 
 
 def _control_line(control: ControlSurface, hinge, j: int, half: str) -> str:

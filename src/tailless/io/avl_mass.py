@@ -23,6 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..conditions import G0, isa
 from ..errors import FileFormatError
 from ..geometry.aircraft import MassProperties
 from ..schema import problem_text
@@ -117,11 +118,14 @@ def _total(rows: np.ndarray, units: dict, source: str) -> MassProperties:
 
 
 def avl_mass_text(mass: MassProperties, title: str) -> str:
-    """An AVL mass file of one item: the whole aircraft at its c.g., SI units."""
+    """An AVL mass file of one item: the whole aircraft at its c.g., SI units, with AVL's
+    run-case defaults g (standard gravity) and rho (sea level, ISA), without which AVL's
+    trim by velocity takes g = rho = 1 and trims another flight."""
     x, y, z = mass.cg
     return "\n".join([
         f"# {title}: mass properties written by tailless (SI units)",
         "Lunit = 1.0 m", "Munit = 1.0 kg", "Tunit = 1.0 s",
+        f"g = {G0:.9g}", f"rho = {isa(0.0)[0]:.9g}",
         "#  mass  x  y  z  Ixx  Iyy  Izz  Ixy  Ixz  Iyz",
         f"{mass.mass:.9g} {x:.9g} {y:.9g} {z:.9g} {mass.Ixx:.9g} {mass.Iyy:.9g} "
         f"{mass.Izz:.9g} 0 {mass.Ixz:.9g} 0", ""])

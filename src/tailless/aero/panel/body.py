@@ -56,7 +56,8 @@ class PanelBody:
         solves (:class:`~tailless.aero.potential.system.RefinedSystem`) and whose choice of
         far-field pairs this one keeps (the influence then varies smoothly between the two):
         the same mesh at another Mach number (assembled whole), or the same Mach number with
-        panels a deflection moved (only their rows and columns assembled)."""
+        panels a deflection moved or a wake along another freestream (only the rows and
+        columns of the panels that moved or shed it assembled)."""
         check_coincident_panels(mesh)
         self.mesh, self.mach = mesh, mach
         self.beta = b = pg_beta(mach, "panel")
@@ -75,8 +76,10 @@ class PanelBody:
         self._branch_body = near
         if near is not None and near.mach == mach:
             self.warnings = near.warnings
+            shed = np.flatnonzero(np.any(self.kutta_s != near.kutta_s, axis=(1, 2)))
+            columns = np.union1d(moved, np.concatenate([kutta.upper[shed], kutta.lower[shed]]))
             self.system, self.source = (
-                self._updated(near, mesh.is_triangle, kutta, moved) if len(moved)
+                self._updated(near, mesh.is_triangle, kutta, moved, columns) if len(columns)
                 else (near.system, near.source))
         else:
             self.system, self.source = self._assemble(mesh.is_triangle, kutta)
@@ -151,15 +154,16 @@ class PanelBody:
                 np.add.at(dub.T, at[side[hit]], sign * influence[:, hit].T)
         return dub, src
 
-    def _updated(self, near: "PanelBody", is_tri, kutta: Wake, moved: np.ndarray
-                 ) -> tuple[RefinedSystem, RefinedSystem]:
-        """(C + C_kutta, B) as ``near``'s with the rows and columns of the ``moved`` panels
-        (and of the wake panels they shed) assembled anew."""
+    def _updated(self, near: "PanelBody", is_tri, kutta: Wake, moved: np.ndarray,
+                 columns: np.ndarray) -> tuple[RefinedSystem, RefinedSystem]:
+        """(C + C_kutta, B) as ``near``'s with the rows of the ``moved`` panels and the
+        ``columns`` of those and of the panels whose wake panels moved (a deflected trailing
+        edge, a wake along another freestream) assembled anew."""
         every = np.arange(len(is_tri))
         dub_rows, src_rows = self._entries(is_tri, kutta, moved, every)
-        dub_columns, src_columns = self._entries(is_tri, kutta, every, moved)
-        return (updated(near.system, moved, dub_rows, moved, dub_columns),
-                updated(near.source, moved, src_rows, moved, src_columns))
+        dub_columns, src_columns = self._entries(is_tri, kutta, every, columns)
+        return (updated(near.system, moved, dub_rows, columns, dub_columns),
+                updated(near.source, moved, src_rows, columns, src_columns))
 
     def _fold(self, blocks: list, panels: np.ndarray, influence: np.ndarray) -> None:
         """Add ``influence`` (T, W) into the columns of ``panels`` (W,) of the matrix: of the

@@ -70,6 +70,7 @@ class VortexLatticeSolver(Solver):
     """A factorized vortex lattice for one geometry (lattice) and Mach number."""
 
     fidelity = "vlm"
+    near_is_exact = True   # no far-field branch, no wake along the freestream
 
     def __init__(self, aircraft: Aircraft, lattice: Lattice, mach: float,
                  options: VortexLatticeOptions = VortexLatticeOptions(),
