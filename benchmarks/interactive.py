@@ -34,6 +34,8 @@ from scipy.linalg import lu_factor
 import tailless as tl
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+from tests.validation.wings import avl_level_trim_modes  # noqa: E402
 from timing import best_of  # noqa: E402
 
 SPEED, RHO, G = 100.0, 1.225, 9.81
@@ -71,16 +73,7 @@ def our_derivatives(path: Path):
 
 
 def avl_trim_modes(path: Path):
-    import optvl
-    avl = optvl.OVLSolver(geo_file=str(path), mass_file=str(path.with_suffix(".mass")))
-    avl.set_parameter("Mach", condition().M)
-    for key, value in (("velocity", SPEED), ("dens", RHO), ("G", G)):
-        avl.set_trim_condition(key, value)
-    avl.set_constraint("elevon", "Cm", 0.0)
-    avl.execute_run()
-    avl.set_parameter("elevation", avl.get_variable("alpha"))
-    avl.execute_run()
-    avl.execute_eigen_mode_calc()
+    avl = avl_level_trim_modes(path, SPEED, RHO, G, "elevon", mach=condition().M)
     return avl.get_variable("alpha"), avl.get_eigenvalues()
 
 

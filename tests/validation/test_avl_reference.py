@@ -17,8 +17,8 @@ import pytest
 
 import tailless as tl
 from tests.validation.wings import (AVL_DERIVATIVES, avl_cambered, avl_flying_wing,
-                                    avl_rectangle, avl_swept, avl_with_vertical_surfaces,
-                                    elliptic_wing, run_avl)
+                                    avl_level_trim_modes, avl_rectangle, avl_swept,
+                                    avl_with_vertical_surfaces, elliptic_wing, run_avl)
 
 pytest.importorskip("optvl", reason="optvl (AVL) is in the 'test' extra")
 
@@ -343,21 +343,13 @@ def test_modes_against_avl_eigenmodes(tmp_path):
     (-4.90 when ours ramped the elevon to zero at the winglet; now the lattice gives the two
     matching end rows their mean, :mod:`tailless.geometry.joints`)."""
     import numpy as np
-    import optvl
+    pytest.importorskip("optvl")
 
     geometry, mass_text = avl_flying_wing()
     (tmp_path / "fw.avl").write_text(geometry)
     (tmp_path / "fw.mass").write_text(mass_text)
     speed, rho, g = 150.0, 1.225, 9.81
-    avl = optvl.OVLSolver(geo_file=str(tmp_path / "fw.avl"), mass_file=str(tmp_path / "fw.mass"))
-    avl.set_avl_fort_arr("PLOT_L", "LTRFORCE", True)
-    for key, value in (("velocity", speed), ("dens", rho), ("G", g)):
-        avl.set_trim_condition(key, value)
-    avl.set_constraint("elevon", "Cm", 0.0)
-    avl.execute_run()
-    avl.set_parameter("elevation", avl.get_variable("alpha"))
-    avl.execute_run()
-    avl.execute_eigen_mode_calc()
+    avl = avl_level_trim_modes(tmp_path / "fw.avl", speed, rho, g, "elevon", trailing_legs=True)
     theirs = [complex(e) for e in avl.get_eigenvalues() if abs(e) > 1e-9 and e.imag >= 0]
 
     ac = tl.load_aircraft(tmp_path / "fw.avl")   # fw.mass beside it

@@ -1,6 +1,7 @@
 """Wing geometries of the validation cases (shared by the validation tests and benchmarks)."""
 
 import math
+from pathlib import Path
 
 import numpy as np
 
@@ -157,6 +158,28 @@ def run_avl(path, alpha_deg: float, mach: float, trailing_legs: bool = False):
     solver.set_parameter("Mach", mach)
     solver.execute_run()
     return solver
+
+
+def avl_level_trim_modes(path, speed: float, rho: float, g: float, control: str,
+                         mach: float | None = None, trailing_legs: bool = False):
+    """AVL 3.40 on the AVL file ``path`` with its .mass beside it: the C1 trim in level flight
+    at ``speed`` [m/s], ``rho`` [kg/m^3], ``g`` [m/s^2] with ``control`` for Cm = 0 (the
+    elevation angle set to the trimmed alpha, so that the flight path is level), then its
+    eigenmode calculation: the solver, ready to read."""
+    import optvl
+    path = Path(path)
+    avl = optvl.OVLSolver(geo_file=str(path), mass_file=str(path.with_suffix(".mass")))
+    avl.set_avl_fort_arr("PLOT_L", "LTRFORCE", trailing_legs)
+    if mach is not None:
+        avl.set_parameter("Mach", mach)
+    for key, value in (("velocity", speed), ("dens", rho), ("G", g)):
+        avl.set_trim_condition(key, value)
+    avl.set_constraint(control, "Cm", 0.0)
+    avl.execute_run()
+    avl.set_parameter("elevation", avl.get_variable("alpha"))
+    avl.execute_run()
+    avl.execute_eigen_mode_calc()
+    return avl
 
 
 # our stability-axis derivative names -> AVL's (its rates p' q' r': p b/2V, q c/2V, r b/2V)
