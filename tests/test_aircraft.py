@@ -117,6 +117,21 @@ def test_unknown_control_name_lists_known():
     assert "rudder" in str(err.value) and "amt_right" in str(err.value)
 
 
+def test_mirror_controls_pair_left_and_right():
+    # the ICE 101's left and right controls are each other's mirror images; a control on
+    # both sides, or one whose image differs in anything (here its hinge), has none
+    ac = tl.ice101()
+    assert {n: ac.mirror_control(n) for n in ("elevon_left", "amt_right", "ssd_left")} == {
+        "elevon_left": "elevon_right", "amt_right": "amt_left", "ssd_left": "ssd_right"}
+    right = next(c for c in ac.controls if c.name == "elevon_right")
+    moved = tuple(c.model_copy(update={"hinge": (0.7, 0.7)}) if c is right else c
+                  for c in ac.controls)
+    assert ac.model_copy(update={"controls": moved}).mirror_control("elevon_left") is None
+    both = tuple(c.model_copy(update={"side": "both"}) if c is right else c
+                 for c in ac.controls)
+    assert ac.model_copy(update={"controls": both}).mirror_control("elevon_right") is None
+
+
 def test_unique_surface_names_and_unknown_field():
     wing = rectangular_wing().surfaces[0]
     with pytest.raises(ValueError, match="unique"):

@@ -76,17 +76,22 @@ def test_every_ice101_control_linearized_matches_the_geometric_derivative(fideli
             assert abs(a - ref[k]) <= 1e-4 * max(abs(ref[k]), 1e-5), (name, k, a, ref[k])
 
 
-def test_mirrored_controls_give_mirrored_derivatives():
-    # left and right controls of the mirror-symmetric ICE 101 at beta 0: equal longitudinal
-    # and opposite lateral derivatives, to the linearization's round-off (the coefficients'
-    # 1e-15 over the 1e-6-rad step: 1e-8 per rad; measured 9e-10)
-    der = tl.derivatives(ICE, FC, "panel", **MESH["panel"])
+@pytest.mark.parametrize("fidelity", ["vlm", "panel"])
+def test_mirrored_controls_give_mirrored_derivatives(fidelity):
+    # in a flow symmetric about y = 0 on a mirror-symmetric geometry the right control's
+    # derivatives are the left one's, lateral ones (CY, Cl, Cn) with their signs changed: the
+    # set takes them so (half the controls' solves); computed on their own they agree to the
+    # linearization's round-off (the coefficients' 1e-15 over the 1e-6-rad step: 1e-8 per
+    # rad; measured 9e-10)
+    both = tl.derivatives(ICE, FC, fidelity, **MESH[fidelity])
     for side in ("elevon", "dlef", "ssd", "amt"):
-        left = {k: der.body[f"{k}_{side}_left"] for k in KEYS}
-        right = {k: der.body[f"{k}_{side}_right"] for k in KEYS}
+        alone = tl.derivatives(ICE, FC, fidelity, controls=(f"{side}_right",),
+                               **MESH[fidelity])
         for k in KEYS:
             sign = -1.0 if k in ("CY", "Cl", "Cn") else 1.0
-            assert abs(left[k] - sign * right[k]) <= 1e-8, (side, k)
+            left, right = both.body[f"{k}_{side}_left"], both.body[f"{k}_{side}_right"]
+            assert right == sign * left, (side, k)
+            assert abs(alone.body[f"{k}_{side}_right"] - right) <= 1e-8, (side, k)
 
 
 @pytest.mark.parametrize("fidelity, aircraft, condition, settings", [
@@ -131,10 +136,10 @@ def test_near_solvers_share_the_base_factorization():
             assert abs(getattr(a, k) - getattr(b, k)) < 1e-12, k
 
 
-def test_updated_system_and_mirror_rows():
-    # rows and columns of a mirror-split matrix equal the whole matrix's; an updated system
-    # (rows and columns replaced) multiplies and solves as the explicit matrix does, by
-    # refinement on the base's LU, and falls back to its own LU when too far from it
+def test_updated_system_and_the_mirror_halves():
+    # the whole matrix of a mirror-split system; an updated system (columns, then rows,
+    # replaced) multiplies and solves as the explicit matrix does, by refinement on the base's
+    # LU, and falls back to its own LU when too far from it
     rng = np.random.default_rng(3)
     h = 20
     right, left = np.arange(0, 2 * h, 2), np.arange(1, 2 * h, 2)
@@ -145,16 +150,14 @@ def test_updated_system_and_mirror_rows():
     whole[np.ix_(right, right)] = whole[np.ix_(left, left)] = a
     whole[np.ix_(right, left)] = whole[np.ix_(left, right)] = b
     system = InfluenceSystem((a + b, a - b), mirror)
+    assert np.allclose(system.dense(), whole, atol=1e-14)
     index = np.array([3, 0, 17, 22, 39])
-    assert np.allclose(system.rows(index), whole[index], atol=1e-14)
-    assert np.allclose(system.columns(index), whole[:, index], atol=1e-14)
     for size, method in ((1e-3, "LU of a near system, refined"), (3.0, "LU")):
         new_rows = whole[index] + size * rng.normal(size=(len(index), 2 * h))
         new_columns = whole[:, index] + size * rng.normal(size=(2 * h, len(index)))
         explicit = whole.copy()
+        explicit[:, index] = new_columns
         explicit[index] = new_rows
-        keep = np.setdiff1d(np.arange(2 * h), index)
-        explicit[np.ix_(keep, index)] = new_columns[keep]
         near = updated(system, index, new_rows, index, new_columns)
         x = rng.normal(size=(2, 2 * h))
         assert np.allclose(near.matvec(x), x @ explicit.T, atol=1e-12)

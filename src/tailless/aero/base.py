@@ -99,6 +99,13 @@ class Solver(ABC):
                                             # one built on its own would
 
     @property
+    def mirror_symmetric(self) -> bool:
+        """Whether its geometry (and what it lays, a wake) is its own mirror image in y = 0,
+        so that a flow symmetric about that plane gets a symmetric answer, mirrored controls
+        mirrored ones (by default: not known)."""
+        return False
+
+    @property
     @abstractmethod
     def n_panels(self) -> int:
         """The number of unknowns' elements (panels, vortices, cells)."""

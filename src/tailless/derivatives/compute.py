@@ -50,6 +50,7 @@ STEPS = {"alpha": 1e-3, "beta": 1e-3, "p": 1e-3, "q": 1e-3, "r": 1e-3, "mach": 1
 LINEAR_STEPS = {"mach_squared": 1e-5, "control": 1e-6}   # [-], [rad] (module docstring)
 METHODS = ("linear", "fd")
 BODY = COEFFICIENTS + ("CL", "CD")
+LATERAL = ("CY", "Cl", "Cn")
 # What potential flow (VLM, panel) misses for some kinds of control: a note on every table
 POTENTIAL_FLOW_CAVEATS = {
     "spoiler": "potential flow has no separated wake behind a spoiler; its derivatives (even "
@@ -152,10 +153,14 @@ def derivatives(aircraft: Aircraft, condition: FlightCondition, fidelity: str | 
     tick("Mach derivatives")
     table["mach"] = _mach_derivative(condition, solver, solver_for, base, linear)
     table["u"] = {k: condition.M * v for k, v in table["mach"].items()}
+    symmetric = (solver.mirror_symmetric and condition.beta == 0.0 and condition.p == 0.0
+                 and condition.r == 0.0)
     for name in controls:
         tick(f"control {name}")
-        table[name] = _control_derivative(aircraft, condition, name, solver, solver_for, base,
-                                          linear)
+        image = aircraft.mirror_control(name) if symmetric else None
+        table[name] = (mirrored(table[image]) if image in table else
+                       _control_derivative(aircraft, condition, name, solver, solver_for, base,
+                                           linear))
     if progress:
         progress(steps, steps, "done")
     for var in table:
@@ -168,6 +173,12 @@ def derivatives(aircraft: Aircraft, condition: FlightCondition, fidelity: str | 
         notes={"n_chord": prepared.n_chord, "n_span": prepared.n_span,
                "panels": base_result.settings["panels"], "steps": steps_used,
                "mach": condition.M})
+
+
+def mirrored(derivative: dict) -> dict:
+    """The derivative of the mirror-image control in a flow symmetric about y = 0: the
+    lateral body coefficients (CY, Cl, Cn) change sign."""
+    return {k: -v if k in LATERAL else v for k, v in derivative.items()}
 
 
 def _mach_condition(condition: FlightCondition, mach: float) -> FlightCondition:

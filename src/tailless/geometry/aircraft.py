@@ -304,6 +304,28 @@ class Aircraft(FrozenModel):
             raise InputError("control", name, f"one of this aircraft's controls ({known})")
         return parts
 
+    def mirror_control(self, name: str) -> str | None:
+        """The control whose parts are the mirror images in y = 0 of the parts of ``name``
+        (the left elevon of the right one: the same surface, kind, span, hinge, gain, extent
+        and limits on the other side of a mirrored surface); None where there is none."""
+        def image(part: ControlSurface) -> tuple:
+            side = {"left": "right", "right": "left"}.get(part.side)
+            return (part.surface, part.kind, part.span, part.hinge, side, part.gain,
+                    part.limits, part.extent)
+
+        def own(part: ControlSurface) -> tuple:
+            return (part.surface, part.kind, part.span, part.hinge, part.side, part.gain,
+                    part.limits, part.extent)
+
+        parts = self.control_parts(name)
+        if any(p.side == "both" or not self.surface(p.surface).mirrored for p in parts):
+            return None
+        wanted = sorted(image(p) for p in parts)
+        for other in self.control_names:
+            if other != name and sorted(own(p) for p in self.control_parts(other)) == wanted:
+                return other
+        return None
+
     def junctions(self, name: str) -> tuple[frozenset[str] | None, frozenset[str] | None]:
         """At the root and at the tip of surface ``name``: None where no other surface's root
         or tip section stands there, else the names of the controls that surface carries up

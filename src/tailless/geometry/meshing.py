@@ -15,6 +15,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 from scipy.sparse import coo_matrix
@@ -27,7 +28,7 @@ from .deflect import check_deflections, deflect_grid, half_deflections
 from .joints import Part, check_unjoined_ends, join_end_to_end, share_joint_rows
 from .mesh import EdgeSet, Lattice, LatticeSurface, SurfaceMesh
 from .spacing import is_count
-from .stations import Side, sample_surface, span_stations
+from .stations import Side, SurfaceStations, sample_surface, span_stations
 
 _MERGE_TOL = 1e-9  # nodes closer than this times the piece size are one node
 
@@ -55,12 +56,8 @@ def _pieces(aircraft: Aircraft, surface: LiftingSurface, sides: tuple[Side, ...]
     """The contiguous pieces of one surface, each as grids (M, N + 1, 3) per side;
     ``lattice``: sampled for a vortex lattice (:func:`~tailless.geometry.stations.
     sample_surface`)."""
-    junctions = (lattice_junctions(aircraft, surface.name) if lattice else
-                 aircraft.junctions(surface.name))
-    st = sample_surface(surface, aircraft.controls, n_chord, n_span, lattice, junctions,
-                        aircraft.joint_directions(surface.name))
+    st, undeflected = _sampled(aircraft, surface.name, sides, n_chord, n_span, lattice)
     vortex, control = st.vortex_fraction, st.control_fraction   # (N,), (strips, N)
-    undeflected = {s: st.grid(s) for s in sides}
     right = {s: deflect_grid(st, undeflected[s], s, aircraft.controls, halves["right"])
              for s in sides}
     centre = st.strip_centre
@@ -89,6 +86,22 @@ def _pieces(aircraft: Aircraft, surface: LiftingSurface, sides: tuple[Side, ...]
                    (vortex, control[::-1]), None if strips is None else strips[::-1]),
             _Piece(f"{surface.name}_right", right, undeflected, centre, (vortex, control),
                    strips)]
+
+
+@lru_cache(maxsize=16)
+def _sampled(aircraft: Aircraft, name: str, sides: tuple[Side, ...], n_chord: int | None,
+             n_span: int | None, lattice: bool) -> tuple[SurfaceStations, dict]:
+    """(stations, undeflected grids per side, read-only) of surface ``name``: what every
+    deflection of one mesh shares, sampled once (a derivative set or a trim builds the same
+    mesh with other deflections many times)."""
+    surface = aircraft.surface(name)
+    junctions = lattice_junctions(aircraft, name) if lattice else aircraft.junctions(name)
+    st = sample_surface(surface, aircraft.controls, n_chord, n_span, lattice, junctions,
+                        aircraft.joint_directions(name))
+    undeflected = {s: st.grid(s) for s in sides}
+    for grid in undeflected.values():
+        grid.setflags(write=False)
+    return st, undeflected
 
 
 def lattice_junctions(aircraft: Aircraft, name: str) -> tuple:

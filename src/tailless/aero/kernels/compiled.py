@@ -13,16 +13,16 @@ _OPTS = dict(cache=True, fastmath=False, nogil=True)
 
 
 @njit(inline="always", **_OPTS)
-def _segment(px, py, pz, ax, ay, az, bx, by, bz, core):
-    r1x, r1y, r1z = px - ax, py - ay, pz - az
-    r2x, r2y, r2z = px - bx, py - by, pz - bz
+def _segment(rel, a, b, core):
+    """Velocity of a unit vortex segment from row point a to b, at the point whose offsets
+    from the row points (point minus row point) and their lengths are ``rel`` (K, 4)."""
+    r1x, r1y, r1z, n1 = rel[a, 0], rel[a, 1], rel[a, 2], rel[a, 3]
+    r2x, r2y, r2z, n2 = rel[b, 0], rel[b, 1], rel[b, 2], rel[b, 3]
     cx = r1y * r2z - r1z * r2y
     cy = r1z * r2x - r1x * r2z
     cz = r1x * r2y - r1y * r2x
     c2 = cx * cx + cy * cy + cz * cz
-    n1 = math.sqrt(r1x * r1x + r1y * r1y + r1z * r1z)
-    n2 = math.sqrt(r2x * r2x + r2y * r2y + r2z * r2z)
-    r0x, r0y, r0z = bx - ax, by - ay, bz - az
+    r0x, r0y, r0z = r1x - r2x, r1y - r2y, r1z - r2z
     if c2 <= (r0x * r0x + r0y * r0y + r0z * r0z) * core * core or n1 <= core or n2 <= core:
         return 0.0, 0.0, 0.0
     dot = r1x * r2x + r1y * r2y + r1z * r2z
@@ -35,9 +35,9 @@ def _segment(px, py, pz, ax, ay, az, bx, by, bz, core):
 
 
 @njit(inline="always", **_OPTS)
-def _semi_infinite(px, py, pz, ax, ay, az, dx, dy, dz, core):
-    r1x, r1y, r1z = px - ax, py - ay, pz - az
-    n1 = math.sqrt(r1x * r1x + r1y * r1y + r1z * r1z)
+def _semi_infinite(rel, a, dx, dy, dz, core):
+    """Velocity of a unit semi-infinite vortex from row point a along (dx, dy, dz)."""
+    r1x, r1y, r1z, n1 = rel[a, 0], rel[a, 1], rel[a, 2], rel[a, 3]
     along = r1x * dx + r1y * dy + r1z * dz
     cx, cy, cz = dy * r1z - dz * r1y, dz * r1x - dx * r1z, dx * r1y - dy * r1x
     h2 = cx * cx + cy * cy + cz * cz
@@ -49,19 +49,29 @@ def _semi_infinite(px, py, pz, ax, ay, az, dx, dy, dz, core):
 
 
 @njit(inline="always", **_OPTS)
-def _tails(px, py, pz, rows, is_te, d, core):
+def _offsets(px, py, pz, rows):
+    """(K, 4): the point minus each row point, and its length (each once per point)."""
+    k = rows.shape[0]
+    rel = np.empty((k, 4))
+    for q in range(k):
+        x, y, z = px - rows[q, 0], py - rows[q, 1], pz - rows[q, 2]
+        rel[q, 0], rel[q, 1], rel[q, 2] = x, y, z
+        rel[q, 3] = math.sqrt(x * x + y * y + z * z)
+    return rel
+
+
+@njit(inline="always", **_OPTS)
+def _tails(rel, is_te, d, core):
     """(K, 3) velocity of each row point's tail: the segments along its row to the trailing
     edge, then the semi-infinite line along d."""
-    k = rows.shape[0]
+    k = rel.shape[0]
     tail = np.empty((k, 3))
     for q in range(k - 1, -1, -1):
         if is_te[q]:
-            u, v, w = _semi_infinite(px, py, pz, rows[q, 0], rows[q, 1], rows[q, 2],
-                                     d[0], d[1], d[2], core)
+            u, v, w = _semi_infinite(rel, q, d[0], d[1], d[2], core)
             tail[q, 0], tail[q, 1], tail[q, 2] = u, v, w
         else:
-            u, v, w = _segment(px, py, pz, rows[q, 0], rows[q, 1], rows[q, 2],
-                               rows[q + 1, 0], rows[q + 1, 1], rows[q + 1, 2], core)
+            u, v, w = _segment(rel, q, q + 1, core)
             tail[q, 0] = u + tail[q + 1, 0]
             tail[q, 1] = v + tail[q + 1, 1]
             tail[q, 2] = w + tail[q + 1, 2]
@@ -69,10 +79,9 @@ def _tails(px, py, pz, rows, is_te, d, core):
 
 
 @njit(inline="always", **_OPTS)
-def _horseshoe(px, py, pz, rows, tail, qa, qb, core):
+def _horseshoe(rel, tail, qa, qb, core):
     """Unit horseshoe: in along the tail of row point qa, bound qa -> qb, out along qb's."""
-    u, v, w = _segment(px, py, pz, rows[qa, 0], rows[qa, 1], rows[qa, 2], rows[qb, 0],
-                       rows[qb, 1], rows[qb, 2], core)
+    u, v, w = _segment(rel, qa, qb, core)
     return (u + tail[qb, 0] - tail[qa, 0], v + tail[qb, 1] - tail[qa, 1],
             w + tail[qb, 2] - tail[qa, 2])
 
@@ -85,9 +94,10 @@ def horseshoe_normalwash(points, normals, rows, is_te, at_a, at_b, d, core):
     for i in prange(m):
         px, py, pz = points[i, 0], points[i, 1], points[i, 2]
         nx, ny, nz = normals[i, 0], normals[i, 1], normals[i, 2]
-        tail = _tails(px, py, pz, rows, is_te, d, core)
+        rel = _offsets(px, py, pz, rows)
+        tail = _tails(rel, is_te, d, core)
         for j in range(n):
-            u, v, w = _horseshoe(px, py, pz, rows, tail, at_a[j], at_b[j], core)
+            u, v, w = _horseshoe(rel, tail, at_a[j], at_b[j], core)
             out[i, j] = u * nx + v * ny + w * nz
     return out
 
@@ -102,11 +112,12 @@ def horseshoe_normalwash_pairs(points, normals, rows, is_te, at_a, at_b, d, core
     for i in prange(m):
         px, py, pz = points[i, 0], points[i, 1], points[i, 2]
         nx, ny, nz = normals[i, 0], normals[i, 1], normals[i, 2]
-        tail = _tails(px, py, pz, rows, is_te, d, core)
+        rel = _offsets(px, py, pz, rows)
+        tail = _tails(rel, is_te, d, core)
         for k in range(h):
-            u, v, w = _horseshoe(px, py, pz, rows, tail, at_a[right[k]], at_b[right[k]], core)
+            u, v, w = _horseshoe(rel, tail, at_a[right[k]], at_b[right[k]], core)
             wr = u * nx + v * ny + w * nz
-            u, v, w = _horseshoe(px, py, pz, rows, tail, at_a[left[k]], at_b[left[k]], core)
+            u, v, w = _horseshoe(rel, tail, at_a[left[k]], at_b[left[k]], core)
             wl = u * nx + v * ny + w * nz
             even[i, k], odd[i, k] = wr + wl, wr - wl
     return even, odd
@@ -119,9 +130,10 @@ def horseshoe_velocity_matrix(points, rows, is_te, at_a, at_b, d, core):
     out = np.empty((3, m, n))
     for i in prange(m):
         px, py, pz = points[i, 0], points[i, 1], points[i, 2]
-        tail = _tails(px, py, pz, rows, is_te, d, core)
+        rel = _offsets(px, py, pz, rows)
+        tail = _tails(rel, is_te, d, core)
         for j in range(n):
-            u, v, w = _horseshoe(px, py, pz, rows, tail, at_a[j], at_b[j], core)
+            u, v, w = _horseshoe(rel, tail, at_a[j], at_b[j], core)
             out[0, i, j], out[1, i, j], out[2, i, j] = u, v, w
     return out
 
@@ -135,11 +147,12 @@ def horseshoe_velocity_pairs(points, rows, is_te, at_a, at_b, d, core, right, le
     odd = np.empty((3, m, h))
     for i in prange(m):
         px, py, pz = points[i, 0], points[i, 1], points[i, 2]
-        tail = _tails(px, py, pz, rows, is_te, d, core)
+        rel = _offsets(px, py, pz, rows)
+        tail = _tails(rel, is_te, d, core)
         for k in range(h):
-            ur, vr, wr = _horseshoe(px, py, pz, rows, tail, at_a[right[k]], at_b[right[k]],
+            ur, vr, wr = _horseshoe(rel, tail, at_a[right[k]], at_b[right[k]],
                                     core)
-            ul, vl, wl = _horseshoe(px, py, pz, rows, tail, at_a[left[k]], at_b[left[k]], core)
+            ul, vl, wl = _horseshoe(rel, tail, at_a[left[k]], at_b[left[k]], core)
             even[0, i, k], even[1, i, k], even[2, i, k] = ur + ul, vr + vl, wr + wl
             odd[0, i, k], odd[1, i, k], odd[2, i, k] = ur - ul, vr - vl, wr - wl
     return even, odd
@@ -152,10 +165,11 @@ def horseshoe_velocity(points, rows, is_te, at_a, at_b, d, gamma, core):
     out = np.zeros((m, 3))
     for i in prange(m):
         px, py, pz = points[i, 0], points[i, 1], points[i, 2]
-        tail = _tails(px, py, pz, rows, is_te, d, core)
+        rel = _offsets(px, py, pz, rows)
+        tail = _tails(rel, is_te, d, core)
         su = sv = sw = 0.0
         for j in range(n):
-            u, v, w = _horseshoe(px, py, pz, rows, tail, at_a[j], at_b[j], core)
+            u, v, w = _horseshoe(rel, tail, at_a[j], at_b[j], core)
             su += gamma[j] * u
             sv += gamma[j] * v
             sw += gamma[j] * w

@@ -29,6 +29,7 @@ derivative taken across it would see as a slope.
 from __future__ import annotations
 
 import numpy as np
+from scipy.sparse import csr_matrix
 
 from ...geometry.aircraft import Aircraft
 from ...geometry.mesh import SurfaceMesh
@@ -149,9 +150,9 @@ class PanelBody:
         if len(kutta):
             shed = np.flatnonzero((at[kutta.upper] >= 0) | (at[kutta.lower] >= 0))
             influence = self._wake_potentials(targets, shed)
-            for side, sign in ((kutta.upper[shed], 1.0), (kutta.lower[shed], -1.0)):
-                hit = at[side] >= 0
-                np.add.at(dub.T, at[side[hit]], sign * influence[:, hit].T)
+            up, low = at[kutta.upper[shed]], at[kutta.lower[shed]]
+            add_columns(dub, np.concatenate([up[up >= 0], low[low >= 0]]),
+                        np.hstack([influence[:, up >= 0], -influence[:, low >= 0]]))
         return dub, src
 
     def _updated(self, near: "PanelBody", is_tri, kutta: Wake, moved: np.ndarray,
@@ -166,15 +167,11 @@ class PanelBody:
                 updated(near.source, moved, src_rows, columns, src_columns))
 
     def _fold(self, blocks: list, panels: np.ndarray, influence: np.ndarray) -> None:
-        """Add ``influence`` (T, W) into the columns of ``panels`` (W,) of the matrix: of the
-        even and odd halves of a mirror-symmetric one, with the sign of each panel's side."""
-        m = self.mirror
-        if not m:
-            np.add.at(blocks[0].T, panels, influence.T)
-            return
-        pair, side = m.halves(panels)
-        np.add.at(blocks[0].T, pair, influence.T)
-        np.add.at(blocks[1].T, pair, side[:, None] * influence.T)
+        """Add ``influence`` (T, W) into the columns of ``panels`` (W,) of the even and odd
+        halves of the mirror-symmetric matrix, with the sign of each panel's side."""
+        pair, side = self.mirror.halves(panels)
+        add_columns(blocks[0], pair, influence)
+        add_columns(blocks[1], pair, side * influence)
 
     def _wake_potentials(self, targets, strips) -> np.ndarray:
         """(T, W) doublet potential at the centroids ``targets`` of the Kutta wake's panels
@@ -202,6 +199,15 @@ class PanelBody:
         out = np.empty((mesh.n_panels, rows.shape[1]))
         out[m.right], out[m.left] = rows, rows[:, images]
         return out
+
+
+def add_columns(matrix: np.ndarray, columns: np.ndarray, values: np.ndarray) -> None:
+    """matrix[:, columns[k]] += values[:, k] for every k, a column repeating as often as it
+    comes (one sparse product: numpy's add.at along a row-major matrix's columns is slow)."""
+    used, slot = np.unique(columns, return_inverse=True)
+    spread = csr_matrix((np.ones(len(columns)), (slot, np.arange(len(columns)))),
+                        shape=(len(used), len(columns)))
+    matrix[:, used] += (spread @ values.T).T
 
 
 def moved_panels(mesh: SurfaceMesh, near: SurfaceMesh) -> np.ndarray | None:

@@ -59,7 +59,8 @@ class PanelMethod(Fidelity):
         deflections."""
         deflections = dict(condition.deflections)
         mesh = (like.mesh if like is not None and dict(like.deflections) == deflections else
-                panel_mesh(aircraft, options.n_chord, options.n_span, deflections))
+                panel_mesh(aircraft, options.n_chord, options.n_span, deflections,
+                           check=like is None))
         check_system_size(mesh.n_panels, f"panels of the mesh (n_chord {options.n_chord}, "
                                          f"n_span {options.n_span})",
                           DENSE_COPIES + (2 if aircraft.z_symmetry else 0))

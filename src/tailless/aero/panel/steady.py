@@ -88,16 +88,23 @@ class PanelSolver(Solver):
         self.body = PanelBody(aircraft, mesh, mach, self.wake,
                               like.body if like is not None else None)
         self.beta = self.body.beta
-        self.warnings = wake_crossings(mesh, self.wake) + self.body.warnings
+        # one built like another keeps its checks: its results serve derivatives and
+        # iterations, whose reported results come from solvers of their own
+        self.warnings = (list(like.warnings) if like is not None else
+                         wake_crossings(mesh, self.wake) + self.body.warnings)
         self._trefftz_ends = [trefftz_plane(self.wake.edge[:, k], self.wake.direction)
                               for k in (0, 1)]
-        for warning in self.warnings:
+        for warning in self.warnings if like is None else ():
             warnings.warn(warning.message, stacklevel=2)
         self.assembly_time = time.perf_counter() - t0
 
     @property
     def n_panels(self) -> int:
         return self.mesh.n_panels
+
+    @property
+    def mirror_symmetric(self) -> bool:
+        return self.body.mirror is not None
 
     def _stretched_wind(self, condition: FlightCondition) -> np.ndarray:
         """Relative wind at the panel centroids, lateral components scaled by beta (the

@@ -51,28 +51,16 @@ class InfluenceSystem:
         """C x for x (n,) or (K, n)."""
         return self._whole([(b @ p.T).T for p, b in zip(self._parts(x), self.blocks)])
 
-    def rows(self, index) -> np.ndarray:
-        """The rows ``index`` (R,) of the whole matrix C, (R, n)."""
-        index = np.asarray(index, dtype=int)
+    def dense(self) -> np.ndarray:
+        """The whole matrix C (n, n)."""
         m = self.mirror
         if not m:
-            return self.blocks[0][index]
-        half, side = m.halves(index)
-        even, odd = self.blocks[0][half], side[:, None] * self.blocks[1][half]
-        out = np.empty((len(index), self.n))
-        out[:, m.right], out[:, m.left] = 0.5 * (even + odd), 0.5 * (even - odd)
-        return out
-
-    def columns(self, index) -> np.ndarray:
-        """The columns ``index`` (S,) of the whole matrix C, (n, S)."""
-        index = np.asarray(index, dtype=int)
-        m = self.mirror
-        if not m:
-            return self.blocks[0][:, index]
-        half, side = m.halves(index)
-        even, odd = self.blocks[0][:, half], side * self.blocks[1][:, half]
-        out = np.empty((self.n, len(index)))
-        out[m.right], out[m.left] = 0.5 * (even + odd), 0.5 * (even - odd)
+            return self.blocks[0].copy()
+        even, odd = self.blocks
+        out = np.empty((self.n, self.n))
+        same, other = 0.5 * (even + odd), 0.5 * (even - odd)   # C_RR, C_RL
+        out[np.ix_(m.right, m.right)] = out[np.ix_(m.left, m.left)] = same
+        out[np.ix_(m.right, m.left)] = out[np.ix_(m.left, m.right)] = other
         return out
 
     def solve(self, rhs: np.ndarray, direct: bool = False) -> tuple[np.ndarray, dict]:
@@ -142,7 +130,8 @@ class RefinedSystem:
     each step as costly as a product: the corrections shrink by the factor
     |C_near^-1 (A - C_near)|, about the relative change of the matrix. The refinement ends
     when a correction is round-off (below REFINED of the solution, or no longer shrinking
-    below NOISE); a matrix too far from ``near``'s for that within REFINEMENTS steps (a
+    below NOISE) or what the contraction leaves after it is (a change of 1e-6 takes two
+    steps); a matrix too far from ``near``'s for that within REFINEMENTS steps (a
     correction not halving) gets its own factorization, ``own()`` (an
     :class:`InfluenceSystem`), which then serves every later solve."""
 
@@ -174,7 +163,9 @@ class RefinedSystem:
             if size > 0.5 * previous and size > NOISE:
                 return None, step_count
             x = x + step
-            if size <= REFINED or size > 0.5 * previous:
+            ratio = size / previous      # the contraction (0 on the first step, not known)
+            left = size * ratio / (1.0 - ratio) if ratio else np.inf   # what is left, about
+            if size <= REFINED or size > 0.5 * previous or left <= REFINED:
                 return x, step_count
             previous = size
         return None, REFINEMENTS
@@ -182,23 +173,23 @@ class RefinedSystem:
 
 def updated(base: InfluenceSystem, rows, new_rows: np.ndarray, columns,
             new_columns: np.ndarray) -> RefinedSystem:
-    """The system whose matrix is ``base``'s with the rows ``rows`` (R,) replaced by
-    ``new_rows`` (R, n) and then the columns ``columns`` (S,) by ``new_columns`` (n, S) outside
-    those rows (the elements a deflection moved), solved on ``base``'s factorization."""
+    """The system whose matrix is ``base``'s with the columns ``columns`` (S,) replaced by
+    ``new_columns`` (n, S) and then the rows ``rows`` (R,) by ``new_rows`` (R, n) (the elements
+    a deflection moved), solved on ``base``'s factorization: its product is base's less base's
+    own columns S plus the new ones, the rows R taken anew."""
     rows, columns = np.asarray(rows, dtype=int), np.asarray(columns, dtype=int)
-    d_rows = new_rows - base.rows(rows)
-    d_columns = new_columns - base.columns(columns)
-    d_columns[rows] = 0.0
 
     def matvec(x: np.ndarray) -> np.ndarray:
-        y = base.matvec(x)
-        y[..., rows] += x @ d_rows.T
-        return y + x[..., columns] @ d_columns.T
+        only = np.zeros_like(x)
+        only[..., columns] = x[..., columns]
+        y = base.matvec(x) - base.matvec(only) + x[..., columns] @ new_columns.T
+        y[..., rows] = x @ new_rows.T
+        return y
 
     def own() -> InfluenceSystem:
-        whole = base.columns(np.arange(base.n))
-        whole[rows] += d_rows
-        whole[:, columns] += d_columns
+        whole = base.dense()
+        whole[:, columns] = new_columns
+        whole[rows] = new_rows
         return InfluenceSystem((whole,))
 
     return RefinedSystem(matvec, base, own)

@@ -28,6 +28,8 @@ from .horseshoes import legs_of, moved_downstream
 
 WAKE = np.array([1.0, 0.0, 0.0])   # the legs leave the trailing edge along +x
 STORED_FRACTION = 0.25   # of the physical memory, at most, for the stored force influence
+UPDATED = 0.5   # the fraction of the horseshoes a deflection may move for an update of the
+                # near influence; more (a full-span flap moves every leg) is assembled whole
 
 
 class LatticeInfluence:
@@ -37,7 +39,7 @@ class LatticeInfluence:
     of a nearby configuration whose factorization serves this one's solves
     (:class:`~tailless.aero.potential.system.RefinedSystem`): the same lattice at another Mach
     number (assembled whole), or the same Mach number with a deflection's panels moved (only
-    the horseshoes and points that moved assembled anew)."""
+    the horseshoes and points that moved assembled anew, up to UPDATED of the horseshoes)."""
 
     def __init__(self, aircraft: Aircraft, geometry: LatticeGeometry, mach: float,
                  near: "LatticeInfluence | None" = None):
@@ -60,7 +62,7 @@ class LatticeInfluence:
         if near is not None and not isinstance(near.system, InfluenceSystem):
             near = None   # only a system factorized itself serves another
         moved = moved_elements(geometry, near.geometry) if near is not None else None
-        if moved is not None and near.mach == mach:
+        if moved is not None and near.mach == mach and len(moved[1]) <= UPDATED * geometry.n:
             self._near, self._moved = near, moved
             self.system = self._updated_system(near, *moved[:2])
             self._velocity = None
@@ -129,24 +131,34 @@ class LatticeInfluence:
 
     def induced(self, gamma: np.ndarray) -> np.ndarray:
         """(P, 3) [m/s] the velocity the horseshoes with circulations ``gamma`` (P,) induce at
-        the bound vortices (physical: the stretched x component divided by beta)."""
-        out = self._stretched_induced(gamma)
-        out[:, 0] /= self.beta
-        return out
+        the bound vortices (physical: the stretched x component divided by beta); for several
+        circulations (K, P), (K, P, 3)."""
+        gamma = np.asarray(gamma, dtype=float)
+        if self._velocity is None or self._near is not None:
+            out = np.stack([self._stretched_induced(g) for g in np.atleast_2d(gamma)])
+        else:
+            out = self._stored_induced(np.atleast_2d(gamma))
+        out[..., 0] /= self.beta
+        return out if gamma.ndim == 2 else out[0]
 
     def _stretched_induced(self, gamma: np.ndarray) -> np.ndarray:
-        m = self.mirror
         if self._near is not None:
             return self._near._stretched_induced(gamma) + self._induced_change(gamma)
         if self._velocity is None:
             return self._velocity_at(self._mid, self._rows, gamma)
-        if m:
-            even, odd = m.even_odd(gamma)
-            ve, vo = (np.einsum("kmn,n->mk", v, x) for v, x in zip(self._velocity, (even, odd)))
-            out = np.empty((m.n, 3))
-            out[m.right], out[m.left] = ve + vo, (ve - vo) * REFLECT
-            return out
-        return np.einsum("kmn,n->mk", self._velocity[0], gamma)
+        return self._stored_induced(gamma[None])[0]
+
+    def _stored_induced(self, gammas: np.ndarray) -> np.ndarray:
+        """(K, P, 3) stretched induced velocity of circulations (K, P) by the stored matrices
+        (one matrix product for all K)."""
+        m = self.mirror
+        if not m:
+            return np.einsum("kmn,jn->jmk", self._velocity[0], gammas, optimize=True)
+        parts = [np.einsum("kmn,jn->jmk", v, x, optimize=True)
+                 for v, x in zip(self._velocity, m.even_odd(gammas))]
+        out = np.empty((len(gammas), m.n, 3))
+        out[:, m.right], out[:, m.left] = parts[0] + parts[1], (parts[0] - parts[1]) * REFLECT
+        return out
 
     def _velocity_at(self, points, legs, gamma) -> np.ndarray:
         """(M, 3) stretched velocity at ``points`` of the horseshoes ``legs`` with circulations

@@ -88,8 +88,11 @@ class VortexLatticeSolver(Solver):
         self.vortex_lift = options.vortex_lift
         self.geometry = g = LatticeGeometry(lattice, options.trailing_legs)
         rows, is_te = g.legs[:2]
-        self.warnings = wake_plane_warnings(lattice, g.control, *g.control_edges, rows, is_te)
-        for warning in self.warnings:
+        # one built like another keeps its checks: its results serve derivatives and
+        # iterations, whose reported results come from solvers of their own
+        self.warnings = (list(like.warnings) if like is not None else
+                         wake_plane_warnings(lattice, g.control, *g.control_edges, rows, is_te))
+        for warning in self.warnings if like is None else ():
             warnings.warn(warning.message, stacklevel=2)
         self.influence = LatticeInfluence(aircraft, g, mach,
                                           like.influence if like is not None else None)
@@ -101,6 +104,10 @@ class VortexLatticeSolver(Solver):
     @property
     def n_panels(self) -> int:
         return self.geometry.n
+
+    @property
+    def mirror_symmetric(self) -> bool:
+        return self.influence.mirror is not None
 
     def _circulations(self, winds: np.ndarray) -> np.ndarray:
         """(K, P) bound circulations [m^2/s] for relative winds (K, P, 3) at the control
@@ -155,17 +162,25 @@ class VortexLatticeSolver(Solver):
 
     def flow_sensitivities(self, condition: FlightCondition) -> dict:
         """Exact d(body coefficients)/dx for the flow variables (:mod:`..potential.
-        sensitivity`): the five directions on the one factorization."""
+        sensitivity`): the five directions on the one factorization, their induced velocities
+        in one product (linear in the circulations, so carried with them)."""
         ref, g = self.aircraft.reference, self.geometry
         gamma = self.circulation(condition)
         wind = SteadyFlight(condition, ref).relative_wind(g.force_points)
         d_cp = wind_derivatives(g.control, condition, ref)
         d_mid = wind_derivatives(g.force_points, condition, ref)
         d_gammas = self._circulations(np.stack([d_cp[var] for var in FLOW_VARIABLES]))
+        gammas = np.vstack([gamma[None], d_gammas])
+        states = np.hstack([gammas, self.influence.induced(gammas).reshape(len(gammas), -1)])
+        n = g.n
+
+        def loads(state, w):
+            return g.loads(state[:n], state[n:].reshape(n, 3), w, condition, ref.point,
+                           self.vortex_lift, self.influence.image)
         out = {}
-        for var, d_gamma in zip(FLOW_VARIABLES, d_gammas):
-            df, dm, dd = directional(lambda gm, w: self._loads(gm, w, condition), gamma,
-                                     d_gamma, wind, d_mid[var], quadratic=not self.vortex_lift)
+        for k, var in enumerate(FLOW_VARIABLES, start=1):
+            df, dm, dd = directional(loads, states[0], states[k], wind, d_mid[var],
+                                     quadratic=not self.vortex_lift)
             out[var] = body_coefficient_derivatives(df, dm, float(dd), condition, ref,
                                                     self.profile_drag, var)
         return out
