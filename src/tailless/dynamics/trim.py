@@ -5,16 +5,17 @@ about_cg`), wherever the aircraft's moment reference point is.
 
 Symmetric trim solves CL(alpha, delta) = W cos(gamma) / (q S) and Cm(alpha, delta) = 0 for
 alpha and one pitch command delta, allocated to controls by gains (``pitch={"elevon_left": 1,
-"elevon_right": 1}``), by Newton iterations whose Jacobian is taken once at a base solver and
-kept (the alpha column the solver's exact sensitivity, the delta column its linearized
-control derivative, :mod:`..derivatives.compute`; central differences of full solves for a
-fidelity without them). Where the fidelity shares its factorization, each iterate is solved
+"elevon_right": 1}``), by Newton iterations whose Jacobian is taken at a base solver (the
+alpha column the solver's exact sensitivity, the delta column its linearized control
+derivative, :mod:`..derivatives.compute`; central differences of full solves for a fidelity
+without them) and then updated along each step by Broyden's rule. Where the fidelity shares its factorization, each iterate is solved
 on the base's (only the rows and columns of the panels the command moves, or that shed a
 wake re-laid along the iterate's freestream, assembled anew); a new base, with its own
 assembly and factorization, is taken where an iterate's command is more than REBASE from the
-base's, and where a point converged on the base is not converged on a solve of its own (the
-panel method's: the base's far-field branch, :mod:`tailless.aero.panel.body`), so the trim is
-that of the fidelity's own solves.
+base's; a point converged on the base is solved once more on its own (the panel method's
+differs by the base's far-field branch, :mod:`tailless.aero.panel.body`), and the iteration
+goes on by solves of their own where that is not converged, so the trim is that of the
+fidelity's own solves.
 Thrust is taken along the flight path (it balances D + W sin gamma and adds no lift). A trim
 is reported infeasible, with the reason, when the iteration does not converge, alpha leaves
 [alpha_min, alpha_max] (the attached-flow range the potential solvers represent; 20 deg by
@@ -131,21 +132,21 @@ def trim(aircraft: Aircraft, condition: FlightCondition, mass: MassProperties | 
     alpha, command = condition.alpha, 0.0
     base = None                      # (solver, command) the iterates are solved on
     jacobian = None
+    own_only = False                 # after a point converged on the base: solves of its own
+    last = None                      # (state, residual) of the previous iterate
 
     def at(a, cmd) -> FlightCondition:
         return condition.replace(alpha=a, beta=0.0, p=0.0, q=0.0, r=0.0,
                                  deflections={**condition.deflections,
                                               **_allocate(aircraft, pitch, cmd)})
 
-    def far_from(b, cmd) -> bool:
-        return b is None or abs(cmd - b[1]) > REBASE
-
     for it in range(1, max_iterations + 1):
         violation = _limits_violation(aircraft, _allocate(aircraft, pitch, command))
         if violation:
             return _fail(condition, alpha, command, aircraft, pitch, it, violation)
         cond = at(alpha, command)
-        near = shared and not far_from(base, command)
+        near = (shared and not own_only and base is not None
+                and abs(command - base[1]) <= REBASE)
         solver = (fid.build_solver(aircraft, cond, prepared, base[0]) if near else
                   fid.build_solver(aircraft, cond, prepared))
         res = solver.solve_one(cond)
@@ -155,7 +156,7 @@ def trim(aircraft: Aircraft, condition: FlightCondition, mass: MassProperties | 
                                          f"{r[0]:+.1e}, Cm {r[1]:+.1e}")
         if abs(r[0]) < tolerance and abs(r[1]) < tolerance:
             if near and not solver.near_is_exact:
-                base = None              # the point once more, on a solve of its own
+                own_only = True          # the point once more, on a solve of its own
                 continue
             if not alpha_min <= alpha <= alpha_max:
                 return _fail(cond, alpha, command, aircraft, pitch, it,
@@ -163,12 +164,17 @@ def trim(aircraft: Aircraft, condition: FlightCondition, mass: MassProperties | 
                              f"{to_deg(alpha_max):.1f}] deg", res)
             return TrimResult(True, cond, alpha, command, _allocate(aircraft, pitch, command),
                               res.CL, res.Cm, it)
-        if not near and (shared or jacobian is None):
+        state = np.array([alpha, command])
+        if jacobian is None or (shared and not near and not own_only):
             base = (solver, command)
             jacobian = _jacobian(fid, aircraft, prepared, pitch, cond, res, solver, command, at)
             if abs(np.linalg.det(jacobian)) < 1e-12:
                 return _fail(cond, alpha, command, aircraft, pitch, it,
                              "the pitch controls have no pitching effectiveness here", res)
+        elif last is not None:           # Broyden's update along the step just taken
+            step, change = state - last[0], r - last[1]
+            jacobian = jacobian + np.outer(change - jacobian @ step, step) / (step @ step)
+        last = (state, r)
         da, dc = np.linalg.solve(jacobian, -r)
         alpha += float(np.clip(da, -ALPHA_STEP, ALPHA_STEP))
         command += float(np.clip(dc, -math.radians(10), math.radians(10)))

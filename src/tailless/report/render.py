@@ -8,6 +8,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.collections import PolyCollection  # noqa: E402
 import numpy as np  # noqa: E402
 from mpl_toolkits.mplot3d.art3d import Poly3DCollection  # noqa: E402
 
@@ -37,8 +38,10 @@ def render_mesh(mesh: SurfaceMesh, path: str | Path, values=None, label: str = "
     fig = plt.figure(figsize=(12, 5.5))
     top = fig.add_subplot(1, 2, 1)
     upward = mesh.normals[:, 2] >= 0
-    for poly, colour in zip([p for p, u in zip(polys, upward) if u], colours[upward]):
-        top.fill(poly[:, 1], poly[:, 0], facecolor=colour, edgecolor="k", linewidth=0.15)
+    top.add_collection(PolyCollection([p[:, [1, 0]] for p, u in zip(polys, upward) if u],
+                                      facecolors=colours[upward], edgecolors="k",
+                                      linewidths=0.15))
+    top.autoscale_view()
     top.set_aspect("equal")
     top.invert_yaxis()
     top.set_xlabel("y [m] (right)")

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import multiprocessing
 import os
+from collections.abc import Callable
 from concurrent.futures import ProcessPoolExecutor, as_completed
 
 from rich.progress import (BarColumn, MofNCompleteColumn, Progress, TextColumn,
@@ -17,34 +18,51 @@ from .store import ResultsStore
 
 
 def run_cases(aircraft_data: dict, cases: list[Case], store: ResultsStore, workers: int = 2,
-              scheduler: str | None = None, show_progress: bool = True) -> dict[CaseId, dict]:
-    """Results (plain records) by case id; runs only what the store lacks."""
-    keys = {case.id: case.key(aircraft_data) for case in cases}
-    results, todo = {}, []
-    for case in cases:
-        stored = store.get(keys[case.id])
-        if stored is None:
-            todo.append(case)
-        else:
-            results[case.id] = stored
+              scheduler: str | None = None, show_progress: bool = True,
+              then: Callable[[CaseId, dict], list[Case]] | None = None
+              ) -> dict[CaseId, dict]:
+    """Results (plain records) by case id; runs only what the store lacks. ``then(id,
+    record)``: the cases a finished (or stored) one's result calls for, run in the same
+    pool as soon as it is known (the derivatives at a trim once the trim is done)."""
+    results, todo, queue = {}, [], list(cases)
     columns = (TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
                TimeElapsedColumn(), TextColumn("remaining"), TimeRemainingColumn())
     with Progress(*columns, disable=not show_progress, transient=False) as bar:
-        task = bar.add_task(f"cases ({len(results)} from the store)", total=len(cases),
-                            completed=len(results))
+        task = bar.add_task("cases", total=0)
+        total = [0]
 
-        def finish(case, value):
-            store.put(keys[case.id], case.label, case.kind, value)
+        def admit(batch: list[Case]) -> list[Case]:
+            """The cases of ``batch`` still to run; the stored ones' results taken (and what
+            they call for admitted in turn)."""
+            fresh = []
+            for case in batch:
+                total[0] += 1
+                bar.update(task, total=total[0])
+                stored = store.get(case.key(aircraft_data))
+                if stored is None:
+                    fresh.append(case)
+                else:
+                    results[case.id] = stored
+                    bar.advance(task)
+                    fresh += admit(then(case.id, stored) if then else [])
+            return fresh
+
+        def finish(case, value) -> list[Case]:
+            store.put(case.key(aircraft_data), case.label, case.kind, value)
             results[case.id] = value
             bar.advance(task)
+            return admit(then(case.id, value) if then else [])
 
+        todo = admit(queue)
+        bar.update(task, description=f"cases ({len(results)} from the store)")
         if not todo:
             return results
         if scheduler:
             _run_dask(aircraft_data, todo, scheduler, finish)
         elif workers <= 1:
-            for case in todo:
-                finish(case, run_case(aircraft_data, case))
+            while todo:
+                case = todo.pop(0)
+                todo += finish(case, run_case(aircraft_data, case))
         else:
             # spawn, not fork: numba's thread pool does not survive a fork
             with ProcessPoolExecutor(max_workers=workers, initializer=_share_cores,
@@ -52,8 +70,11 @@ def run_cases(aircraft_data: dict, cases: list[Case], store: ResultsStore, worke
                                      mp_context=multiprocessing.get_context("spawn")) as pool:
                 futures = {pool.submit(run_case, aircraft_data, case): case for case in todo}
                 try:
-                    for future in as_completed(futures):
-                        finish(futures[future], future.result())
+                    while futures:
+                        done = next(as_completed(futures))
+                        case = futures.pop(done)
+                        for new in finish(case, done.result()):
+                            futures[pool.submit(run_case, aircraft_data, new)] = new
                 except BaseException:
                     for future in futures:
                         future.cancel()
@@ -73,5 +94,9 @@ def _run_dask(aircraft_data, todo, scheduler, finish):
     with Client(scheduler) as client:
         futures = {client.submit(run_case, aircraft_data, case, pure=False): case
                    for case in todo}
-        for future in dask_completed(list(futures)):
-            finish(futures[future], future.result())
+        pending = dask_completed(list(futures))
+        for future in pending:
+            for new in finish(futures.pop(future), future.result()):
+                follow = client.submit(run_case, aircraft_data, new, pure=False)
+                futures[follow] = new
+                pending.add(follow)

@@ -142,15 +142,24 @@ def cross_check_case(fidelity: str, options: dict) -> Case:
                      controls=())
 
 
-def study_cases(aircraft, fidelity: str, options: dict, trim: TrimRecord) -> list[Case]:
-    """Every case of the study but the trim, whose result ``trim`` is an input here: the
-    derivatives at our trim are taken at its alpha with its deflections."""
+def trimmed_cases(fidelity: str, options: dict, trim: TrimRecord) -> list[Case]:
+    """The cases that take the trim's result: the derivatives at our trim, at its alpha with
+    its deflections (none where the trim is infeasible)."""
+    return [Case.make(DerivativeSet(name), "derivatives", cond, fidelity, options)
+            for name, cond in derivative_conditions(trim).items()
+            if name not in PAPER_CONDITIONS]
+
+
+def study_cases(aircraft, fidelity: str, options: dict) -> list[Case]:
+    """Every case of the study that does not need the trim's result (all but the trim and
+    :func:`trimmed_cases`), so they can run beside the trim."""
     cases = [Case.make(SweepPoint(a), "solve", condition(a), fidelity, options)
              for a in SWEEP_DEG]
     cases.append(Case.make(Table2Point(), "solve", condition(TABLE2_ALPHA), fidelity, options,
                            keep_surface=True))
-    for name, cond in derivative_conditions(trim).items():
-        cases.append(Case.make(DerivativeSet(name), "derivatives", cond, fidelity, options))
+    for name, (a, b) in PAPER_CONDITIONS.items():
+        cases.append(Case.make(DerivativeSet(name), "derivatives", condition(a, b), fidelity,
+                               options))
     for a in DERIVATIVE_SWEEP_DEG:
         cases.append(Case.make(DerivativeSweepPoint(a), "derivatives", condition(a), fidelity,
                                options, controls=()))

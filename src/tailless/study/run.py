@@ -19,8 +19,8 @@ from ..geometry.aircraft import Aircraft, MassProperties
 from .cases import CaseId
 from .executor import run_cases
 from .paper import (DERIVATIVE_SWEEP_DEG, EFFECTORS, SWEEP_DEG, DerivativeSet, DerivativeSweepPoint, EffectorPoint, SweepPoint,
-                    Table2Point, cross_check_case, derivative_conditions, study_cases,
-                    trim_case)
+                    Table2Point, TrimCase, cross_check_case, derivative_conditions, study_cases,
+                    trim_case, trimmed_cases)
 from .records import SolveRecord, TrimRecord
 from .store import ResultsStore
 
@@ -135,14 +135,19 @@ def run_study(aircraft: Aircraft, out: str | Path, fidelity: str = "panel", work
     data = aircraft.to_file_dict()
     try:
         pitch = symmetric_pitch_controls(aircraft)
-        if pitch is None:
-            trim = TrimRecord(False, "the aircraft has no symmetric pitch control", float("nan"))
-        else:
-            case = trim_case(fidelity, options, pitch)
-            trim = TrimRecord.from_dict(run_cases(data, [case], store, 1, scheduler,
-                                                  show_progress)[case.id])
-        cases = study_cases(aircraft, fidelity, options, trim)
-        records = run_cases(data, cases, store, workers, scheduler, show_progress)
+        first = [trim_case(fidelity, options, pitch)] if pitch is not None else []
+        cases = study_cases(aircraft, fidelity, options)   # beside the trim, which goes first
+
+        def after_trim(case_id, record) -> list:
+            if case_id != TrimCase():
+                return []
+            followers = trimmed_cases(fidelity, options, TrimRecord.from_dict(record))
+            cases.extend(followers)
+            return followers
+        records = run_cases(data, first + cases, store, workers, scheduler, show_progress,
+                            then=after_trim)
+        trim = (TrimRecord.from_dict(records[first[0].id]) if first else
+                TrimRecord(False, "the aircraft has no symmetric pitch control", float("nan")))
         cross_check = _cross_check(data, fidelity, quick, store, scheduler, show_progress)
         reused = store.hits
     finally:
