@@ -59,19 +59,23 @@ class PanelBody:
         the same mesh at another Mach number (assembled whole), or the same Mach number with
         panels a deflection moved or a wake along another freestream (only the rows and
         columns of the panels that moved or shed it assembled)."""
-        check_coincident_panels(mesh)
+        if near is not None and not isinstance(near.system, InfluenceSystem):
+            near = None   # only a system factorized itself serves another
+        moved = moved_panels(mesh, near.mesh) if near is not None else None
+        if moved is None:
+            check_coincident_panels(mesh)   # (a near body's mesh is a checked one, moved a little)
         self.mesh, self.mach = mesh, mach
         self.beta = b = pg_beta(mach, "panel")
         self.image = image_plane(aircraft, mesh.nodes)
-        self.mirror = mirror_of(mesh, kutta)
+        self.mirror = (mirror_of(mesh, kutta) if moved is None or len(moved) else
+                       near.mirror if np.array_equal(kutta.direction, near.wake_direction) else
+                       mirror_of(mesh, kutta))
+        self.wake_direction = np.array(kutta.direction)
         self.corners_s = corners = stretch(mesh.corners, b)
         self.kutta_s = stretch(kutta.corners(0), b) if len(kutta) else np.zeros((0, 4, 3))
         self.centroids_s = stretch(mesh.centroids, b)
         va = 0.5 * np.cross(corners[:, 2] - corners[:, 0], corners[:, 3] - corners[:, 1])
         self.normals_s = va / np.linalg.norm(va, axis=1, keepdims=True)
-        if near is not None and not isinstance(near.system, InfluenceSystem):
-            near = None   # only a system factorized itself serves another
-        moved = moved_panels(mesh, near.mesh) if near is not None else None
         if moved is None or near.kutta_s.shape != self.kutta_s.shape:
             near = None
         self._branch_body = near
@@ -87,8 +91,9 @@ class PanelBody:
             if near is not None:
                 own = self.system
                 self.system = RefinedSystem(own.matvec, near.system, lambda: own)
+        self.neighbours = near.neighbours if near is not None else neighbours(mesh)
         self.gradient = SurfaceGradient(self.centroids_s, self.normals_s,
-                                        stretch(mesh.nodes, b), *neighbours(mesh))
+                                        stretch(mesh.nodes, b), *self.neighbours)
 
     def _potentials(self, targets, select, is_tri, pairs=None):
         """:func:`~tailless.aero.kernels.panel_influence` (or, with ``pairs`` (own, right,
@@ -147,8 +152,8 @@ class PanelBody:
                 is_tri[panels])
             for total, image in zip((dub, src), images):
                 add_image(total, image, self.image[1])
-        if len(kutta):
-            shed = np.flatnonzero((at[kutta.upper] >= 0) | (at[kutta.lower] >= 0))
+        shed = np.flatnonzero((at[kutta.upper] >= 0) | (at[kutta.lower] >= 0))
+        if len(shed):
             influence = self._wake_potentials(targets, shed)
             up, low = at[kutta.upper[shed]], at[kutta.lower[shed]]
             add_columns(dub, np.concatenate([up[up >= 0], low[low >= 0]]),
@@ -162,7 +167,9 @@ class PanelBody:
         edge, a wake along another freestream) assembled anew."""
         every = np.arange(len(is_tri))
         dub_rows, src_rows = self._entries(is_tri, kutta, moved, every)
-        dub_columns, src_columns = self._entries(is_tri, kutta, every, columns)
+        others = np.setdiff1d(every, moved)      # the moved rows are taken whole above
+        dub_columns, src_columns = (np.zeros((len(every), len(columns))) for _ in range(2))
+        dub_columns[others], src_columns[others] = self._entries(is_tri, kutta, others, columns)
         return (updated(near.system, moved, dub_rows, columns, dub_columns),
                 updated(near.source, moved, src_rows, columns, src_columns))
 
