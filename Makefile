@@ -27,6 +27,8 @@ bench: $(STAMP)
 	$(PY) benchmarks/panel_convergence.py
 	$(PY) benchmarks/ice101_paper.py
 	$(PY) benchmarks/study.py
+	$(PY) benchmarks/interactive.py --no-study
+	$(PY) benchmarks/memory.py
 
 compare: $(STAMP)
 	$(PY) -m pip install --quiet -e '.[compare]'

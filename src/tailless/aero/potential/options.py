@@ -18,9 +18,11 @@ from ...geometry.spacing import is_count
 from ..base import SolverOptions, option
 
 MIN_CHORDWISE = 6   # panels per side: room for the hinge lines of a control-rich station
-DENSE_COPIES = 3    # N x N float64 arrays alive at the peak of a solve (influence matrices, LU;
-                    # measured: 2.4 at 8,000 panels and at 8,000 vortices; 3.9 for the panel
-                    # method over an image plane, whose two image influences come on top)
+DENSE_COPIES = 6    # N x N float64 arrays alive at the peak of a derivative set or trim (the base's
+                    # influence matrices and LU, a nearby Mach number's or deflection's matrices
+                    # on them; benchmarks/memory.py: 5.5 for the panel method and 5.0 for the
+                    # lattice in sideslip, 3.0 and 5.1 mirrored, 1.4 for one mirrored solve);
+                    # the panel method over an image plane adds its two image influences
 
 
 @dataclass(frozen=True)
