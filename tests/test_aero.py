@@ -84,7 +84,7 @@ def test_lift_gap_near_zero_lift_is_scaled_by_the_lift_slope():
     # lifts -0.0055 and -0.0016, 0.0039 apart (measured; at 2 deg 0.0006 of 0.3525); read
     # against a fixed 0.05 that was a 7.8 % gap, warned; against the lift of 2 deg at
     # Helmbold's slope for A = 10 (0.180) it is 2.2 %
-    from tailless.aero.panel.checks import lift_gap_floor
+    from tailless.aero.potential.lift_check import lift_gap_floor
     af = tl.Airfoil.naca4("2412")
     wing = tl.LiftingSurface(name="wing", mirrored=True, n_chord=10, n_span=10, sections=(
         tl.Section(leading_edge=(0, 0, 0), chord=0.3, airfoil=af),

@@ -5,6 +5,7 @@ import dataclasses
 import json
 import math
 import os
+import re
 import shutil
 import signal
 import subprocess
@@ -233,18 +234,21 @@ def test_a_stored_solve_keeps_its_surface(tmp_path):
 def test_report_mesh_check(report, tmp_path):
     # a panel-method study lists the solves whose pressure CL strays from the wake's CL, worst
     # first (the flags themselves are tested in test_aero.py; here two are set by hand)
-    from tailless.aero.panel.checks import lift_gap_warning
+    from tailless.aero.potential.lift_check import lift_gap_warning
     from tailless.report.study_report import write_study_report
     _, result = report
     sweep = dict(result.sweep)
     for alpha, gap in ((8, 0.02), (10, 0.09), (12, -0.12)):
-        flags = lift_gap_warning(gap, 0.5 * (1 + gap), 0.5, math.radians(alpha))
+        flags = lift_gap_warning(gap, 0.5 * (1 + gap), 0.5, math.radians(alpha), "refine it")
         sweep[alpha] = dataclasses.replace(sweep[alpha], diagnostics=tl.Diagnostics(
             checks={"lift_gap": gap}, warnings=tuple(flags)))
     study = dataclasses.replace(result, fidelity="panel", sweep=sweep)
     text = (write_study_report(study, tmp_path).parent / "report.md").read_text()
-    assert ("Mesh check: 2 of 3 solves" in text and
-            "sweep alpha 12 (-12.0 %), sweep alpha 10 (+9.0 %)." in text)
+    # the fixture's lattice solves carry their own check (one, the 30-deg SSD at 368 vortices,
+    # parts by -3.2 %): all are counted, the two set here first
+    flagged, counted = map(int, re.search(r"Mesh check: (\d+) of (\d+) solves", text).groups())
+    assert flagged >= 2 and counted > 3
+    assert "Trefftz-plane CL: sweep alpha 12 (-12.0 %), sweep alpha 10 (+9.0 %)" in text
     assert "Solver warning" not in text     # the lift gaps are the mesh check's, not repeated
 
 

@@ -187,3 +187,45 @@ AVL_DERIVATIVES = {"CL_alpha": "dCL/dalpha", "Cm_alpha": "dCm/dalpha", "CY_beta"
                    "Cl_beta": "dCl'/dbeta", "Cn_beta": "dCn'/dbeta", "CY_p": "dCY/dp'",
                    "Cl_p": "dCl'/dp'", "Cn_p": "dCn'/dp'", "CL_q": "dCL/dq'", "Cm_q": "dCm/dq'",
                    "CY_r": "dCY/dr'", "Cl_r": "dCl'/dr'", "Cn_r": "dCn'/dr'"}
+
+
+def reflexed_airfoil(camber: float = 0.02, thickness: float = 0.10) -> str:
+    """An AVL ``AIRFOIL`` block (upper surface from the trailing edge, then the lower): NACA
+    00xx thickness ``thickness`` about the reflexed camber line z ~ x (1 - x) (0.7 - x) scaled
+    to a maximum of ``camber`` chords (down behind 70 % chord, as flying-wing sections are)."""
+    x = 0.5 * (1.0 - np.cos(np.linspace(0.0, math.pi, 41)))
+    zc = x * (1.0 - x) * (0.7 - x)
+    zc *= camber / zc.max()
+    t = 5.0 * thickness * (0.2969 * np.sqrt(x) - 0.1260 * x - 0.3516 * x**2 + 0.2843 * x**3
+                           - 0.1036 * x**4)
+    points = [(a, b + c) for a, b, c in zip(x, zc, t)][::-1] + \
+        [(a, b - c) for a, b, c in zip(x, zc, t)][1:]
+    return "AIRFOIL\n" + "".join(f"{a:.6f} {b:.6f}\n" for a, b in points)
+
+
+def avl_user_flying_wing(sspace: float, twist: float = -2.0, reflexed: bool = True,
+                         winglet_sspace: float = -2.0, winglet_top_down: bool = False,
+                         cranked: bool = False) -> str:
+    """A model flying wing written as AVL users write it (issue 16): span 1.2 m, root chord
+    0.34 m, tip chord 0.18 m at 0.25 m of sweep, ``twist`` [deg] at the tip, the reflexed section
+    of :func:`reflexed_airfoil` (or flat plates), elevons to the tip (``elevator`` and
+    ``aileron`` hinged at 75 % chord), 12 chordwise panels (cosine: a node on the hinge) and 16
+    strips a side spaced by ``sspace``; a winglet (0.12 m high, chord 0.18 to 0.10 m) as a
+    SURFACE of its own on each tip, flat, 5 strips spaced by ``winglet_sspace``, its sections
+    from the root up or (``winglet_top_down``) from its tip down; ``cranked``: a crank at
+    half span (0.12 m back, chord 0.26 m, half the twist) with the elevons over it. Every
+    SURFACE in COMPONENT 1; moments about x = 0.165 m (a static margin of about 6 %)."""
+    section = reflexed_airfoil() if reflexed else ""
+    controls = ("CONTROL\nelevator 1.0 0.75 0.0 0.0 0.0 1.0\n"
+                "CONTROL\naileron 1.0 0.75 0.0 0.0 0.0 -1.0\n")
+    crank = (f"SECTION\n0.12 0.30 0.0 0.26 {0.5 * twist}\n{section}{controls}"
+             if cranked else "")
+    winglet = ["SECTION\n0.25 0.60 0.0 0.18 0.0\n", "SECTION\n0.33 0.60 0.12 0.10 0.0\n"]
+    if winglet_top_down:
+        winglet.reverse()
+    return ("user flying wing\n0.0\n0 0 0.0\n0.30 0.26 1.20\n0.165 0.0 0.0\n"
+            f"SURFACE\nwing\n12 1.0 16 {sspace}\nCOMPONENT\n1\nYDUPLICATE\n0.0\n"
+            f"SECTION\n0.0 0.0 0.0 0.34 0.0\n{section}{controls}{crank}"
+            f"SECTION\n0.25 0.60 0.0 0.18 {twist}\n{section}{controls}"
+            f"SURFACE\nwinglet\n8 1.0 5 {winglet_sspace}\nCOMPONENT\n1\nYDUPLICATE\n0.0\n"
+            + "".join(winglet))

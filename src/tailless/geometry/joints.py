@@ -5,9 +5,9 @@ Such ends are found on the undeflected geometry (an end section of each, the sam
 node; :meth:`~tailless.geometry.aircraft.Aircraft.joint_directions` lays the two in one
 plane). The panel mesh joins the two pieces into one closed component, without the two end
 caps that would stand face to face there, and refuses ends that meet but differ; the vortex
-lattice gives the two end rows their mean, so that the trailing legs laid along them
-coincide. Deflected, the joint takes the mean of the two surfaces' turns (a flap continued over
-a dihedral break turns about two hinge axes).
+lattice lays the two end rows on one line (their mean where they are equal node for node, the
+flat chord faded into each surface where they differ), so that the trailing legs laid along
+them coincide, and keeps each surface's own normals (:func:`share_joint_rows`).
 """
 
 from __future__ import annotations
@@ -20,6 +20,9 @@ import numpy as np
 from ..errors import MeshError
 
 JOINT_TOL = 1e-9   # end nodes closer than this times the two pieces' size are one
+BLEND = 10.0        # a joint's shared rows fade into each surface over this many times the
+FADE_CHORDS = 0.25  # distance they move undeflected, and over this many chords at least (so
+                    # that what a deflection moves fades over a length of its own: linear in it)
 
 
 @dataclass(frozen=True)
@@ -95,18 +98,33 @@ def _continued(a: Part, b: Part) -> Part | None:
     return None
 
 
-def share_joint_rows(grids: list[np.ndarray], rests: list[np.ndarray]) -> list[np.ndarray]:
+def share_joint_rows(grids: list[np.ndarray], rests: list[np.ndarray]
+                     ) -> tuple[list[np.ndarray], list[np.ndarray]]:
     """Camber grids (M, N + 1, 3) of which an end row meets another's, undeflected (``rests``:
-    the leading-edge nodes together and the chords equal, a surface continuing another), take
-    there the mean of the two rows, each at its own chord fractions, so that the trailing legs
-    laid along them coincide, deflected too (a flap continued over a dihedral break turns about
-    two hinge axes) and where the two sections' twists differ.
+    the leading-edge nodes together and the chords equal, a surface continuing another), laid
+    so that the trailing legs laid along the two end rows coincide. Where the two rows are
+    equal node for node (a surface continuing another), both take their mean, deflected (a flap
+    continued over a dihedral break turns about two hinge axes), as one surface would. Where
+    they differ (other sections or chordwise panels), each end row becomes the flat chord from
+    the common leading edge along +x (AVL's lattice, which keeps twist, camber and deflections
+    in its normals alone), whatever the two sections' twists, camber lines or deflections. Each surface's move from its own row fades linearly
+    to nothing along the span from the joint, over BLEND times its size undeflected and at
+    least FADE_CHORDS chords (at most half the surface's span); each moves along its own
+    normal (its camber's height, its twist), which bends a surface where a move along its span
+    would squeeze its end strip. The lattice takes its panels' normals from the surfaces' own
+    grids (:class:`~tailless.geometry.mesh.LatticeSurface` ``own_grid``), so that the shared
+    rows move the vortices, not the flow-tangency condition: returned are the shared grids and
+    the surfaces' own (equal sections' means in, the flat chords not).
+    A twisted, reflexed wing tip beside a flat winglet root parts by 4 mm, more than the 2 mm of
+    a cosine-spaced tip strip: their mean in the end rows alone turned that strip on edge (a
+    Zagi-style wing: CL_alpha 0.16 against AVL's 4.38 /rad), and the mean faded into both moved
+    the winglet's root strip up its span onto the wing's legs (CL 479).
     Apart, two surfaces' legs at a joint of different camber lines (other airfoils, or a left
     wing built towards -y, whose 'up' is down) part by up to the camber's height: a cambered
-    right wing beside a symmetric left one, the two built from their common root, has CL
-    0.3751 shared and 0.3634 apart, against AVL's 0.3744 (AVL, with a flat lattice, 0.3616 with
-    the roots 1 mm apart)."""
-    grids = [g.copy() for g in grids]
+    right wing beside a symmetric left one, the two built from their common root, had CL
+    0.3634 apart against AVL's 0.3744 (0.3751 with the rows' mean)."""
+    moved = [np.zeros_like(g) for g in grids]    # the means of equal sections
+    flattened = [np.zeros_like(g) for g in grids]
     for (a, end_a), (b, end_b) in combinations([(g, e) for g in range(len(grids))
                                                 for e in (0, -1)], 2):
         rest_a, rest_b = rests[a][end_a], rests[b][end_b]
@@ -115,10 +133,33 @@ def share_joint_rows(grids: list[np.ndarray], rests: list[np.ndarray]) -> list[n
         if (a == b or np.ptp(rest_a, axis=0).max() <= tol
                 or np.abs(rest_a[0] - rest_b[0]).max() > tol or abs(chords[0] - chords[1]) > tol):
             continue
-        row_a, row_b = grids[a][end_a].copy(), grids[b][end_b].copy()
-        grids[a][end_a] = 0.5 * (row_a + _at_fractions(row_b, _chord_fractions(row_a)))
-        grids[b][end_b] = 0.5 * (row_b + _at_fractions(row_a, _chord_fractions(row_b)))
-    return grids
+        if rest_a.shape == rest_b.shape and np.abs(rest_a - rest_b).max() <= tol:
+            # rows equal node for node: their mean, deflected, in the end rows alone (as one
+            # surface would be)
+            row_a, row_b = grids[a][end_a], grids[b][end_b]
+            moved[a][end_a] += 0.5 * (_at_fractions(row_b, _chord_fractions(row_a)) - row_a)
+            moved[b][end_b] += 0.5 * (_at_fractions(row_a, _chord_fractions(row_b)) - row_b)
+            continue
+        for k, end, rest in ((a, end_a, rest_a), (b, end_b, rest_b)):
+            flat = rest[0] + np.outer(_chord_fractions(rest) * chords[0], [1.0, 0.0, 0.0])
+            size = np.linalg.norm(flat - rest, axis=1).max()
+            span_first = grids[k][::-1] if end == -1 else grids[k]
+            fade = _fade(span_first, max(BLEND * size, FADE_CHORDS * chords[0]))
+            flattened[k] += ((fade[::-1] if end == -1 else fade)[:, None, None]
+                             * (flat - grids[k][end])[None])
+    own = [g + m for g, m in zip(grids, moved)]
+    return [g + f for g, f in zip(own, flattened)], own
+
+
+def _fade(grid: np.ndarray, length: float) -> np.ndarray:
+    """(M,) 1 at the grid's first row, falling linearly to 0 at ``length`` [m] along the span
+    (the leading edge's path from that row; at most half that path) and 0 beyond."""
+    le = grid[:, 0]
+    along = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(le, axis=0), axis=1))])
+    length = min(length, 0.5 * along[-1])
+    if length <= 0.0:
+        return (along == 0.0).astype(float)
+    return np.clip(1.0 - along / length, 0.0, 1.0)
 
 
 def _chord_fractions(row: np.ndarray) -> np.ndarray:

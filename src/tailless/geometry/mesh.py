@@ -188,7 +188,10 @@ class LatticeSurface:
     chordwise panel (0 at node i, 1 at i + 1) its bound vortex and, strip by strip, its control
     point lie (AVL's chordwise rule, with the sections' lift-slope factors);
     camber_angle (M - 1, N) [rad]: the camber tangent's turn from each panel's chord at its
-    control point, towards the upper side (:func:`~tailless.geometry.meshing.camber_angles`)."""
+    control point, towards the upper side (:func:`~tailless.geometry.meshing.camber_angles`);
+    own_grid (M, N + 1, 3) [m]: the surface's own nodes where an end row of ``grid`` is shared
+    with another surface's at a joint (:func:`~tailless.geometry.joints.share_joint_rows`),
+    which give the panels' normals and areas (None: ``grid``'s)."""
 
     name: str
     grid: np.ndarray
@@ -196,11 +199,18 @@ class LatticeSurface:
     vortex_fraction: np.ndarray
     control_fraction: np.ndarray
     camber_angle: np.ndarray | None = None
+    own_grid: np.ndarray | None = None
 
     @property
     def shape(self) -> tuple[int, int]:
         """(spanwise strips, chordwise panels)."""
         return self.grid.shape[0] - 1, self.grid.shape[1] - 1
+
+
+def _corners(grids) -> np.ndarray:
+    """(P, 4, 3) the corners (LE j, LE j+1, TE j+1, TE j) of the panels of ``grids``."""
+    return np.concatenate([np.stack([g[:-1, :-1], g[1:, :-1], g[1:, 1:], g[:-1, 1:]],
+                                    axis=2).reshape(-1, 4, 3) for g in grids])
 
 
 @dataclass(frozen=True)
@@ -217,12 +227,14 @@ class Lattice:
     def corners(self) -> np.ndarray:
         """(P, 4, 3) panel corners in the order (LE j, LE j+1, TE j+1, TE j) of each panel,
         surfaces one after another, chordwise index fastest."""
-        blocks = []
-        for s in self.surfaces:
-            g = s.grid
-            c = np.stack([g[:-1, :-1], g[1:, :-1], g[1:, 1:], g[:-1, 1:]], axis=2)
-            blocks.append(c.reshape(-1, 4, 3))
-        return np.concatenate(blocks)
+        return _corners([s.grid for s in self.surfaces])
+
+    @cached_property
+    def own_corners(self) -> np.ndarray:
+        """(P, 4, 3) :attr:`corners` of each surface's own nodes (``own_grid``), where the
+        panels' normals and areas are taken: a joint's shared rows lay the legs, not the
+        surface."""
+        return _corners([s.grid if s.own_grid is None else s.own_grid for s in self.surfaces])
 
     @cached_property
     def control_fractions(self) -> np.ndarray:

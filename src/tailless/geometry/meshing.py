@@ -162,11 +162,12 @@ def vortex_lattice(aircraft: Aircraft, n_chord: int | None = None, n_span: int |
     pieces = [piece for surface in aircraft.surfaces
               for piece in _pieces(aircraft, surface, ("camber",), n_chord, n_span, halves,
                                    lattice=True)]
-    grids = share_joint_rows([piece.grids["camber"] for piece in pieces],
-                             [piece.rest["camber"] for piece in pieces])
+    grids, own = share_joint_rows([piece.grids["camber"] for piece in pieces],
+                                  [piece.rest["camber"] for piece in pieces])
     return Lattice(tuple(LatticeSurface(piece.name, grid, piece.strip_centre,
-                                        *piece.chord_fractions, piece.camber)
-                         for piece, grid in zip(pieces, grids)))
+                                        *piece.chord_fractions, piece.camber,
+                                        None if np.array_equal(grid, mine) else mine)
+                         for piece, grid, mine in zip(pieces, grids, own)))
 
 
 def lattice_size(aircraft: Aircraft, n_chord: int | None = None,

@@ -15,7 +15,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from ..aero.panel.checks import LIFT_GAP  # noqa: E402
+from ..aero.potential.lift_check import LIFT_GAP  # noqa: E402
 from ..aero.registry import get_fidelity  # noqa: E402
 from ..derivatives.compute import control_caveats  # noqa: E402
 from ..dynamics.handling import DUTCH_ROLL, SP_ZETA  # noqa: E402
@@ -153,12 +153,13 @@ def write_study_report(study: StudyResult, out: str | Path) -> Path:
                          key=lambda k: -abs(gaps[k]))
         listed = ", ".join(f"{k} ({100 * gaps[k]:+.1f} %)" for k in flagged[:6])
         more = f" and {len(flagged) - 6} more" if len(flagged) > 6 else ""
-        rep.text(f"Mesh check: {len(flagged)} of {len(gaps)} solves have a pressure-integrated "
-                 f"CL more than {100 * LIFT_GAP:g} % (plus 1 - cos alpha) away from the wake's "
-                 "Trefftz-plane CL" +
+        loads = "pressure-integrated" if fid == "panel" else "surface loads'"
+        rep.text(f"Mesh check: {len(flagged)} of {len(gaps)} solves have a {loads} "
+                 f"CL more than {100 * LIFT_GAP:g} % (plus 1 - cos alpha) away "
+                 "from the wake's Trefftz-plane CL" +
                  (f": {listed}{more}. The mesh does not resolve the flow there (thin leading "
-                  "edges and deflected controls need finer panels): refine it before trusting "
-                  "those numbers."
+                  "edges, deflected controls on few panels, joints of surfaces whose end "
+                  "sections differ): refine it before trusting those numbers."
                   if flagged else "."))
     _solver_warnings(rep, _case_warnings(study))
 

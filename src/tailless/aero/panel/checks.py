@@ -1,22 +1,16 @@
 """The panel method's self-checks: meshes it refuses, and warnings on results it cannot trust
-(a prescribed wake through a surface, overlapping components, a pressure-integrated lift that
-parts from the wake's)."""
+(a prescribed wake through a surface, overlapping components; the lift self-check is
+:mod:`..potential.lift_check`)."""
 
 from __future__ import annotations
-
-import math
 
 import numpy as np
 from scipy.spatial import cKDTree
 
 from ...errors import MeshError
-from ...geometry.aircraft import Reference
 from ...geometry.mesh import SurfaceMesh
 from ..diagnostics import SolverWarning
 from .wake import Wake
-
-LIFT_GAP = 0.05      # tolerated |CL / CL_trefftz - 1| on top of 1 - cos(alpha): a threshold
-                     # chosen here (converged ICE 101 meshes stay within 1 % at low alpha)
 
 
 def check_coincident_panels(mesh: SurfaceMesh) -> None:
@@ -100,30 +94,3 @@ def wake_crossings(mesh: SurfaceMesh, wake: Wake) -> list[SolverWarning]:
         "tan(alpha) per unit length behind the trailing edge, or lay it along x (wake='x')",
         panels=tuple(sorted(panels)), surfaces=(names[a], names[b]))
         for (a, b), panels in found.items()]
-
-
-def lift_gap(cl: float, cl_trefftz: float, floor: float) -> float:
-    """(pressure-integrated CL - the wake's CL) / |the wake's CL|, or / ``floor`` near zero
-    lift (:func:`lift_gap_floor`)."""
-    return (cl - cl_trefftz) / max(abs(cl_trefftz), floor)
-
-
-def lift_gap_floor(reference: Reference) -> float:
-    """The scale of the lift gap near zero lift, where a cambered wing's two lifts are both
-    small: the lift of 2 deg of alpha (a scale chosen here) at Helmbold's lift slope
-    2 pi A / (2 + sqrt(A^2 + 4)) of the reference aspect ratio A = b^2 / S (Helmbold 1942, a
-    lifting-surface estimate for low aspect ratios)."""
-    a = reference.span**2 / reference.area
-    return 2 * math.pi * a / (2 + math.sqrt(a * a + 4)) * math.radians(2.0)
-
-
-def lift_gap_warning(gap: float, cl: float, cl_trefftz: float, alpha: float
-                     ) -> list[SolverWarning]:
-    """A ``lift_gap`` warning when the :func:`lift_gap` ``gap`` exceeds LIFT_GAP +
-    1 - cos(alpha) [rad] (the wake's own linearization)."""
-    if abs(gap) <= LIFT_GAP + 1 - math.cos(alpha):
-        return []
-    return [SolverWarning(
-        "lift_gap", f"pressure-integrated CL {cl:.4f} differs from the wake's Trefftz-plane CL "
-        f"{cl_trefftz:.4f} by {100 * gap:+.1f} %: the mesh does not resolve the flow (thin "
-        "leading edges and deflected controls need finer panels); refine it")]

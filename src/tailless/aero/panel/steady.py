@@ -18,7 +18,8 @@ Forces by pressure integration; induced drag from the Trefftz plane of the wake.
 
 The wake's lift (the span loading's CL) is a check on the pressure-integrated one, which a mesh
 too coarse for the flow gets wrong first (the ICE 101 with 6 x 6 panels a side: -12 %; 20 x
-30: -0.4 %): a result whose two lifts differ by more than LIFT_GAP, beyond the linear wake's
+30: -0.4 %): a result whose two lifts differ by more than LIFT_GAP
+(:mod:`..potential.lift_check`), beyond the linear wake's
 own 1 - cos(alpha), carries a ``lift_gap`` warning in its diagnostics, as does one whose
 prescribed wake passes through another surface (``wake_crossing``) or whose components
 overlap (``overlap``; :mod:`.checks`).
@@ -55,9 +56,14 @@ from ..potential.trefftz import trefftz_forces, trefftz_plane
 from ..potential.viscous import ProfileDrag
 from ..result import AeroResult
 from .body import PanelBody
-from .checks import lift_gap, lift_gap_floor, lift_gap_warning, wake_crossings
+from ..potential.lift_check import lift_gap, lift_gap_floor, lift_gap_warning
+from .checks import wake_crossings
 from .options import PanelOptions
 from .wake import prescribed_wake
+
+
+MESH_ADVICE = ("the mesh does not resolve the flow (thin leading edges and deflected controls "
+               "need finer panels); refine it")
 
 
 class PanelSolver(Solver):
@@ -187,8 +193,8 @@ class PanelSolver(Solver):
                     "viscous": options.viscous, "dCD0": self.profile_drag[0] - self.aircraft.cdp}
         diagnostics = Diagnostics(
             iterations=iterations, residual=residual, checks={"lift_gap": gap},
-            warnings=tuple(self.warnings + lift_gap_warning(gap, coeffs.CL, loading.CL,
-                                                            condition.alpha)))
+            warnings=tuple(self.warnings + lift_gap_warning(
+                gap, coeffs.CL, loading.CL, condition.alpha, MESH_ADVICE)))
         return AeroResult(coeffs, condition, "panel", mesh, surface, settings, {}, loading,
                           diagnostics)
 

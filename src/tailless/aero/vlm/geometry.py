@@ -79,7 +79,7 @@ class LatticeGeometry:
 
     @cached_property
     def _panel_normal(self) -> np.ndarray:
-        c = self.lattice.corners
+        c = self.lattice.own_corners
         return np.cross(c[:, 3] - c[:, 1], c[:, 2] - c[:, 0])
 
     @cached_property
@@ -90,8 +90,8 @@ class LatticeGeometry:
     @cached_property
     def normal(self) -> np.ndarray:
         """(P, 3) unit normals at the control points, tangent to the camber line there
-        (:func:`.horseshoes.tangent_normals`)."""
-        c = self.lattice.corners
+        (:func:`.horseshoes.tangent_normals`), of each surface's own panels."""
+        c = self.lattice.own_corners
         chord = (1.0 - self.centre) * (c[:, 3] - c[:, 0]) + self.centre * (c[:, 2] - c[:, 1])
         return tangent_normals(self._panel_normal, chord, self.lattice.camber_angles)
 

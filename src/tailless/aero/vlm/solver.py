@@ -33,6 +33,9 @@ influence matrix depends on neither the flow angles nor the rates, so one LU fac
 serves every condition at a Mach number. A surface whose control points lie in another's wake
 plane, beside its trailing legs, gets unreliable forces; the solver says so
 (:func:`.checks.wake_plane_warnings`: a ``wake_plane`` warning in each result's diagnostics).
+Every solve checks itself: the bound vortices' lift against the wake's Trefftz-plane lift
+(:mod:`..potential.lift_check`; ``checks["lift_gap"]``), a ``lift_gap`` warning naming the
+surfaces where the two part most when they part by more than LIFT_GAP + 1 - cos(alpha).
 
 Leading-edge suction analogy (Polhamus, NASA TN D-3767, 1966), ``vortex_lift=True``: the
 leading-edge thrust of each chordwise strip, T = -(strip force . chord direction) when T > 0,
@@ -57,6 +60,8 @@ from ..diagnostics import Diagnostics
 from ..loading import span_loading
 from ..motion import SteadyFlight
 from ..potential.sensitivity import body_coefficient_derivatives, directional, wind_derivatives
+from ..potential.lift_check import (LIFT_GAP, gap_surfaces, lift_gap, lift_gap_floor,
+                                    lift_gap_warning)
 from ..potential.viscous import ProfileDrag
 from ..result import AeroResult
 from ..potential.system import InfluenceSystem
@@ -64,6 +69,12 @@ from .checks import wake_plane_warnings
 from .geometry import LatticeGeometry
 from .influence import LatticeInfluence
 from .options import VortexLatticeOptions
+
+
+LATTICE_ADVICE = ("the lattice does not resolve the flow there: surfaces meeting at a joint "
+                  "with end sections that differ (twist, camber) beside strips much narrower "
+                  "than the step between them, or controls on few panels; give the joint's "
+                  "strips equal spacing (Sspace 0) or more chordwise panels, and compare")
 
 
 class VortexLatticeSolver(Solver):
@@ -157,8 +168,34 @@ class VortexLatticeSolver(Solver):
         ends_a, ends_b, chord, centres = g.wake_strips
         loading = span_loading(ends_a, ends_b, g.strip_circulation(gamma), chord,
                                condition.V, ref, centres)
+        gap, cl_loads, parted = self._lift_check(force, loading, condition)
+        warned = lift_gap_warning(gap, cl_loads, loading.CL, condition.alpha,
+                                  LATTICE_ADVICE, parted)
         return AeroResult(coeffs, condition, "vlm", self.lattice, surface, settings, timings,
-                          loading, Diagnostics(warnings=tuple(self.warnings)))
+                          loading, Diagnostics(checks={"lift_gap": gap},
+                                               warnings=tuple(self.warnings + warned)))
+
+    def _lift_check(self, force: np.ndarray, loading, condition: FlightCondition):
+        """(:func:`..potential.lift_check.lift_gap` of the bound vortices' lift against the
+        wake's, the bound vortices' CL, the surfaces where the two part most): the self-check
+        of every solve (the legs' forces, a few parts in a thousand of the lift, left out)."""
+        ref, g = self.aircraft.reference, self.geometry
+        up = np.array([-np.sin(condition.alpha), 0.0, np.cos(condition.alpha)])
+        panel_cl = force @ up / (condition.dynamic_pressure * ref.area)
+        ends_a, ends_b = g.wake_strips[:2]
+        strip_cl = loading.c_cl * (ends_b - ends_a)[:, 0] / ref.area
+        names, cl_near, cl_wake, panel, strip = [], [], [], 0, 0
+        for surf in self.lattice.surfaces:
+            n_strips, n_chord = surf.shape
+            names.append(surf.name)
+            cl_near.append(float(panel_cl[panel:panel + n_strips * n_chord].sum()))
+            cl_wake.append(float(strip_cl[strip:strip + n_strips].sum()))
+            panel, strip = panel + n_strips * n_chord, strip + n_strips
+        floor = lift_gap_floor(ref)
+        gap = lift_gap(sum(cl_near), loading.CL, floor)
+        parted = gap_surfaces(names, cl_near, cl_wake, max(abs(loading.CL), floor),
+                              0.5 * LIFT_GAP)
+        return gap, sum(cl_near), parted
 
     def flow_sensitivities(self, condition: FlightCondition) -> dict:
         """Exact d(body coefficients)/dx for the flow variables (:mod:`..potential.
