@@ -221,13 +221,15 @@ def test_panels_target_and_result_contents(ice):
     (dict(panels=3, fidelity="vlm"), "panels: got 3"),
     (dict(panels=500, n_chord=4), "not both"),
     (dict(viscous=-1.0), "viscous"),
-    (dict(n_chord=0), "n_chord: got 0; expected a whole number >= 1"),
+    (dict(n_chord=0), "n_chord: got 0; expected a whole number from 1 to 400"),
     (dict(n_span=2.5), "n_span: got 2.5"),
     (dict(n_chord="8"), "n_chord: got '8'"),
     (dict(fidelity="panel", n_chord=6, n_span=6, wake_length=0.0), "wake_length: got 0.0"),
     # a dense system larger than any machine's memory (24 N^2 bytes): refused before meshing
     (dict(panels=10**9), r"panels: got 1000000000; expected at most [\d,]+ unknowns"),
-    (dict(n_chord=10**5, n_span=10**5), r"n_chord 100000 x n_span 100000: got 10000000000"),
+    (dict(n_chord=10**5, n_span=10**5),
+     r"n_chord: got 100000; expected a whole number from 1 to 400"),
+    (dict(n_chord=400, n_span=2000), r"n_chord 400 x n_span 2000: got \d+; expected at most"),
 ])
 def test_solver_errors(ice, bad, message):
     kw = dict(fidelity="vlm")

@@ -7,6 +7,8 @@ from __future__ import annotations
 
 import inspect
 import json
+import math
+import signal
 import typing
 import warnings
 from contextlib import contextmanager
@@ -51,7 +53,8 @@ FIDELITY_HELP = "; ".join(f"{f.name}: {f.title}" for f in fidelities())
 FidelityName = Literal[tuple(f.name for f in fidelities())]   # the registered ones
 FidelityOption = Annotated[FidelityName, typer.Option(
     help=f"Fidelity ({FIDELITY_HELP}; tailless fidelities lists their options).")]
-MachOption = Annotated[float, typer.Option(help="Mach number.")]
+MachOption = Annotated[Optional[float], typer.Option(
+    help="Mach number (default 0.3; or give --speed).")]
 SpeedOption = Annotated[Optional[float], typer.Option(
     help="True airspeed [m/s] (instead of --mach).")]
 GammaOption = Annotated[float, typer.Option(help="Flight-path angle [deg].")]
@@ -218,6 +221,9 @@ def mesh(aircraft: AircraftOption = "ice101",
     """Build the closed panel mesh (and the vortex lattice) of an aircraft; print reference
     values and mesh statistics; optionally write it for ParaView and as a picture."""
     def body():
+        if picture is not None:
+            from .report.render import check_picture_path
+            check_picture_path(picture)
         ac = load(aircraft)
         deflections = parse_deflections(deflect)
         m = panel_mesh(ac, n_chord, n_span, deflections)
@@ -252,9 +258,19 @@ def _print_report(report: dict) -> None:
         console.print(f"wrote {path}")
 
 
+DEFAULT_MACH = 0.3
+MAX_SWEEP = 1000   # alphas in one sweep
+
+
 def condition_from_options(mach, speed, alpha, beta, p, q, r, altitude, density, temperature,
                            deflections) -> FlightCondition:
-    """A FlightCondition from command-line values (angles in degrees, rates in deg/s)."""
+    """A FlightCondition from command-line values (angles in degrees, rates in deg/s; Mach 0.3
+    where neither the Mach number nor the speed is given)."""
+    if mach is not None and speed is not None:
+        raise typer.BadParameter(f"got --mach {mach:g} and --speed {speed:g}; give one of the "
+                                 "two", param_hint="--mach/--speed")
+    if mach is None and speed is None:
+        mach = DEFAULT_MACH
     atmosphere = (dict(density=density, temperature=temperature) if density is not None
                   else dict(altitude=altitude if altitude is not None else 0.0))
     return FlightCondition(mach=mach if speed is None else None, speed=speed, alpha=deg(alpha),
@@ -265,7 +281,7 @@ def condition_from_options(mach, speed, alpha, beta, p, q, r, altitude, density,
 @app.command()
 @solver_options
 def solve(aircraft: AircraftOption = "ice101",
-          fidelity: FidelityOption = "vlm", mach: MachOption = 0.3,
+          fidelity: FidelityOption = "vlm", mach: MachOption = None,
           speed: SpeedOption = None,
           alpha: AlphaOption = 0.0, beta: BetaOption = 0.0,
           p: Annotated[float, typer.Option(help="Roll rate [deg/s].")] = 0.0,
@@ -284,6 +300,12 @@ def solve(aircraft: AircraftOption = "ice101",
     """Solve one flight condition and print the coefficients (body, wind, moments) and the
     Trefftz-plane lift CL_trefftz (AVL's CLff)."""
     def body():
+        if (out is not None or picture is not None) and fidelity != "panel":
+            raise typer.BadParameter("surface output needs --fidelity panel",
+                                     param_hint="--out/--picture")
+        if picture is not None:
+            from .report.render import check_picture_path
+            check_picture_path(picture)
         ac = load(aircraft)
         cond = condition_from_options(mach, speed, alpha, beta, p, q, r, altitude, density,
                                       temperature, parse_deflections(deflect))
@@ -293,9 +315,6 @@ def solve(aircraft: AircraftOption = "ice101",
                   "condition": cond.to_file_dict(), "coefficients": coefficients,
                   "settings": res.settings, "diagnostics": res.diagnostics.to_dict(),
                   "timings [s]": res.timings}
-        if (out is not None or picture is not None) and fidelity != "panel":
-            raise typer.BadParameter("surface output needs --fidelity panel",
-                                     param_hint="--out/--picture")
         written = []
         if loading is not None:
             written.append(str(res.loading.to_csv(loading)))
@@ -378,7 +397,7 @@ def _trimmed(ac, cond, fidelity, pitch_items, gamma, settings):
 @app.command()
 @solver_options
 def trim(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vlm",
-         mach: MachOption = 0.3, speed: SpeedOption = None, altitude: AltitudeOption = None,
+         mach: MachOption = None, speed: SpeedOption = None, altitude: AltitudeOption = None,
          density: DensityOption = None, temperature: TemperatureOption = None,
          gamma: GammaOption = 0.0, pitch: PitchOption = [], as_json: JsonOption = False,
          **settings):
@@ -412,7 +431,7 @@ def trim(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vlm",
 @app.command()
 @solver_options
 def derivatives(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vlm",
-                mach: MachOption = 0.3, alpha: AlphaOption = 0.0, beta: BetaOption = 0.0,
+                mach: MachOption = None, alpha: AlphaOption = 0.0, beta: BetaOption = 0.0,
                 altitude: AltitudeOption = None, density: DensityOption = None,
                 temperature: TemperatureOption = None, method: MethodOption = None,
                 as_json: JsonOption = False, **settings):
@@ -432,7 +451,7 @@ def derivatives(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = 
 @app.command()
 @solver_options
 def modes(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vlm",
-          mach: MachOption = 0.3, speed: SpeedOption = None, alpha: AlphaOption = 0.0,
+          mach: MachOption = None, speed: SpeedOption = None, alpha: AlphaOption = 0.0,
           beta: BetaOption = 0.0, altitude: AltitudeOption = None,
           density: DensityOption = None, temperature: TemperatureOption = None,
           method: MethodOption = None, gamma: GammaOption = 0.0,
@@ -484,7 +503,7 @@ def modes(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vlm",
 @app.command()
 @solver_options
 def sweep(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vlm",
-          mach: MachOption = 0.3,
+          mach: MachOption = None,
           alphas: Annotated[str, typer.Option(
               "--alpha", help="START:STOP:STEP in degrees, stop included.")] = "-4:30:2",
           beta: BetaOption = 0.0, altitude: AltitudeOption = None,
@@ -496,12 +515,17 @@ def sweep(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vlm",
     def body():
         try:
             start, stop, step = (float(v) for v in alphas.split(":"))
-            if step <= 0 or stop < start:
+            if not all(map(math.isfinite, (start, stop, step))) or step <= 0 or stop < start:
                 raise ValueError
         except ValueError:
-            raise typer.BadParameter(f"got '{alphas}'; expected START:STOP:STEP with STEP > 0 "
-                                     "and STOP >= START (degrees)", param_hint="--alpha") from None
-        values = [start + k * step for k in range(int(round((stop - start) / step)) + 1)]
+            raise typer.BadParameter(f"got '{alphas[:80]}'; expected START:STOP:STEP with "
+                                     "STEP > 0 and STOP >= START (degrees)",
+                                     param_hint="--alpha") from None
+        count = round((stop - start) / step) + 1
+        if count > MAX_SWEEP:
+            raise typer.BadParameter(f"got '{alphas}': {count:,.0f} angles; a sweep takes at "
+                                     f"most {MAX_SWEEP:,}", param_hint="--alpha")
+        values = [start + k * step for k in range(int(count))]
         ac = load(aircraft)
         conds = [condition_from_options(mach, None, a, beta, 0.0, 0.0, 0.0, altitude, density,
                                         temperature, {}) for a in values]
@@ -588,7 +612,14 @@ def schema():
     print(json.dumps(aircraft_schema(), indent=2))
 
 
+def _interrupt(signum, frame):
+    raise KeyboardInterrupt
+
+
 def main():  # console-script entry point
+    """SIGTERM (a scheduler's or the system's stop) ends a command as Ctrl-C does: finished
+    study cases are in the store, workers are stopped."""
+    signal.signal(signal.SIGTERM, _interrupt)
     app()
 
 

@@ -3,6 +3,19 @@
 from __future__ import annotations
 
 
+SHOWN = 120        # characters of a bad value an error message repeats
+SHOWN_PROBLEMS = 12  # bad fields a schema error lists
+
+
+def shown(value: object) -> str:
+    """``repr(value)``, cut to SHOWN characters (a 10^400 integer or a megabyte string in a
+    file is named, not printed)."""
+    text = repr(value)
+    if len(text) <= SHOWN:
+        return text
+    return f"{text[:SHOWN - 20]}... ({len(text):,} characters)"
+
+
 class TaillessError(Exception):
     """Base class of every error tailless raises on purpose."""
 
@@ -17,7 +30,7 @@ class InputError(TaillessError, ValueError):
         self.field = field
         self.value = value
         self.expected = expected
-        super().__init__(f"{field}: got {value!r}; expected {expected}")
+        super().__init__(f"{field}: got {shown(value)}; expected {expected}")
 
 
 class MeshError(TaillessError):
@@ -35,4 +48,6 @@ class SchemaError(TaillessError, ValueError):
     def __init__(self, source: str, problems: list[str]):
         self.source = source
         self.problems = problems
-        super().__init__(f"{source}: invalid input\n  " + "\n  ".join(problems))
+        listed = problems[:SHOWN_PROBLEMS] + ([f"... and {len(problems) - SHOWN_PROBLEMS} more"]
+                                              if len(problems) > SHOWN_PROBLEMS else [])
+        super().__init__(f"{source}: invalid input\n  " + "\n  ".join(listed))

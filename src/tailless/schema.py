@@ -14,7 +14,7 @@ from typing import Any
 
 from pydantic import BaseModel, ConfigDict, ValidationError, model_validator
 
-from .errors import SchemaError
+from .errors import SchemaError, shown
 
 ANGLE = "angle"  # metadata marker: this field is an angle (radians inside, degrees in files)
 
@@ -94,7 +94,7 @@ def validation_problems(err: ValidationError) -> list[str]:
         got = e.get("input")
         if isinstance(got, dict):
             got = "{" + ", ".join(list(map(str, got))[:6]) + "}"
-        lines.append(f"{path}: got {got!r}; {msg}")
+        lines.append(f"{path}: got {shown(got)}; {msg}")
     return lines
 
 

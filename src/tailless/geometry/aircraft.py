@@ -18,6 +18,7 @@ from pydantic import Field, field_validator, model_validator
 from ..errors import InputError
 from ..schema import ANGLE, FrozenModel
 from .airfoils import Airfoil
+from .spacing import MAX_CHORDWISE, MAX_SPANWISE
 
 Vector3 = tuple[float, float, float]
 Positive = Annotated[float, Field(gt=0)]
@@ -72,7 +73,7 @@ class Section(FrozenModel):
     chord: NonNegative
     twist: Annotated[float, ANGLE] = 0.0
     airfoil: Airfoil = Airfoil.flat()
-    n_span: Annotated[int, Field(ge=1)] | None = None
+    n_span: Annotated[int, Field(ge=1, le=MAX_SPANWISE)] | None = None
     span_spacing: Annotated[float, Field(ge=-3, le=3)] | None = None
     lift_slope_factor: Annotated[float, Field(gt=0, le=1.5)] = 1.0
 
@@ -104,9 +105,9 @@ class LiftingSurface(FrozenModel):
     mirrored: bool = False
     mirror_plane_y: float = 0.0
     dihedral: Annotated[float, ANGLE] = 0.0
-    n_chord: Annotated[int, Field(ge=1)] = 12
+    n_chord: Annotated[int, Field(ge=1, le=MAX_CHORDWISE)] = 12
     chord_spacing: Annotated[float, Field(ge=-3, le=3)] = 1.0
-    n_span: Annotated[int, Field(ge=1)] = 20
+    n_span: Annotated[int, Field(ge=1, le=MAX_SPANWISE)] = 20
     span_spacing: Annotated[float, Field(ge=-3, le=3)] = 1.0
     span_nodes: Literal["intervals", "whole"] = "intervals"
 

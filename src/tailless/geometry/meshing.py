@@ -27,17 +27,19 @@ from .aircraft import Aircraft, LiftingSurface
 from .deflect import check_deflections, deflect_grid, half_deflections
 from .joints import Part, check_unjoined_ends, join_end_to_end, share_joint_rows
 from .mesh import EdgeSet, Lattice, LatticeSurface, SurfaceMesh
-from .spacing import is_count
+from .spacing import MAX_CHORDWISE, MAX_SPANWISE, is_count
 from .stations import Side, SurfaceStations, sample_surface, span_stations
 
 _MERGE_TOL = 1e-9  # nodes closer than this times the piece size are one node
 
 
 def check_counts(n_chord, n_span) -> None:
-    """Refuse panel counts that are not None (the surfaces' own) or whole numbers >= 1."""
-    for name, n in (("n_chord", n_chord), ("n_span", n_span)):
-        if n is not None and not is_count(n):
-            raise InputError(name, n, "a whole number >= 1, or None for the surfaces' own count")
+    """Refuse panel counts that are not None (the surfaces' own) or whole numbers from 1 to
+    MAX_CHORDWISE (n_chord) or MAX_SPANWISE (n_span)."""
+    for name, n, most in (("n_chord", n_chord, MAX_CHORDWISE), ("n_span", n_span, MAX_SPANWISE)):
+        if n is not None and not (is_count(n) and n <= most):
+            raise InputError(name, n, f"a whole number from 1 to {most}, or None for the "
+                             "surfaces' own count")
 
 
 @dataclass(frozen=True)

@@ -60,6 +60,10 @@ def lattice_chord_points(n: int, parameter: float = 1.0, lift_slope_factor=1.0
     return nodes, at(4 * i + 1), at(4 * i + 1 + 2 * factor)
 
 
+MAX_CHORDWISE = 400   # panels a side along a chord: beyond, a lattice or mesh of one surface is
+MAX_SPANWISE = 2000   # past what any dense solve here takes (23,000 unknowns), so refused first
+
+
 def is_count(n, minimum: int = 1) -> bool:
     """Whether ``n`` is a whole number (not a bool, string or NaN) of at least ``minimum``."""
     return (not isinstance(n, bool) and isinstance(n, numbers.Real) and bool(np.isfinite(n))

@@ -26,6 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..atomic import write_atomic
 from ..geometry.aircraft import Aircraft, ControlSurface
 from ..geometry.airfoils import Airfoil
 from ..geometry.meshing import lattice_junctions
@@ -71,9 +72,9 @@ def write_avl(aircraft: Aircraft, path: str | Path) -> Path:
     to the AVL mass file of the same name beside it (where AVL looks for it)."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(avl_text(aircraft))
+    write_atomic(path, avl_text(aircraft))
     if aircraft.mass is not None:
-        path.with_suffix(".mass").write_text(avl_mass_text(aircraft.mass, aircraft.name))
+        write_atomic(path.with_suffix(".mass"), avl_mass_text(aircraft.mass, aircraft.name))
     return path
 
 

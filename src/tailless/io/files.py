@@ -16,6 +16,7 @@ from pathlib import Path
 import tomli_w
 import yaml
 
+from ..atomic import write_atomic
 from ..errors import FileFormatError, SchemaError
 from ..geometry.aircraft import Aircraft
 from ..schema import build
@@ -82,18 +83,24 @@ def save_aircraft(aircraft: Aircraft, path: str | Path) -> Path:
         text = tomli_w.dumps(data)
     else:
         text = json.dumps(data, indent=2)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(text)
-    return path
+    return write_atomic(path, text)
+
+
+MAX_NODES = 100_000   # values in an aircraft file, counted through YAML's aliases (the ICE 101's
+MAX_DEPTH = 32        # file: 1,900 values, 7 levels); a 350-byte alias bomb holds 10^9
 
 
 def _parse(text: str, kind: str, path: Path):
     try:
         if kind == "yaml":
-            return yaml.safe_load(text)
-        if kind == "toml":
-            return tomllib.loads(text)
-        return json.loads(text)
+            data = yaml.safe_load(text)
+        elif kind == "toml":
+            data = tomllib.loads(text)
+        else:
+            data = json.loads(text)
+    except RecursionError:
+        raise FileFormatError(f"{path}: nested too deep to read (an aircraft file is a few "
+                              f"levels deep; at most {MAX_DEPTH})") from None
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f"line {mark.line + 1}, column {mark.column + 1}: " if mark else ""
@@ -104,6 +111,26 @@ def _parse(text: str, kind: str, path: Path):
     except json.JSONDecodeError as exc:
         raise FileFormatError(f"{path}: line {exc.lineno}, column {exc.colno}: not valid JSON "
                               f"({exc.msg})") from None
+    _check_size(data, path)
+    return data
+
+
+def _check_size(data, path: Path) -> None:
+    """Refuse parsed data of more than MAX_NODES values or MAX_DEPTH levels (counted as
+    expanded: YAML's aliases repeat what they name), before any of it is validated."""
+    count, stack = 0, [(data, 0)]
+    while stack:
+        value, depth = stack.pop()
+        count += 1
+        if count > MAX_NODES or depth > MAX_DEPTH:
+            what = (f"more than {MAX_NODES:,} values" if count > MAX_NODES else
+                    f"nested more than {MAX_DEPTH} levels deep")
+            raise FileFormatError(f"{path}: {what} (YAML aliases counted as what they repeat); "
+                                  "an aircraft file is far smaller")
+        if isinstance(value, dict):
+            stack.extend((v, depth + 1) for v in value.values())
+        elif isinstance(value, list):
+            stack.extend((v, depth + 1) for v in value)
 
 
 def _drop_none(value):

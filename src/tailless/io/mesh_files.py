@@ -11,6 +11,7 @@ from pathlib import Path
 import meshio
 import numpy as np
 
+from ..atomic import write_atomic
 from ..errors import InputError
 from ..geometry.mesh import SurfaceMesh
 
@@ -86,4 +87,4 @@ def _write_vtp(mesh: SurfaceMesh, path: Path, data: dict[str, np.ndarray]) -> No
         f'<Polys>{array("connectivity", conn, "Int64")}'
         f'{array("offsets", np.cumsum(sizes), "Int64")}</Polys>\n'
         f'<CellData>{cells}</CellData>\n</Piece>\n</PolyData>\n</VTKFile>\n')
-    path.write_text(xml)
+    write_atomic(path, xml)

@@ -13,6 +13,17 @@ import numpy as np  # noqa: E402
 from mpl_toolkits.mplot3d.art3d import Poly3DCollection  # noqa: E402
 
 from ..geometry.mesh import SurfaceMesh  # noqa: E402
+from ..errors import InputError
+
+
+def check_picture_path(path: str | Path) -> Path:
+    """``path`` if it names a .png file (not a folder: matplotlib would write 'folder.png'
+    beside it)."""
+    path = Path(path)
+    if path.is_dir() or path.suffix.lower() != ".png":
+        raise InputError("picture", str(path), "the path of a .png file"
+                         + (" (that is a folder)" if path.is_dir() else ""))
+    return path
 
 
 def render_mesh(mesh: SurfaceMesh, path: str | Path, values=None, label: str = "",
@@ -21,7 +32,7 @@ def render_mesh(mesh: SurfaceMesh, path: str | Path, values=None, label: str = "
     coloured by ``values`` (N,) when given (``label`` names them), by component otherwise.
     The colour scale spans the 5th to 95th percentile of the values (the label says so when
     that clips: potential flow has near-singular values at sharp tips)."""
-    path = Path(path)
+    path = check_picture_path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     polys = [mesh.nodes[p[p >= 0]] for p in mesh.panels]
     if values is None:

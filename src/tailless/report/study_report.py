@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import base64
 import html
+import io
 import json
 import math
 from pathlib import Path
@@ -19,6 +20,7 @@ from ..aero.potential.lift_check import LIFT_GAP  # noqa: E402
 from ..aero.registry import get_fidelity  # noqa: E402
 from ..derivatives.compute import control_caveats  # noqa: E402
 from ..dynamics.handling import DUTCH_ROLL, SP_ZETA  # noqa: E402
+from ..atomic import json_safe, write_atomic  # noqa: E402
 from ..io.mesh_files import write_mesh  # noqa: E402
 from ..study.paper import (CROSS_CHECK, DERIVATIVE_SWEEP_DEG, EFFECTOR_DEFLECTION_DEG,  # noqa: E402
                            EFFECTORS, PAPER, PAPER_CONDITIONS, SWEEP_DEG, TABLE2_ALPHA,
@@ -49,27 +51,30 @@ class Report:
         write_csv(self.out / f"{name}.csv", header, rows)
 
     def figure(self, fig, name: str, caption: str):
-        path = self.out / f"{name}.png"
-        fig.savefig(path, dpi=100)
+        buffer = io.BytesIO()
+        fig.savefig(buffer, format="png", dpi=100)
+        write_atomic(self.out / f"{name}.png", buffer.getvalue())
         plt.close(fig)
         self.blocks.append(("figure", (name, caption)))
 
     def write(self):
-        md, body = [f"# {self.title}\n"], []
+        """report.md (its text with HTML's <, > and & escaped: an aircraft's name is the
+        user's, and Markdown viewers pass HTML through) and index.html."""
+        md, body = [f"# {_md(self.title)}\n"], []
         for kind, item in self.blocks:
             if kind == "heading":
-                md.append(f"\n## {item}\n")
+                md.append(f"\n## {_md(item)}\n")
                 body.append(f"<h2>{html.escape(item)}</h2>")
             elif kind == "text":
-                md.append(item + "\n")
+                md.append(_md(item) + "\n")
                 body.append(f"<p>{html.escape(item)}</p>")
             elif kind == "table":
                 name, caption = item
                 header, rows = self.tables[name]
-                md.append(f"**{caption}** (`{name}.csv`)\n")
-                md.append("| " + " | ".join(header) + " |")
+                md.append(f"**{_md(caption)}** (`{name}.csv`)\n")
+                md.append("| " + " | ".join(_md(h) for h in header) + " |")
                 md.append("|" + "---|" * len(header))
-                md.extend("| " + " | ".join(_fmt(v) for v in r) + " |" for r in rows)
+                md.extend("| " + " | ".join(_md(_fmt(v)) for v in r) + " |" for r in rows)
                 md.append("")
                 cells = "".join(f"<th>{html.escape(h)}</th>" for h in header)
                 trs = "".join("<tr>" + "".join(f"<td>{html.escape(_fmt(v))}</td>" for v in r)
@@ -78,20 +83,25 @@ class Report:
                             f"{trs}</table>")
             else:
                 name, caption = item
-                md.append(f"![{caption}]({name}.png)\n\n*{caption}*\n")
+                md.append(f"![{_md(caption)}]({name}.png)\n\n*{_md(caption)}*\n")
                 data = base64.b64encode((self.out / f"{name}.png").read_bytes()).decode()
                 body.append(f'<figure><img alt="{html.escape(name)}" '
                             f'src="data:image/png;base64,{data}"><figcaption>'
                             f'{html.escape(caption)}</figcaption></figure>')
-        (self.out / "report.md").write_text("\n".join(md))
+        write_atomic(self.out / "report.md", "\n".join(md))
         style = ("body{font-family:sans-serif;max-width:1200px;margin:auto;padding:1em}"
                  "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #bbb;"
                  "padding:2px 6px;font-size:90%;text-align:right}caption{font-weight:bold;"
                  "text-align:left}img{max-width:100%}figcaption{font-style:italic}")
-        (self.out / "index.html").write_text(
-            f"<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>"
+        write_atomic(
+            self.out / "index.html", f"<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>"
             f"{html.escape(self.title)}</title><style>{style}</style></head><body>"
             f"<h1>{html.escape(self.title)}</h1>{''.join(body)}</body></html>")
+
+
+def _md(text: str) -> str:
+    """Text for report.md: HTML's special characters escaped, and a table's cell separator."""
+    return html.escape(str(text), quote=False).replace("|", "\\|")
 
 
 def _fmt(v) -> str:
@@ -309,7 +319,8 @@ def write_study_report(study: StudyResult, out: str | Path) -> Path:
                                 "A_lateral": d.linear.lateral.A.tolist(),
                                 "handling": [v.__dict__ for v in d.handling]}
                             for n, d in dyn.items()}}
-    (out / "results.json").write_text(json.dumps(summary, indent=1, default=str))
+    write_atomic(out / "results.json",
+                 json.dumps(json_safe(summary), indent=1, default=str, allow_nan=False))
     rep.write()
     return out / "index.html"
 

@@ -7,14 +7,33 @@ from __future__ import annotations
 
 import multiprocessing
 import os
+import re
+import signal
+import threading
+import time
 from collections.abc import Callable
 from concurrent.futures import ProcessPoolExecutor, as_completed
 
 from rich.progress import (BarColumn, MofNCompleteColumn, Progress, TextColumn,
                            TimeElapsedColumn, TimeRemainingColumn)
 
+from ..errors import InputError
 from .cases import Case, CaseId, run_case
 from .store import ResultsStore
+
+SCHEDULER = re.compile(r"^(tcp|tls|ws|wss|ucx|inproc)://[^\s/:]+(:\d{1,5})?$")
+
+
+def check_executor(workers, scheduler) -> None:
+    """Refuse a worker count outside 1 .. the machine's cores, or a scheduler that is not a
+    Dask address (tcp://host:port), before anything starts."""
+    cores = os.cpu_count() or 1
+    if isinstance(workers, bool) or not isinstance(workers, int) or not 1 <= workers <= cores:
+        raise InputError("workers", workers, f"a whole number from 1 to {cores} (this "
+                         "machine's cores)")
+    if scheduler is not None and not (isinstance(scheduler, str) and SCHEDULER.match(scheduler)):
+        raise InputError("scheduler", scheduler, "a Dask scheduler address such as "
+                         "tcp://host:8786")
 
 
 def run_cases(aircraft_data: dict, cases: list[Case], store: ResultsStore, workers: int = 2,
@@ -24,6 +43,7 @@ def run_cases(aircraft_data: dict, cases: list[Case], store: ResultsStore, worke
     """Results (plain records) by case id; runs only what the store lacks. ``then(id,
     record)``: the cases a finished (or stored) one's result calls for, run in the same
     pool as soon as it is known (the derivatives at a trim once the trim is done)."""
+    check_executor(workers, scheduler)
     results, todo, queue = {}, [], list(cases)
     columns = (TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
                TimeElapsedColumn(), TextColumn("remaining"), TimeRemainingColumn())
@@ -83,10 +103,29 @@ def run_cases(aircraft_data: dict, cases: list[Case], store: ResultsStore, worke
 
 
 def _share_cores(workers: int) -> None:
-    """Worker initializer: split the machine's cores between the workers' numba threads."""
+    """Worker initializer: split the machine's cores between the workers' numba threads, and
+    end the worker when its parent dies (killed, or by the OOM killer), which would otherwise
+    leave it computing, its parent gone."""
     import numba
     numba.set_num_threads(max(1, min(numba.config.NUMBA_NUM_THREADS,
                                      (os.cpu_count() or 1) // workers)))
+    parent = os.getppid()
+    try:   # Linux: the kernel signals the worker when its parent dies
+        import ctypes
+        ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGKILL)   # PR_SET_PDEATHSIG
+    except (OSError, AttributeError):
+        pass
+    if os.getppid() != parent:   # died before the signal was asked for
+        os._exit(1)
+    threading.Thread(target=_exit_with, args=(parent,), daemon=True).start()
+
+
+def _exit_with(parent: int) -> None:
+    """Poll the parent once a second and end this process when it is gone (where the kernel
+    has no parent-death signal)."""
+    while os.getppid() == parent:
+        time.sleep(1.0)
+    os._exit(1)
 
 
 def _run_dask(aircraft_data, todo, scheduler, finish):

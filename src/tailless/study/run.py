@@ -17,7 +17,7 @@ from ..dynamics.trim import symmetric_pitch_controls
 from ..errors import InputError, TaillessError
 from ..geometry.aircraft import Aircraft, MassProperties
 from .cases import CaseId
-from .executor import run_cases
+from .executor import check_executor, run_cases
 from .paper import (DERIVATIVE_SWEEP_DEG, EFFECTORS, SWEEP_DEG, DerivativeSet, DerivativeSweepPoint, EffectorPoint, SweepPoint,
                     Table2Point, TrimCase, cross_check_case, derivative_conditions, study_cases,
                     trim_case, trimmed_cases)
@@ -128,6 +128,7 @@ def run_study(aircraft: Aircraft, out: str | Path, fidelity: str = "panel", work
         raise InputError("aircraft.mass", None, "mass properties (the study trims the aircraft "
                          "and computes its modes)")
     check_category(category)
+    check_executor(workers, scheduler)
     aircraft = aircraft.about_cg()   # trim, derivatives and modes take moments at the c.g.
     t0 = time.perf_counter()
     options = study_options(fidelity, quick, settings)
