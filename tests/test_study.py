@@ -177,6 +177,38 @@ def test_killed_study_resumes_without_recomputing(tmp_path, monkeypatch, sig):
     assert strip(results) == strip(fresh)
 
 
+def _children(pid: int) -> list[int]:
+    out = subprocess.run(["ps", "--ppid", str(pid), "-o", "pid="], capture_output=True,
+                         text=True).stdout
+    return [int(v) for v in out.split()]
+
+
+@pytest.mark.skipif(sys.platform != "linux", reason="parent-death signal and ps --ppid: Linux")
+@pytest.mark.parametrize("sig", [signal.SIGKILL, signal.SIGTERM])
+def test_a_killed_study_leaves_no_workers(tmp_path, sig):
+    # SIGKILL (or the OOM killer) left the pool's workers computing with PPID 1; SIGTERM was
+    # not handled. Now workers end with their parent, and SIGTERM is Ctrl-C
+    script = SCRIPT.replace("workers=1", "workers=2").replace("sleep(0.4)", "sleep(60)")
+    proc = subprocess.Popen([sys.executable, "-c", "import signal, tailless.cli as c; "
+                             "signal.signal(signal.SIGTERM, c._interrupt)\n" + script,
+                             str(tmp_path / "r.sqlite")], cwd=Path(__file__).parents[1],
+                            env={**os.environ, "PYTHONPATH": str(Path(__file__).parents[1])},
+                            stderr=subprocess.DEVNULL)
+    deadline, workers = time.time() + 60, []
+    while time.time() < deadline and len(workers) < 2:
+        workers = [c for c in _children(proc.pid)
+                   if "spawn_main" in Path(f"/proc/{c}/cmdline").read_text(errors="replace")]
+        time.sleep(0.2)
+    assert len(workers) == 2
+    time.sleep(6.0)        # past their imports, into their first (60 s) cases
+    proc.send_signal(sig)
+    proc.wait(timeout=30)
+    deadline = time.time() + 10
+    while time.time() < deadline and any(Path(f"/proc/{w}").exists() for w in workers):
+        time.sleep(0.1)
+    assert not any(Path(f"/proc/{w}").exists() for w in workers)
+
+
 def test_executors_give_identical_results(tmp_path):
     serial = run_cases(DATA, small_cases(4), ResultsStore(tmp_path / "a.sqlite"), workers=1,
                        show_progress=False)

@@ -85,20 +85,24 @@ def run_cases(aircraft_data: dict, cases: list[Case], store: ResultsStore, worke
                 todo += finish(case, run_case(aircraft_data, case))
         else:
             # spawn, not fork: numba's thread pool does not survive a fork
-            with ProcessPoolExecutor(max_workers=workers, initializer=_share_cores,
-                                     initargs=(workers,),
-                                     mp_context=multiprocessing.get_context("spawn")) as pool:
-                futures = {pool.submit(run_case, aircraft_data, case): case for case in todo}
-                try:
-                    while futures:
-                        done = next(as_completed(futures))
-                        case = futures.pop(done)
-                        for new in finish(case, done.result()):
-                            futures[pool.submit(run_case, aircraft_data, new)] = new
-                except BaseException:
-                    for future in futures:
-                        future.cancel()
-                    raise
+            pool = ProcessPoolExecutor(max_workers=workers, initializer=_share_cores,
+                                       initargs=(workers,),
+                                       mp_context=multiprocessing.get_context("spawn"))
+            futures = {pool.submit(run_case, aircraft_data, case): case for case in todo}
+            try:
+                while futures:
+                    done = next(as_completed(futures))
+                    case = futures.pop(done)
+                    for new in finish(case, done.result()):
+                        futures[pool.submit(run_case, aircraft_data, new)] = new
+            except BaseException:
+                # interrupted (Ctrl-C, SIGTERM) or failed: the running cases are stopped, not
+                # waited for; what finished is in the store
+                for process in list(getattr(pool, "_processes", {}).values()):
+                    process.terminate()
+                pool.shutdown(wait=False, cancel_futures=True)
+                raise
+            pool.shutdown()
     return results
 
 
