@@ -3,6 +3,7 @@ only when they are regular UTF-8 text of bounded size, long values cut in messag
 written whole, a damaged results store named with what to do."""
 
 import json
+import math
 import os
 import re
 
@@ -120,3 +121,24 @@ def test_outputs_are_written_whole_and_json_is_valid(tmp_path):
     text = json.dumps(json_safe({"a": float("nan"), "b": [float("inf"), 1.0]}),
                       allow_nan=False)
     assert json.loads(text) == {"a": None, "b": [None, 1.0]}
+
+
+def test_warnings_where_potential_flow_ends(tmp_path):
+    ice = tl.ice101()
+    for kw, words in ((dict(alpha=math.radians(89.9)), "alpha 89.9 deg is beyond 30 deg"),
+                      (dict(mach=0.8, alpha=0.05), "Mach 0.8 is beyond 0.7")):
+        cond = tl.FlightCondition(altitude=0.0, **{"mach": 0.3, **kw})
+        for fidelity, counts in (("vlm", {}), ("panel", dict(n_chord=6, n_span=6))):
+            res = tl.solve(ice, cond, fidelity, **counts)
+            assert any(w.code == "flow_range" and words in w.message for w in res.warnings)
+    calm = tl.solve(ice, tl.FlightCondition(mach=0.3, alpha=math.radians(30.0), altitude=0.0),
+                    "vlm")
+    assert not calm.diagnostics.has("flow_range") and not calm.diagnostics.has("reference_area")
+    # an AVL wing whose root chord is 0 (a typing slip): half the reference area
+    path = tmp_path / "wing.avl"
+    path.write_text("wing\n0.0\n0 0 0\n4 1 4\n0 0 0\nSURFACE\nwing\n8 1.0 8 1.0\nYDUPLICATE\n"
+                    "0.0\nSECTION\n0 0 0 0 0\nSECTION\n0 2 0 1 0\n")
+    res = tl.solve(tl.load_aircraft(path), tl.FlightCondition(mach=0.1, alpha=0.05,
+                                                             altitude=0.0), "vlm")
+    assert [w for w in res.warnings if w.code == "reference_area"][0].message.startswith(
+        "the geometry's planform area 2 m^2 is 0.5 times the reference area 4 m^2")

@@ -15,6 +15,9 @@ CODES = {
     "wake_plane": "control points lie in another surface's wake plane, beside its trailing "
                   "legs",
     "control_caveat": "what a control does is not physical at this fidelity",
+    "flow_range": "the condition is beyond what potential flow represents (separation, "
+                  "transonic flow)",
+    "reference_area": "the geometry's planform area is far from the reference area",
 }
 
 

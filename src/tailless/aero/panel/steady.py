@@ -51,12 +51,13 @@ from ..diagnostics import Diagnostics
 from ..loading import span_loading
 from ..motion import SteadyFlight
 from ..potential.images import image_plane
+from ..potential.lift_check import lift_gap, lift_gap_floor, lift_gap_warning
+from ..potential.range_checks import area_warnings, condition_warnings
 from ..potential.sensitivity import body_coefficient_derivatives, directional, wind_derivatives
 from ..potential.trefftz import trefftz_forces, trefftz_plane
 from ..potential.viscous import ProfileDrag
 from ..result import AeroResult
 from .body import PanelBody
-from ..potential.lift_check import lift_gap, lift_gap_floor, lift_gap_warning
 from .checks import wake_crossings
 from .options import PanelOptions
 from .wake import prescribed_wake
@@ -97,7 +98,9 @@ class PanelSolver(Solver):
         # one built like another keeps its checks: its results serve derivatives and
         # iterations, whose reported results come from solvers of their own
         self.warnings = (list(like.warnings) if like is not None else
-                         wake_crossings(mesh, self.wake) + self.body.warnings)
+                         wake_crossings(mesh, self.wake) + self.body.warnings
+                         + area_warnings(float(np.clip(mesh.vector_areas[:, 2], 0.0, None).sum()),
+                                         aircraft.reference))
         self._trefftz_ends = [trefftz_plane(self.wake.edge[:, k], self.wake.direction)
                               for k in (0, 1)]
         for warning in self.warnings if like is None else ():
@@ -193,7 +196,7 @@ class PanelSolver(Solver):
                     "viscous": options.viscous, "dCD0": self.profile_drag[0] - self.aircraft.cdp}
         diagnostics = Diagnostics(
             iterations=iterations, residual=residual, checks={"lift_gap": gap},
-            warnings=tuple(self.warnings + lift_gap_warning(
+            warnings=tuple(self.warnings + condition_warnings(condition) + lift_gap_warning(
                 gap, coeffs.CL, loading.CL, condition.alpha, MESH_ADVICE)))
         return AeroResult(coeffs, condition, "panel", mesh, surface, settings, {}, loading,
                           diagnostics)

@@ -62,6 +62,7 @@ from ..motion import SteadyFlight
 from ..potential.sensitivity import body_coefficient_derivatives, directional, wind_derivatives
 from ..potential.lift_check import (LIFT_GAP, gap_surfaces, lift_gap, lift_gap_floor,
                                     lift_gap_warning)
+from ..potential.range_checks import area_warnings, condition_warnings
 from ..potential.viscous import ProfileDrag
 from ..result import AeroResult
 from ..potential.system import InfluenceSystem
@@ -102,7 +103,8 @@ class VortexLatticeSolver(Solver):
         # one built like another keeps its checks: its results serve derivatives and
         # iterations, whose reported results come from solvers of their own
         self.warnings = (list(like.warnings) if like is not None else
-                         wake_plane_warnings(lattice, g.control, *g.control_edges, rows, is_te))
+                         wake_plane_warnings(lattice, g.control, *g.control_edges, rows, is_te)
+                         + area_warnings(lattice.planform()["area"], aircraft.reference))
         for warning in self.warnings if like is None else ():
             warnings.warn(warning.message, stacklevel=2)
         self.influence = LatticeInfluence(aircraft, g, mach,
@@ -173,7 +175,8 @@ class VortexLatticeSolver(Solver):
                                   LATTICE_ADVICE, parted)
         return AeroResult(coeffs, condition, "vlm", self.lattice, surface, settings, timings,
                           loading, Diagnostics(checks={"lift_gap": gap},
-                                               warnings=tuple(self.warnings + warned)))
+                                               warnings=tuple(self.warnings + warned
+                                                              + condition_warnings(condition))))
 
     def _lift_check(self, force: np.ndarray, loading, condition: FlightCondition):
         """(:func:`..potential.lift_check.lift_gap` of the bound vortices' lift against the
