@@ -170,3 +170,25 @@ def test_motion_gives_the_relative_wind_of_body_points():
     assert np.allclose(wind, motion.relative_wind(ahead, t=0.0))
     assert wind[0, 2] - freestream_geometry(FC)[2] == pytest.approx(-q * 2.0, rel=1e-12)
     assert math.isclose(np.linalg.norm(freestream_geometry(FC)), FC.V, rel_tol=1e-12)
+
+
+@pytest.mark.parametrize("limit_deg, feasible", [(0.4, True), (0.25, False)])
+def test_a_trim_near_a_control_limit_probes_inside_it(external, limit_deg, feasible):
+    # the trim at 90 m/s needs the elevons at +0.297 deg. Its central-difference probes
+    # (+-0.5 deg) went past limits of +-0.4 deg and the trim failed with "deflection of
+    # 'elevon_left': got '0.5 deg'" (a study on such an aircraft aborted); now a probe stays
+    # inside the limits (one-sided, smaller), and a trim beyond them is "no trim", reason given
+    ice = ICE.about_cg()
+    tight = ice.model_copy(update={"controls": tuple(
+        c.model_copy(update={"limits": (tl.deg(-limit_deg), tl.deg(limit_deg))})
+        if c.name.startswith("elevon") else c for c in ice.controls)})
+    fc = tl.FlightCondition(speed=90.0, alpha=0.0, altitude=0.0)
+    pitch = {"elevon_left": 1, "elevon_right": 1}
+    result = tl.trim(tight, fc, pitch=pitch, fidelity="vlm-external", n_chord=6, n_span=6)
+    assert result.feasible == feasible
+    if feasible:
+        free = tl.trim(ice, fc, pitch=pitch, fidelity="vlm", n_chord=6, n_span=6)
+        assert result.alpha == pytest.approx(free.alpha, abs=1e-7)
+    else:
+        assert "control 'elevon_left' needs 0.27 deg, outside its limits [-0.25, 0.25]" in \
+            result.reason and "(not solved)" in str(result)

@@ -84,9 +84,11 @@ class TrimResult:
     def __str__(self) -> str:
         head = "trimmed" if self.feasible else f"NOT trimmed: {self.reason}"
         defl = ", ".join(f"{k} {to_deg(v):+.3f} deg" for k, v in self.deflections.items())
-        return (f"{head}; alpha {to_deg(self.alpha):.4f} deg, CL {self.CL:.5f}, Cm "
-                f"{self.Cm:+.2e}; {defl}" + (f"; bank {to_deg(self.phi):+.3f} deg"
-                                            if self.phi else ""))
+        where = "" if self.feasible else "last iterate "
+        forces = (f", CL {self.CL:.5f}, Cm {self.Cm:+.2e}" if math.isfinite(self.CL) else
+                  " (not solved)")
+        return (f"{head}; {where}alpha {to_deg(self.alpha):.4f} deg{forces}; {defl}"
+                + (f"; bank {to_deg(self.phi):+.3f} deg" if self.phi else ""))
 
 
 def _allocate(aircraft: Aircraft, allocation: dict, command: float) -> dict:
@@ -99,7 +101,7 @@ def _limits_violation(aircraft: Aircraft, deflections: dict) -> str:
             lo, hi = part.limits
             if not lo - 1e-12 <= angle <= hi + 1e-12:
                 return (f"control '{name}' needs {to_deg(angle):.2f} deg, outside its limits "
-                        f"[{to_deg(lo):.1f}, {to_deg(hi):.1f}] deg")
+                        f"[{to_deg(lo):.3g}, {to_deg(hi):.3g}] deg")
     return ""
 
 
@@ -168,6 +170,10 @@ def trim(aircraft: Aircraft, condition: FlightCondition, mass: MassProperties | 
         if jacobian is None or (shared and not near and not own_only):
             base = (solver, command)
             jacobian = _jacobian(fid, aircraft, prepared, pitch, cond, res, solver, command, at)
+            if jacobian is None:
+                return _fail(cond, alpha, command, aircraft, pitch, it,
+                             "the pitch controls' limits leave no room to probe their "
+                             "effectiveness", res)
             if abs(np.linalg.det(jacobian)) < 1e-12:
                 return _fail(cond, alpha, command, aircraft, pitch, it,
                              "the pitch controls have no pitching effectiveness here", res)
@@ -187,11 +193,13 @@ def trim(aircraft: Aircraft, condition: FlightCondition, mass: MassProperties | 
                  f"no convergence in {max_iterations} iterations")
 
 
-def _jacobian(fid, aircraft, prepared, pitch, cond, res, solver, command, at) -> np.ndarray:
+def _jacobian(fid, aircraft, prepared, pitch, cond, res, solver, command, at
+              ) -> np.ndarray | None:
     """d(CL, Cm)/d(alpha, command) at ``cond`` (solved as ``res`` by ``solver``): the alpha
     column exact where the fidelity has sensitivities, the command column the linearized
     control derivative on the solver's factorization where it shares it; central differences
-    of full solves otherwise."""
+    of full solves otherwise (one-sided at a control limit; None where the limits leave no
+    room for the probe)."""
     if fid.capabilities.exact_sensitivities:
         sens = solver.flow_sensitivities(cond)["alpha"]
         a = cond.alpha
@@ -209,11 +217,19 @@ def _jacobian(fid, aircraft, prepared, pitch, cond, res, solver, command, at) ->
         moved = fid.build_solver(aircraft, c, prepared, solver).solve_one(c)
         base = solver.solve_one(cond)    # on the factorization, as its neighbour
         column_c = (moved.CL - base.CL) / h, (moved.Cm - base.Cm) / h
-    else:
-        h = math.radians(0.5)
+    else:   # central differences, one-sided at a control limit (the probe stays inside,
+        for h in (math.radians(0.5 / 4**k) for k in range(4)):   # smaller where it must)
+            ends = [command + s * h for s in (1, -1)]
+            ends = [c if not _limits_violation(aircraft, _allocate(aircraft, pitch, c))
+                    else command for c in ends]
+            if ends[0] != ends[1]:
+                break
+        else:
+            return None      # no room inside the limits for the probe
         plus, minus = (fid.build_solver(aircraft, c, prepared).solve_one(c)
-                       for c in (at(cond.alpha, command + s * h) for s in (1, -1)))
-        column_c = (plus.CL - minus.CL) / (2 * h), (plus.Cm - minus.Cm) / (2 * h)
+                       for c in (at(cond.alpha, e) for e in ends))
+        span = ends[0] - ends[1]
+        column_c = (plus.CL - minus.CL) / span, (plus.Cm - minus.Cm) / span
     return np.array([[column_a[0], column_c[0]], [column_a[1], column_c[1]]])
 
 
