@@ -10,6 +10,7 @@ angles with ``Annotated[..., ANGLE]``.
 from __future__ import annotations
 
 import math
+from contextvars import ContextVar
 from typing import Any
 
 from pydantic import BaseModel, ConfigDict, ValidationError, model_validator
@@ -27,9 +28,16 @@ def _convert(value: Any, factor: float, digits: int | None = None) -> Any:
     if isinstance(value, (list, tuple)):
         return type(value)(_convert(v, factor, digits) for v in value)
     if isinstance(value, (int, float)) and not isinstance(value, bool):
-        scaled = value * factor
+        try:
+            scaled = value * factor
+        except OverflowError:
+            raise ValueError(f"got a number of {len(str(value)):,} digits; expected an "
+                             "angle in degrees") from None
         return round(scaled, digits) if digits is not None else scaled
     return value
+
+
+_BUILDING = ContextVar("tailless_models_being_built", default=0)
 
 
 class FrozenModel(BaseModel):
@@ -37,6 +45,30 @@ class FrozenModel(BaseModel):
 
     model_config = ConfigDict(frozen=True, extra="forbid", arbitrary_types_allowed=False,
                               allow_inf_nan=False)
+
+    def __init__(self, **data):
+        """Validate ``data``; a failure is one :class:`~tailless.errors.SchemaError` (the
+        package's own error, a line per bad field), not pydantic's, where this is the outermost
+        model being built (models built inside another's validation leave their errors to it,
+        which places them by field)."""
+        depth = _BUILDING.get()
+        token = _BUILDING.set(depth + 1)
+        try:
+            super().__init__(**data)
+        except ValidationError as err:
+            if depth:
+                raise
+            raise SchemaError(type(self).__name__, validation_problems(err)) from None
+        finally:
+            _BUILDING.reset(token)
+
+    def replace(self, **changes):
+        """A copy with ``changes`` (field names, or ``<angle>_deg``), validated again: pydantic's
+        ``model_copy(update=...)`` is not (a negative reference area would pass it and flip
+        every coefficient's sign)."""
+        data = {name: getattr(self, name) for name in type(self).model_fields
+                if name not in changes and f"{name}_deg" not in changes}
+        return type(self)(**data, **changes)
 
     @classmethod
     def angle_fields(cls) -> tuple[str, ...]:
@@ -103,12 +135,17 @@ def problem_text(exc: ValueError) -> str:
     ValueError as its message)."""
     if isinstance(exc, ValidationError):
         return "; ".join(validation_problems(exc))
+    if isinstance(exc, SchemaError):
+        return "; ".join(exc.problems)
     return str(exc)
 
 
 def build(model: type[FrozenModel], data: Any, source: str = "") -> Any:
     """Construct ``model`` from ``data``; a validation failure becomes one readable SchemaError."""
+    token = _BUILDING.set(_BUILDING.get() + 1)   # the models built inside report through it
     try:
         return model.model_validate(data)
     except ValidationError as err:
         raise SchemaError(source or model.__name__, validation_problems(err)) from None
+    finally:
+        _BUILDING.reset(token)

@@ -20,8 +20,13 @@ from ..schema import ANGLE, FrozenModel
 from .airfoils import Airfoil
 from .spacing import MAX_CHORDWISE, MAX_SPANWISE
 
-Vector3 = tuple[float, float, float]
-Positive = Annotated[float, Field(gt=0)]
+MAX_LENGTH = 1e4     # m: coordinates, chords and reference lengths (no aircraft is 10 km long;
+MAX_AREA = 1e8       # beyond, 1e300 coordinates overflowed into NaN deep in the solvers)
+MAX_MASS = 1e15      # kg and kg m^2
+Coordinate = Annotated[float, Field(ge=-MAX_LENGTH, le=MAX_LENGTH)]
+Vector3 = tuple[Coordinate, Coordinate, Coordinate]
+Length = Annotated[float, Field(gt=0, le=MAX_LENGTH)]
+Positive = Annotated[float, Field(gt=0, le=MAX_MASS)]
 NonNegative = Annotated[float, Field(ge=0)]
 Identifier = Annotated[str, Field(pattern=r"^[A-Za-z_][A-Za-z0-9_\-]*$")]
 
@@ -30,9 +35,9 @@ class Reference(FrozenModel):
     """Reference values for coefficients: area S [m^2], chord c (the MAC) [m], span b [m], and
     the moment reference point [m] in the geometry frame."""
 
-    area: Positive
-    chord: Positive
-    span: Positive
+    area: Annotated[float, Field(gt=0, le=MAX_AREA)]
+    chord: Length
+    span: Length
     point: Vector3 = (0.0, 0.0, 0.0)
 
 
@@ -45,7 +50,7 @@ class MassProperties(FrozenModel):
     Ixx: Positive
     Iyy: Positive
     Izz: Positive
-    Ixz: float = 0.0
+    Ixz: Annotated[float, Field(ge=-MAX_MASS, le=MAX_MASS)] = 0.0
     cg: Vector3 = (0.0, 0.0, 0.0)
 
     @model_validator(mode="after")
@@ -70,7 +75,7 @@ class Section(FrozenModel):
     section's thickness, does not use it; above 1.5 the control points would leave their panels."""
 
     leading_edge: Vector3
-    chord: NonNegative
+    chord: Annotated[float, Field(ge=0, le=MAX_LENGTH)]
     twist: Annotated[float, ANGLE] = 0.0
     airfoil: Airfoil = Airfoil.flat()
     n_span: Annotated[int, Field(ge=1, le=MAX_SPANWISE)] | None = None
@@ -103,7 +108,7 @@ class LiftingSurface(FrozenModel):
     name: Identifier
     sections: Annotated[tuple[Section, ...], Field(min_length=2)]
     mirrored: bool = False
-    mirror_plane_y: float = 0.0
+    mirror_plane_y: Coordinate = 0.0
     dihedral: Annotated[float, ANGLE] = 0.0
     n_chord: Annotated[int, Field(ge=1, le=MAX_CHORDWISE)] = 12
     chord_spacing: Annotated[float, Field(ge=-3, le=3)] = 1.0
@@ -191,11 +196,11 @@ class ControlSurface(FrozenModel):
     name: Identifier
     kind: ControlKind
     surface: Identifier
-    span: tuple[float, float]
+    span: tuple[Coordinate, Coordinate]
     hinge: tuple[float, float]
     side: Literal["right", "left", "both"] = "right"
     duplicate_sign: Literal[-1, 1] = 1
-    gain: float = 1.0
+    gain: Annotated[float, Field(ge=-100, le=100)] = 1.0
     limits: Annotated[tuple[float, float], ANGLE] = (-math.radians(30), math.radians(30))
     extent: Annotated[float, Field(gt=0, le=1)] = 0.1
 
@@ -262,7 +267,7 @@ class Aircraft(FrozenModel):
     cdp: NonNegative = 0.0
     mach: NonNegative = 0.0
     z_symmetry: Literal[-1, 0, 1] = 0
-    z_symmetry_plane: float = 0.0
+    z_symmetry_plane: Coordinate = 0.0
 
     @model_validator(mode="after")
     def _references_resolve(self):

@@ -63,7 +63,11 @@ class Airfoil(FrozenModel):
         if self.kind == "coordinates":
             if not self.points or len(self.points) < 5:
                 raise ValueError("kind 'coordinates' needs at least 5 points")
-            _split_surfaces(np.asarray(self.points, dtype=float))  # raises on bad ordering
+            points = np.asarray(self.points, dtype=float)
+            if not np.ptp(points[:, 1]) <= np.ptp(points[:, 0]):
+                raise ValueError(f"points span {np.ptp(points[:, 1]):.3g} in y over a chord of "
+                                 f"{np.ptp(points[:, 0]):.3g} in x: not a wing section")
+            _split_surfaces(points)  # raises on bad ordering
         return self
 
     # -- constructors ---------------------------------------------------------------------
