@@ -142,3 +142,35 @@ def test_warnings_where_potential_flow_ends(tmp_path):
                                                              altitude=0.0), "vlm")
     assert [w for w in res.warnings if w.code == "reference_area"][0].message.startswith(
         "the geometry's planform area 2 m^2 is 0.5 times the reference area 4 m^2")
+
+
+def test_avl_comment_lines_before_the_title(tmp_path):
+    path = tmp_path / "wing.avl"
+    path.write_text("# my wing, v2\n! by hand\nwing\n0.0\n0 0 0\n4 1 4\n0 0 0\nSURFACE\nwing\n"
+                    "8 1.0 8 1.0\nYDUPLICATE\n0.0\nSECTION\n0 0 0 1 0\nSECTION\n0 2 0 1 0\n")
+    assert tl.load_aircraft(path).name == "wing"
+
+
+def test_a_panel_budget_steps_over_counts_the_sections_cannot_take(tmp_path):
+    # Nspan 4 on the SURFACE line over 5 sections: AVL's surface-wide spacing puts two
+    # sections on one node at 5 strips (3 too), not at 4 or 6; the budget's search started
+    # below and failed ("5 spanwise strips cannot reach its 5 sections")
+    sections = "".join(f"SECTION\n{0.1 * k} {0.5 * k} 0 {1 - 0.1 * k} 0\nNACA\n0012\n"
+                       for k in range(5))
+    path = tmp_path / "five.avl"
+    path.write_text(f"five\n0.0\n0 0 0\n4 1 4\n0 0 0\nSURFACE\nwing\n8 1.0 4 1.0\nYDUPLICATE\n"
+                    f"0.0\n{sections}")
+    ac = tl.load_aircraft(path)
+    fc = tl.FlightCondition(mach=0.2, alpha=0.05, altitude=0.0)
+    for panels in (50, 200, 1000):
+        res = tl.solve(ac, fc, "panel", panels=panels)
+        assert res.settings["panels"] > 0 and math.isfinite(res.CL)
+
+
+def test_replace_validates_where_model_copy_does_not():
+    ice = tl.ice101()
+    with pytest.raises(tl.SchemaError, match="area: got -5"):
+        ice.replace(reference=ice.reference.model_dump() | {"area": -5.0})
+    assert ice.replace(z_symmetry=1, z_symmetry_plane=-3.0).z_symmetry == 1
+    with pytest.raises(tl.SchemaError, match="give exactly one of 'mach' and 'speed'"):
+        tl.FlightCondition(altitude=0.0)

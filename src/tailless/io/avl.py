@@ -107,7 +107,8 @@ def parse_avl(text: str, source: str = "<avl>", base_dir: Path | None = None,
     """Parse the text of an AVL geometry file (``base_dir`` resolves AFILE names); its lengths
     times ``length_unit`` are metres; ``mass``: the aircraft's mass properties."""
     raw = text.splitlines()
-    title = next((ln.strip() for ln in raw if ln.strip()), "")
+    first = _title_line(raw)
+    title = raw[first - 1].strip() if first else ""
     lines = _tokenize(raw, source)
     if not title:
         raise FileFormatError(f"{source}: empty file")
@@ -161,13 +162,16 @@ def _warn_components(surfaces: list[_RawSurface], source: str) -> None:
                       "its wake: put them in one COMPONENT to compare", stacklevel=3)
 
 
-def _first_nonblank(raw: list[str]) -> int:
-    return next((i + 1 for i, ln in enumerate(raw) if ln.strip()), 0)
+def _title_line(raw: list[str]) -> int:
+    """The title's line number (1-based; 0: none): the first line neither blank nor a comment
+    (AVL skips comment lines before its title too)."""
+    return next((i + 1 for i, ln in enumerate(raw)
+                 if strip_comment(ln, "!#%").strip()), 0)
 
 
 def _tokenize(raw: list[str], source: str) -> list[_Line]:
     out = []
-    first = _first_nonblank(raw)
+    first = _title_line(raw)
     for number, line in enumerate(raw, start=1):
         if number == first:  # the title line, read whole by parse_avl
             continue

@@ -11,12 +11,13 @@ from typing import ClassVar
 
 import numpy as np
 
-from ...errors import InputError
+from ...errors import InputError, MeshError
 from ...geometry.aircraft import Aircraft
 from ...geometry.meshing import check_counts, lattice_size
-from ...geometry.spacing import is_count
+from ...geometry.spacing import MAX_SPANWISE, is_count
 from ..base import SolverOptions, option
 
+SPAN_TRIES = 16     # spanwise counts tried up from one the sections cannot take
 MIN_CHORDWISE = 6   # panels per side: room for the hinge lines of a control-rich station
 DENSE_COPIES = 6    # N x N float64 arrays alive at the peak of a derivative set or trim (the base's
                     # influence matrices and LU, a nearby Mach number's or deflection's matrices
@@ -78,7 +79,9 @@ def mesh_counts(aircraft: Aircraft, options: PotentialFlowOptions, per_strip: in
 
 def counts_for(aircraft: Aircraft, panels: int, per_strip: int) -> tuple[int, int]:
     """(n_chord, n_span) giving about ``panels`` elements, the chordwise count in the first
-    surface's own ratio to the spanwise one (at least MIN_CHORDWISE)."""
+    surface's own ratio to the spanwise one (at least MIN_CHORDWISE). Spanwise counts the
+    sections cannot take (AVL's surface-wide spacing putting two sections on one node: 5 strips
+    over 5 sections, where 4 and 6 do) are stepped over."""
     surf = aircraft.surfaces[0]
     ratio = surf.n_chord / surf.n_span
 
@@ -86,16 +89,23 @@ def counts_for(aircraft: Aircraft, panels: int, per_strip: int) -> tuple[int, in
         return max(MIN_CHORDWISE, int(round(ratio * n_span)))
 
     @functools.cache
-    def count(n_span: int) -> int:
-        return lattice_size(aircraft, chordwise(n_span), n_span) * per_strip
+    def count(n_span: int) -> tuple[int, int]:
+        """(the first spanwise count from n_span up that the sections take, its panels)."""
+        for n in range(n_span, n_span + SPAN_TRIES):
+            try:
+                return n, lattice_size(aircraft, chordwise(n), n) * per_strip
+            except MeshError:
+                continue
+        raise InputError("panels", panels, f"a budget the sections allow: no spanwise count "
+                         f"from {n_span} to {n_span + SPAN_TRIES - 1} reaches them all")
 
-    lo, hi = 2, 4
-    while count(hi) < panels and hi < 4096:
-        lo, hi = hi, hi * 2
+    lo, hi = 1, 2
+    while count(hi)[1] < panels and hi < MAX_SPANWISE:
+        lo, hi = hi, min(hi * 2, MAX_SPANWISE)
     while hi - lo > 1:
         mid = (lo + hi) // 2
-        lo, hi = (mid, hi) if count(mid) < panels else (lo, mid)
-    best = min((lo, hi), key=lambda n: abs(count(n) - panels))
+        lo, hi = (mid, hi) if count(mid)[1] < panels else (lo, mid)
+    best = min((count(lo), count(hi)), key=lambda c: abs(c[1] - panels))[0]
     return chordwise(best), best
 
 
