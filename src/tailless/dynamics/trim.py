@@ -8,14 +8,14 @@ alpha and one pitch command delta, allocated to controls by gains (``pitch={"ele
 "elevon_right": 1}``), by Newton iterations whose Jacobian is taken at a base solver (the
 alpha column the solver's exact sensitivity, the delta column its linearized control
 derivative, :mod:`..derivatives.compute`; central differences of full solves for a fidelity
-without them) and then updated along each step by Broyden's rule. Where the fidelity shares its factorization, each iterate is solved
-on the base's (only the rows and columns of the panels the command moves, or that shed a
-wake re-laid along the iterate's freestream, assembled anew); a new base, with its own
-assembly and factorization, is taken where an iterate's command is more than REBASE from the
-base's; a point converged on the base is solved once more on its own (the panel method's
-differs by the base's far-field branch, :mod:`tailless.aero.panel.body`), and the iteration
-goes on by solves of their own where that is not converged, so the trim is that of the
-fidelity's own solves.
+without them) and then updated along each step by Broyden's rule. Where the fidelity shares its
+factorization, each iterate is solved on the base's (only the rows and columns of the panels
+the command moves, or that shed a wake re-laid along the iterate's freestream, assembled anew);
+a new base, with its own assembly and factorization, is taken where an iterate's command is
+more than REBASE from the base's; a point converged on the base is solved once more on its own
+(the panel method's differs by the base's far-field branch, :mod:`tailless.aero.panel.body`),
+and the iteration goes on by solves of their own where that is not converged, so the trim is
+that of the fidelity's own solves.
 Thrust is taken along the flight path (it balances D + W sin gamma and adds no lift). A trim
 is reported infeasible, with the reason, when the iteration does not converge, alpha leaves
 [alpha_min, alpha_max] (the attached-flow range the potential solvers represent; 20 deg by

@@ -187,10 +187,10 @@ class ControlSurface(FrozenModel):
     ``duplicate_sign`` times the deflection (AVL SgnDup: +1 elevator, -1 aileron). ``gain``
     multiplies the commanded deflection (AVL gain). ``limits`` [rad] bound the deflection.
     Positive deflection is the working direction (docs/conventions.md): trailing edge down for
-    flaps, leading edge down for leading-edge flaps, up for spoilers, tip trailing edge down for all-moving tips;
-    "up" is the side of the normal, the x axis crossed with the root-to-tip direction, so on a fin
-    built upward "down" is +y and a flap turns its trailing edge to +y (a rudder with the usual
-    sign takes gain -1).
+    flaps, leading edge down for leading-edge flaps, up for spoilers, tip trailing edge down for
+    all-moving tips; "up" is the side of the normal, the x axis crossed with the root-to-tip
+    direction, so on a fin built upward "down" is +y and a flap turns its trailing edge to +y (a
+    rudder with the usual sign takes gain -1).
     """
 
     name: Identifier

@@ -107,9 +107,10 @@ def share_joint_rows(grids: list[np.ndarray], rests: list[np.ndarray]
     continued over a dihedral break turns about two hinge axes), as one surface would. Where
     they differ (other sections or chordwise panels), each end row becomes the flat chord from
     the common leading edge along +x (AVL's lattice, which keeps twist, camber and deflections
-    in its normals alone), whatever the two sections' twists, camber lines or deflections. Each surface's move from its own row fades linearly
-    to nothing along the span from the joint, over BLEND times its size undeflected and at
-    least FADE_CHORDS chords (at most half the surface's span); each moves along its own
+    in its normals alone), whatever the two sections' twists, camber lines or deflections.
+    Each surface's move from its own row fades linearly to nothing along the span from the
+    joint, over BLEND times its size undeflected and at least FADE_CHORDS chords (at most half
+    the surface's span); each moves along its own
     normal (its camber's height, its twist), which bends a surface where a move along its span
     would squeeze its end strip. The lattice takes its panels' normals from the surfaces' own
     grids (:class:`~tailless.geometry.mesh.LatticeSurface` ``own_grid``), so that the shared

@@ -94,7 +94,8 @@ class Report:
                  "padding:2px 6px;font-size:90%;text-align:right}caption{font-weight:bold;"
                  "text-align:left}img{max-width:100%}figcaption{font-style:italic}")
         write_atomic(
-            self.out / "index.html", f"<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>"
+            self.out / "index.html",
+            f"<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>"
             f"{html.escape(self.title)}</title><style>{style}</style></head><body>"
             f"<h1>{html.escape(self.title)}</h1>{''.join(body)}</body></html>")
 

@@ -18,9 +18,9 @@ from ..errors import InputError, TaillessError
 from ..geometry.aircraft import Aircraft, MassProperties
 from .cases import CaseId
 from .executor import check_executor, run_cases
-from .paper import (DERIVATIVE_SWEEP_DEG, EFFECTORS, SWEEP_DEG, DerivativeSet, DerivativeSweepPoint, EffectorPoint, SweepPoint,
-                    Table2Point, TrimCase, cross_check_case, derivative_conditions, study_cases,
-                    trim_case, trimmed_cases)
+from .paper import (DERIVATIVE_SWEEP_DEG, EFFECTORS, SWEEP_DEG, DerivativeSet,
+                    DerivativeSweepPoint, EffectorPoint, SweepPoint, Table2Point, TrimCase,
+                    cross_check_case, derivative_conditions, study_cases, trim_case, trimmed_cases)
 from .records import SolveRecord, TrimRecord
 from .store import ResultsStore
 
