@@ -178,12 +178,26 @@ def test_killed_study_resumes_without_recomputing(tmp_path, monkeypatch, sig):
 
 
 def _children(pid: int) -> list[int]:
-    out = subprocess.run(["ps", "--ppid", str(pid), "-o", "pid="], capture_output=True,
-                         text=True).stdout
-    return [int(v) for v in out.split()]
+    """The live processes whose parent is ``pid`` (from /proc: no ps on a minimal machine)."""
+    found = []
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        if int(fields[1]) == pid:
+            found.append(int(stat.parent.name))
+    return found
 
 
-@pytest.mark.skipif(sys.platform != "linux", reason="parent-death signal and ps --ppid: Linux")
+def _command(pid: int) -> str:
+    try:
+        return Path(f"/proc/{pid}/cmdline").read_text(errors="replace")
+    except OSError:
+        return ""
+
+
+@pytest.mark.skipif(sys.platform != "linux", reason="parent-death signal and /proc: Linux")
 @pytest.mark.parametrize("sig", [signal.SIGKILL, signal.SIGTERM])
 def test_a_killed_study_leaves_no_workers(tmp_path, sig):
     # SIGKILL (or the OOM killer) left the pool's workers computing with PPID 1; SIGTERM was
@@ -196,8 +210,7 @@ def test_a_killed_study_leaves_no_workers(tmp_path, sig):
                             stderr=subprocess.DEVNULL)
     deadline, workers = time.time() + 60, []
     while time.time() < deadline and len(workers) < 2:
-        workers = [c for c in _children(proc.pid)
-                   if "spawn_main" in Path(f"/proc/{c}/cmdline").read_text(errors="replace")]
+        workers = [c for c in _children(proc.pid) if "spawn_main" in _command(c)]
         time.sleep(0.2)
     assert len(workers) == 2
     time.sleep(6.0)        # past their imports, into their first (60 s) cases
