@@ -79,6 +79,13 @@ def _tails(rel, is_te, d, core):
 
 
 @njit(inline="always", **_OPTS)
+def _seen_from(points, i, rows, is_te, d, core):
+    """(:func:`_offsets`, :func:`_tails`) of the row points seen from points[i]."""
+    rel = _offsets(points[i, 0], points[i, 1], points[i, 2], rows)
+    return rel, _tails(rel, is_te, d, core)
+
+
+@njit(inline="always", **_OPTS)
 def _horseshoe(rel, tail, qa, qb, core):
     """Unit horseshoe: in along the tail of row point qa, bound qa -> qb, out along qb's."""
     u, v, w = _segment(rel, qa, qb, core)
@@ -92,10 +99,8 @@ def horseshoe_normalwash(points, normals, rows, is_te, at_a, at_b, d, core):
     m, n = points.shape[0], at_a.shape[0]
     out = np.empty((m, n))
     for i in prange(m):
-        px, py, pz = points[i, 0], points[i, 1], points[i, 2]
         nx, ny, nz = normals[i, 0], normals[i, 1], normals[i, 2]
-        rel = _offsets(px, py, pz, rows)
-        tail = _tails(rel, is_te, d, core)
+        rel, tail = _seen_from(points, i, rows, is_te, d, core)
         for j in range(n):
             u, v, w = _horseshoe(rel, tail, at_a[j], at_b[j], core)
             out[i, j] = u * nx + v * ny + w * nz
@@ -110,10 +115,8 @@ def horseshoe_normalwash_pairs(points, normals, rows, is_te, at_a, at_b, d, core
     even = np.empty((m, h))
     odd = np.empty((m, h))
     for i in prange(m):
-        px, py, pz = points[i, 0], points[i, 1], points[i, 2]
         nx, ny, nz = normals[i, 0], normals[i, 1], normals[i, 2]
-        rel = _offsets(px, py, pz, rows)
-        tail = _tails(rel, is_te, d, core)
+        rel, tail = _seen_from(points, i, rows, is_te, d, core)
         for k in range(h):
             u, v, w = _horseshoe(rel, tail, at_a[right[k]], at_b[right[k]], core)
             wr = u * nx + v * ny + w * nz
@@ -129,9 +132,7 @@ def horseshoe_velocity_matrix(points, rows, is_te, at_a, at_b, d, core):
     m, n = points.shape[0], at_a.shape[0]
     out = np.empty((3, m, n))
     for i in prange(m):
-        px, py, pz = points[i, 0], points[i, 1], points[i, 2]
-        rel = _offsets(px, py, pz, rows)
-        tail = _tails(rel, is_te, d, core)
+        rel, tail = _seen_from(points, i, rows, is_te, d, core)
         for j in range(n):
             u, v, w = _horseshoe(rel, tail, at_a[j], at_b[j], core)
             out[0, i, j], out[1, i, j], out[2, i, j] = u, v, w
@@ -146,9 +147,7 @@ def horseshoe_velocity_pairs(points, rows, is_te, at_a, at_b, d, core, right, le
     even = np.empty((3, m, h))
     odd = np.empty((3, m, h))
     for i in prange(m):
-        px, py, pz = points[i, 0], points[i, 1], points[i, 2]
-        rel = _offsets(px, py, pz, rows)
-        tail = _tails(rel, is_te, d, core)
+        rel, tail = _seen_from(points, i, rows, is_te, d, core)
         for k in range(h):
             ur, vr, wr = _horseshoe(rel, tail, at_a[right[k]], at_b[right[k]],
                                     core)
@@ -164,9 +163,7 @@ def horseshoe_velocity(points, rows, is_te, at_a, at_b, d, gamma, core):
     m, n = points.shape[0], at_a.shape[0]
     out = np.zeros((m, 3))
     for i in prange(m):
-        px, py, pz = points[i, 0], points[i, 1], points[i, 2]
-        rel = _offsets(px, py, pz, rows)
-        tail = _tails(rel, is_te, d, core)
+        rel, tail = _seen_from(points, i, rows, is_te, d, core)
         su = sv = sw = 0.0
         for j in range(n):
             u, v, w = _horseshoe(rel, tail, at_a[j], at_b[j], core)
