@@ -221,9 +221,7 @@ def mesh(aircraft: AircraftOption = "ice101",
     """Build the closed panel mesh (and the vortex lattice) of an aircraft; print reference
     values and mesh statistics; optionally write it for ParaView and as a picture."""
     def body():
-        if picture is not None:
-            from .report.render import check_picture_path
-            check_picture_path(picture)
+        _check_picture(picture)
         ac = load(aircraft)
         deflections = parse_deflections(deflect)
         m = panel_mesh(ac, n_chord, n_span, deflections)
@@ -256,6 +254,13 @@ def _print_report(report: dict) -> None:
     console.print(f"vortex lattice: {report['lattice panels']} panels")
     for path in report.get("written", []):
         console.print(f"wrote {path}")
+
+
+def _check_picture(picture: Path | None) -> None:
+    """Refuse a --picture that does not name a .png, before any work."""
+    if picture is not None:
+        from .report.render import check_picture_path
+        check_picture_path(picture)
 
 
 DEFAULT_MACH = 0.3
@@ -303,9 +308,7 @@ def solve(aircraft: AircraftOption = "ice101",
         if (out is not None or picture is not None) and fidelity != "panel":
             raise typer.BadParameter("surface output needs --fidelity panel",
                                      param_hint="--out/--picture")
-        if picture is not None:
-            from .report.render import check_picture_path
-            check_picture_path(picture)
+        _check_picture(picture)
         ac = load(aircraft)
         cond = condition_from_options(mach, speed, alpha, beta, p, q, r, altitude, density,
                                       temperature, parse_deflections(deflect))

@@ -26,7 +26,7 @@ MAX_MASS = 1e15      # kg and kg m^2
 Coordinate = Annotated[float, Field(ge=-MAX_LENGTH, le=MAX_LENGTH)]
 Vector3 = tuple[Coordinate, Coordinate, Coordinate]
 Length = Annotated[float, Field(gt=0, le=MAX_LENGTH)]
-Positive = Annotated[float, Field(gt=0, le=MAX_MASS)]
+MassValue = Annotated[float, Field(gt=0, le=MAX_MASS)]   # kg, or kg m^2
 NonNegative = Annotated[float, Field(ge=0)]
 Identifier = Annotated[str, Field(pattern=r"^[A-Za-z_][A-Za-z0-9_\-]*$")]
 
@@ -46,10 +46,10 @@ class MassProperties(FrozenModel):
     and the c.g. position [m] in the geometry frame. Ixz is the product of inertia
     integral(x z dm) in body axes, positive when the inertia principal axis is nose-down."""
 
-    mass: Positive
-    Ixx: Positive
-    Iyy: Positive
-    Izz: Positive
+    mass: MassValue
+    Ixx: MassValue
+    Iyy: MassValue
+    Izz: MassValue
     Ixz: Annotated[float, Field(ge=-MAX_MASS, le=MAX_MASS)] = 0.0
     cg: Vector3 = (0.0, 0.0, 0.0)
 

@@ -110,12 +110,12 @@ def share_joint_rows(grids: list[np.ndarray], rests: list[np.ndarray]
     in its normals alone), whatever the two sections' twists, camber lines or deflections.
     Each surface's move from its own row fades linearly to nothing along the span from the
     joint, over BLEND times its size undeflected and at least FADE_CHORDS chords (at most half
-    the surface's span); each moves along its own
-    normal (its camber's height, its twist), which bends a surface where a move along its span
-    would squeeze its end strip. The lattice takes its panels' normals from the surfaces' own
-    grids (:class:`~tailless.geometry.mesh.LatticeSurface` ``own_grid``), so that the shared
-    rows move the vortices, not the flow-tangency condition: returned are the shared grids and
-    the surfaces' own (equal sections' means in, the flat chords not).
+    the surface's span); each moves along its own normal (its camber's height, its twist),
+    which bends a surface where a move along its span would squeeze its end strip. The lattice
+    takes its panels' normals from the surfaces' own grids
+    (:class:`~tailless.geometry.mesh.LatticeSurface` ``own_grid``), so that the shared rows
+    move the vortices, not the flow-tangency condition: returned are the shared grids and the
+    surfaces' own (equal sections' means in, the flat chords not).
     A twisted, reflexed wing tip beside a flat winglet root parts by 4 mm, more than the 2 mm of
     a cosine-spaced tip strip: their mean in the end rows alone turned that strip on edge (a
     Zagi-style wing: CL_alpha 0.16 against AVL's 4.38 /rad), and the mean faded into both moved

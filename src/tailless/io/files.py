@@ -87,7 +87,7 @@ def save_aircraft(aircraft: Aircraft, path: str | Path) -> Path:
 
 
 MAX_NODES = 100_000   # values in an aircraft file, counted through YAML's aliases (the ICE 101's
-MAX_DEPTH = 32        # file: 1,900 values, 7 levels); a 350-byte alias bomb holds 10^9
+MAX_DEPTH = 32        # file: 234 values, 6 levels); a 350-byte alias bomb holds 9^7 = 4.8e6
 
 
 def _parse(text: str, kind: str, path: Path):

@@ -13,7 +13,7 @@ from pathlib import Path
 from ..errors import FileFormatError
 
 MAX_BYTES = 16 * 2**20   # 16 MiB: aircraft, AVL and airfoil files are kilobytes (the ICE 101's
-                         # AVL export 9 kB; a 1,000-point airfoil 30 kB)
+                         # YAML 2.8 kB, its AVL export 4.3 kB; a 1,000-point airfoil 18 kB)
 
 
 def read_text(path: str | Path, what: str = "") -> str:

@@ -116,12 +116,13 @@ def _share_cores(workers: int) -> None:
     parent = os.getppid()
     try:   # Linux: the kernel signals the worker when its parent dies
         import ctypes
-        ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGKILL)   # PR_SET_PDEATHSIG
+        signalled = ctypes.CDLL("libc.so.6").prctl(1, signal.SIGKILL) == 0  # PR_SET_PDEATHSIG
     except (OSError, AttributeError):
-        pass
+        signalled = False
     if os.getppid() != parent:   # died before the signal was asked for
         os._exit(1)
-    threading.Thread(target=_exit_with, args=(parent,), daemon=True).start()
+    if not signalled:
+        threading.Thread(target=_exit_with, args=(parent,), daemon=True).start()
 
 
 def _exit_with(parent: int) -> None:

@@ -17,12 +17,11 @@ rates included); compressibility by Goethert's rule (:mod:`..potential.compressi
 Forces by pressure integration; induced drag from the Trefftz plane of the wake.
 
 The wake's lift (the span loading's CL) is a check on the pressure-integrated one, which a mesh
-too coarse for the flow gets wrong first (the ICE 101 with 6 x 6 panels a side: -12 %; 20 x
-30: -0.4 %): a result whose two lifts differ by more than LIFT_GAP
-(:mod:`..potential.lift_check`), beyond the linear wake's
-own 1 - cos(alpha), carries a ``lift_gap`` warning in its diagnostics, as does one whose
-prescribed wake passes through another surface (``wake_crossing``) or whose components
-overlap (``overlap``; :mod:`.checks`).
+too coarse for the flow gets wrong first (the ICE 101 with 6 x 6 panels a side: -12 %; 20 x 30:
+-0.4 %): a result whose two lifts differ by more than LIFT_GAP (:mod:`..potential.lift_check`),
+beyond the linear wake's own 1 - cos(alpha), carries a ``lift_gap`` warning in its diagnostics,
+as does one whose prescribed wake passes through another surface (``wake_crossing``) or whose
+components overlap (``overlap``; :mod:`.checks`).
 
 Convergence: lift, moment and rate derivatives converge at first order in the chordwise panel
 count (``benchmarks/panel_convergence.py``: AR-20 wing, 4 % section, Cm_q about c/4 -0.726 /

@@ -14,10 +14,11 @@ from ..diagnostics import SolverWarning
 ALPHA_LIMIT_DEG = 30.0   # |alpha|, |beta| beyond which potential flow's attached-flow answer
                          # is warned of (chosen here: the paper's sweep ends at 30 deg; a delta's
                          # leading-edge vortex bursts near 30-40 deg, Polhamus TN D-3767)
-MACH_LIMIT = 0.7         # Prandtl-Glauert's (Goethert's) linear compressibility: beyond, shocks
-                         # on a thin wing (critical Mach ~0.7-0.8) that the solvers do not have
-AREA_TOLERANCE = 0.4     # |planform area / reference area - 1| warned of (a wing with a tail or
-                         # canard stays within 1.3; a zero root chord halves the area)
+MACH_LIMIT = 0.7         # Prandtl-Glauert's (Goethert's) linear compressibility, reasonable to
+                         # about M 0.7 for thin sections (Anderson, Fundamentals of Aerodynamics,
+                         # sec. 11.4); beyond, shocks that the solvers do not have
+AREA_TOLERANCE = 0.4     # |planform area / reference area - 1| warned of (chosen here; a zero
+                         # root chord halves the area, and a fin adds no planform)
 
 
 def condition_warnings(condition: FlightCondition) -> list[SolverWarning]:
