@@ -177,6 +177,21 @@ def test_killed_study_resumes_without_recomputing(tmp_path, monkeypatch, sig):
     assert strip(results) == strip(fresh)
 
 
+LONG_CASES = """
+import signal, sys
+import tailless as tl, tailless.cli as cli
+from tailless.study.cases import Case
+from tailless.study.executor import run_cases
+from tailless.study.paper import SweepPoint
+from tailless.study.store import ResultsStore
+from tests.test_study import DATA
+signal.signal(signal.SIGTERM, cli._interrupt)
+cases = [Case.make(SweepPoint(a), "solve", tl.FlightCondition(mach=0.3, alpha=tl.deg(a),
+                   altitude=0.0), "vlm", {"n_chord": 60, "n_span": 80}) for a in range(4)]
+run_cases(DATA, cases, ResultsStore(sys.argv[1]), workers=2, show_progress=False)
+"""
+
+
 def _children(pid: int) -> list[int]:
     """The live processes whose parent is ``pid`` (from /proc: no ps on a minimal machine)."""
     found = []
@@ -201,11 +216,11 @@ def _command(pid: int) -> str:
 @pytest.mark.parametrize("sig", [signal.SIGKILL, signal.SIGTERM])
 def test_a_killed_study_leaves_no_workers(tmp_path, sig):
     # SIGKILL (or the OOM killer) left the pool's workers computing with PPID 1; SIGTERM was
-    # not handled. Now workers end with their parent, and SIGTERM is Ctrl-C
-    script = SCRIPT.replace("workers=1", "workers=2").replace("sleep(0.4)", "sleep(60)")
-    proc = subprocess.Popen([sys.executable, "-c", "import signal, tailless.cli as c; "
-                             "signal.signal(signal.SIGTERM, c._interrupt)\n" + script,
-                             str(tmp_path / "r.sqlite")], cwd=Path(__file__).parents[1],
+    # not handled. Now workers end with their parent, and SIGTERM is Ctrl-C. The cases are
+    # lattice solves of 9,600 vortices (tens of seconds each on this machine), so a worker
+    # still alive 10 s after its parent is one left computing
+    proc = subprocess.Popen([sys.executable, "-c", LONG_CASES, str(tmp_path / "r.sqlite")],
+                            cwd=Path(__file__).parents[1],
                             env={**os.environ, "PYTHONPATH": str(Path(__file__).parents[1])},
                             stderr=subprocess.DEVNULL)
     deadline, workers = time.time() + 60, []
