@@ -16,6 +16,7 @@ from . import compiled, reference
 _BACKEND = {"name": "numba"}
 CORE = 1e-10     # m: vortex-line core below which a point gets no velocity
 FAR_FIELD = 6.0  # panel diameters beyond which a panel acts as a point source/doublet
+STRAIGHT = 1e-12  # a line's node is a bend where its segments' sine exceeds this
 
 
 @contextmanager
@@ -39,58 +40,51 @@ def horseshoe_normalwash(points, normals, legs, d) -> np.ndarray:
     """(M, N) normal velocity at points of unit horseshoes whose legs follow the lattice's
     chordwise lines and then d: ``legs`` = (rows (K, 3), is_te (K,), at_a (N,), at_b (N,)),
     bound from rows[at_a] to rows[at_b] (:func:`.reference.horseshoe_velocity`)."""
-    rows, is_te, at_a, at_b = _legs(legs)
     if _BACKEND["name"] == "numpy":
-        v = reference.horseshoe_velocity(_f(points), rows, is_te, at_a, at_b, _f(d), CORE)
-        return np.einsum("mnk,mk->mn", v, normals)
-    return compiled.horseshoe_normalwash(_f(points), _f(normals), rows, is_te, at_a, at_b,
-                                         _f(d), CORE)
+        return np.einsum("mnk,mk->mn", _reference_horseshoes(points, legs, d), normals)
+    return compiled.horseshoe_normalwash(_f(points), _f(normals), *_runs(legs), _f(d), CORE)
 
 
 def horseshoe_velocity(points, legs, d, gamma) -> np.ndarray:
     """(M, 3) velocity at points of horseshoes (as :func:`horseshoe_normalwash`) with
     circulations gamma (N,)."""
-    rows, is_te, at_a, at_b = _legs(legs)
     if _BACKEND["name"] == "numpy":
-        v = reference.horseshoe_velocity(_f(points), rows, is_te, at_a, at_b, _f(d), CORE)
-        return np.einsum("mnk,n->mk", v, gamma)
-    return compiled.horseshoe_velocity(_f(points), rows, is_te, at_a, at_b, _f(d), _f(gamma),
-                                       CORE)
+        return np.einsum("mnk,n->mk", _reference_horseshoes(points, legs, d), gamma)
+    return compiled.horseshoe_velocity(_f(points), *_runs(legs), _f(d), _f(gamma), CORE)
 
 
 def horseshoe_normalwash_pairs(points, normals, legs, d, right, left):
     """(M, H) twice: the normalwash at points of the horseshoes ``right`` (H,) plus and minus
     that of their mirror images ``left`` (H,) (:mod:`tailless.aero.potential.symmetry`)."""
-    rows, is_te, at_a, at_b = _legs(legs)
     right, left = _ints(right), _ints(left)
     if _BACKEND["name"] == "numpy":
-        v = reference.horseshoe_velocity(_f(points), rows, is_te, at_a, at_b, _f(d), CORE)
-        wash = np.einsum("mnk,mk->mn", v, normals)
+        wash = np.einsum("mnk,mk->mn", _reference_horseshoes(points, legs, d), normals)
         return wash[:, right] + wash[:, left], wash[:, right] - wash[:, left]
-    return compiled.horseshoe_normalwash_pairs(_f(points), _f(normals), rows, is_te, at_a,
-                                               at_b, _f(d), CORE, right, left)
+    return compiled.horseshoe_normalwash_pairs(_f(points), _f(normals), *_runs(legs), _f(d),
+                                               CORE, right, left)
 
 
 def horseshoe_velocity_matrix(points, legs, d) -> np.ndarray:
     """(3, M, N): the velocity components at points of unit horseshoes."""
-    rows, is_te, at_a, at_b = _legs(legs)
     if _BACKEND["name"] == "numpy":
-        return np.moveaxis(reference.horseshoe_velocity(_f(points), rows, is_te, at_a, at_b,
-                                                        _f(d), CORE), 2, 0).copy()
-    return compiled.horseshoe_velocity_matrix(_f(points), rows, is_te, at_a, at_b, _f(d), CORE)
+        return np.moveaxis(_reference_horseshoes(points, legs, d), 2, 0).copy()
+    return compiled.horseshoe_velocity_matrix(_f(points), *_runs(legs), _f(d), CORE)
 
 
 def horseshoe_velocity_pairs(points, legs, d, right, left):
     """(3, M, H) twice: the velocity at points of the horseshoes ``right`` plus and minus that
     of their mirror images ``left``."""
-    rows, is_te, at_a, at_b = _legs(legs)
     right, left = _ints(right), _ints(left)
     if _BACKEND["name"] == "numpy":
-        v = np.moveaxis(reference.horseshoe_velocity(_f(points), rows, is_te, at_a, at_b,
-                                                     _f(d), CORE), 2, 0)
+        v = np.moveaxis(_reference_horseshoes(points, legs, d), 2, 0)
         return v[..., right] + v[..., left], v[..., right] - v[..., left]
-    return compiled.horseshoe_velocity_pairs(_f(points), rows, is_te, at_a, at_b, _f(d), CORE,
-                                             right, left)
+    return compiled.horseshoe_velocity_pairs(_f(points), *_runs(legs), _f(d), CORE, right,
+                                             left)
+
+
+def _reference_horseshoes(points, legs, d) -> np.ndarray:
+    """(M, N, 3): the plain-numpy velocity of unit horseshoes, every segment of every leg."""
+    return reference.horseshoe_velocity(_f(points), *_legs(legs), _f(d), CORE)
 
 
 def _ints(x):
@@ -102,6 +96,27 @@ def _legs(legs):
     return (_f(rows), np.ascontiguousarray(is_te, dtype=np.bool_),
             np.ascontiguousarray(at_a, dtype=np.int64),
             np.ascontiguousarray(at_b, dtype=np.int64))
+
+
+def _runs(legs):
+    """The compiled kernels' legs: (rows, is_te, after, order, at_a, at_b), where ``after[q]``
+    is the next bend of row point q's line (or its trailing edge) and ``order`` the points
+    whose tails are needed (the bound vortices' ends and the bends). A straight run of a line
+    is one segment: the Biot-Savart velocity of collinear segments a-b and b-c is that of a-c,
+    so a flat lattice's legs cost one segment each instead of one per chordwise node."""
+    rows, is_te, at_a, at_b = _legs(legs)
+    step = np.diff(rows, axis=0)
+    turn = np.linalg.norm(np.cross(step[:-1], step[1:]), axis=1)
+    size = np.linalg.norm(step[:-1], axis=1) * np.linalg.norm(step[1:], axis=1)
+    bend = np.zeros(len(rows), dtype=bool)
+    bend[1:-1] = (turn > STRAIGHT * size) & ~is_te[:-2]   # not across the end of a line
+    bend |= is_te
+    knots = np.flatnonzero(bend)
+    after = knots[np.minimum(np.searchsorted(knots, np.arange(len(rows)), side="right"),
+                             len(knots) - 1)]
+    needed = bend.copy()
+    needed[at_a] = needed[at_b] = True
+    return rows, is_te, after, np.flatnonzero(needed), at_a, at_b
 
 
 def _branch(points, corners, is_triangle, branch, centroid, diam):

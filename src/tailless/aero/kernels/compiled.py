@@ -49,40 +49,31 @@ def _semi_infinite(rel, a, dx, dy, dz, core):
 
 
 @njit(inline="always", **_OPTS)
-def _offsets(px, py, pz, rows):
-    """(K, 4): the point minus each row point, and its length (each once per point)."""
+def _seen_from(points, i, rows, is_te, after, order, d, core):
+    """The row points seen from points[i]: (K, 4) offsets (point minus row point) and their
+    lengths, and (K, 3) the velocity of each row point's tail (the segments along its row to
+    the trailing edge, then the semi-infinite line along d), both for the points ``order``
+    only (ascending), each tail one straight segment to the next bend ``after[q]``."""
+    px, py, pz = points[i, 0], points[i, 1], points[i, 2]
     k = rows.shape[0]
     rel = np.empty((k, 4))
-    for q in range(k):
+    for q in order:
         x, y, z = px - rows[q, 0], py - rows[q, 1], pz - rows[q, 2]
         rel[q, 0], rel[q, 1], rel[q, 2] = x, y, z
         rel[q, 3] = math.sqrt(x * x + y * y + z * z)
-    return rel
-
-
-@njit(inline="always", **_OPTS)
-def _tails(rel, is_te, d, core):
-    """(K, 3) velocity of each row point's tail: the segments along its row to the trailing
-    edge, then the semi-infinite line along d."""
-    k = rel.shape[0]
     tail = np.empty((k, 3))
-    for q in range(k - 1, -1, -1):
+    for t in range(order.shape[0] - 1, -1, -1):
+        q = order[t]
         if is_te[q]:
             u, v, w = _semi_infinite(rel, q, d[0], d[1], d[2], core)
             tail[q, 0], tail[q, 1], tail[q, 2] = u, v, w
         else:
-            u, v, w = _segment(rel, q, q + 1, core)
-            tail[q, 0] = u + tail[q + 1, 0]
-            tail[q, 1] = v + tail[q + 1, 1]
-            tail[q, 2] = w + tail[q + 1, 2]
-    return tail
-
-
-@njit(inline="always", **_OPTS)
-def _seen_from(points, i, rows, is_te, d, core):
-    """(:func:`_offsets`, :func:`_tails`) of the row points seen from points[i]."""
-    rel = _offsets(points[i, 0], points[i, 1], points[i, 2], rows)
-    return rel, _tails(rel, is_te, d, core)
+            e = after[q]
+            u, v, w = _segment(rel, q, e, core)
+            tail[q, 0] = u + tail[e, 0]
+            tail[q, 1] = v + tail[e, 1]
+            tail[q, 2] = w + tail[e, 2]
+    return rel, tail
 
 
 @njit(inline="always", **_OPTS)
@@ -94,13 +85,13 @@ def _horseshoe(rel, tail, qa, qb, core):
 
 
 @njit(parallel=True, **_OPTS)
-def horseshoe_normalwash(points, normals, rows, is_te, at_a, at_b, d, core):
+def horseshoe_normalwash(points, normals, rows, is_te, after, order, at_a, at_b, d, core):
     """(M, N): normal velocity at points (along normals) of unit horseshoes (:mod:`.reference`)."""
     m, n = points.shape[0], at_a.shape[0]
     out = np.empty((m, n))
     for i in prange(m):
         nx, ny, nz = normals[i, 0], normals[i, 1], normals[i, 2]
-        rel, tail = _seen_from(points, i, rows, is_te, d, core)
+        rel, tail = _seen_from(points, i, rows, is_te, after, order, d, core)
         for j in range(n):
             u, v, w = _horseshoe(rel, tail, at_a[j], at_b[j], core)
             out[i, j] = u * nx + v * ny + w * nz
@@ -108,7 +99,8 @@ def horseshoe_normalwash(points, normals, rows, is_te, at_a, at_b, d, core):
 
 
 @njit(parallel=True, **_OPTS)
-def horseshoe_normalwash_pairs(points, normals, rows, is_te, at_a, at_b, d, core, right, left):
+def horseshoe_normalwash_pairs(points, normals, rows, is_te, after, order, at_a, at_b, d, core,
+                               right, left):
     """(M, H) twice: the normalwash at points of horseshoe right[k] plus and minus that of its
     mirror image left[k]."""
     m, h = points.shape[0], right.shape[0]
@@ -116,7 +108,7 @@ def horseshoe_normalwash_pairs(points, normals, rows, is_te, at_a, at_b, d, core
     odd = np.empty((m, h))
     for i in prange(m):
         nx, ny, nz = normals[i, 0], normals[i, 1], normals[i, 2]
-        rel, tail = _seen_from(points, i, rows, is_te, d, core)
+        rel, tail = _seen_from(points, i, rows, is_te, after, order, d, core)
         for k in range(h):
             u, v, w = _horseshoe(rel, tail, at_a[right[k]], at_b[right[k]], core)
             wr = u * nx + v * ny + w * nz
@@ -127,12 +119,12 @@ def horseshoe_normalwash_pairs(points, normals, rows, is_te, at_a, at_b, d, core
 
 
 @njit(parallel=True, **_OPTS)
-def horseshoe_velocity_matrix(points, rows, is_te, at_a, at_b, d, core):
+def horseshoe_velocity_matrix(points, rows, is_te, after, order, at_a, at_b, d, core):
     """(3, M, N): the velocity components at points of unit horseshoes."""
     m, n = points.shape[0], at_a.shape[0]
     out = np.empty((3, m, n))
     for i in prange(m):
-        rel, tail = _seen_from(points, i, rows, is_te, d, core)
+        rel, tail = _seen_from(points, i, rows, is_te, after, order, d, core)
         for j in range(n):
             u, v, w = _horseshoe(rel, tail, at_a[j], at_b[j], core)
             out[0, i, j], out[1, i, j], out[2, i, j] = u, v, w
@@ -140,14 +132,15 @@ def horseshoe_velocity_matrix(points, rows, is_te, at_a, at_b, d, core):
 
 
 @njit(parallel=True, **_OPTS)
-def horseshoe_velocity_pairs(points, rows, is_te, at_a, at_b, d, core, right, left):
+def horseshoe_velocity_pairs(points, rows, is_te, after, order, at_a, at_b, d, core, right,
+                             left):
     """(3, M, H) twice: the velocity at points of horseshoe right[k] plus and minus that of its
     mirror image left[k]."""
     m, h = points.shape[0], right.shape[0]
     even = np.empty((3, m, h))
     odd = np.empty((3, m, h))
     for i in prange(m):
-        rel, tail = _seen_from(points, i, rows, is_te, d, core)
+        rel, tail = _seen_from(points, i, rows, is_te, after, order, d, core)
         for k in range(h):
             ur, vr, wr = _horseshoe(rel, tail, at_a[right[k]], at_b[right[k]],
                                     core)
@@ -158,12 +151,12 @@ def horseshoe_velocity_pairs(points, rows, is_te, at_a, at_b, d, core, right, le
 
 
 @njit(parallel=True, **_OPTS)
-def horseshoe_velocity(points, rows, is_te, at_a, at_b, d, gamma, core):
+def horseshoe_velocity(points, rows, is_te, after, order, at_a, at_b, d, gamma, core):
     """(M, 3): velocity at points of horseshoes with circulations gamma (N,)."""
     m, n = points.shape[0], at_a.shape[0]
     out = np.zeros((m, 3))
     for i in prange(m):
-        rel, tail = _seen_from(points, i, rows, is_te, d, core)
+        rel, tail = _seen_from(points, i, rows, is_te, after, order, d, core)
         su = sv = sw = 0.0
         for j in range(n):
             u, v, w = _horseshoe(rel, tail, at_a[j], at_b[j], core)
