@@ -477,3 +477,16 @@ def test_ground_images_are_the_mirrored_aircraft():
     assert np.abs(a.surface["cp"] - b.surface["cp"][real]).max() < 1e-8   # measured 7.5e-10
     assert a.CDi == pytest.approx(b.CDi / 2, rel=1e-6)
     assert a.CL > 0.3 and abs(b.CZ) < 1e-10
+
+def test_ice101_tips_carry_no_cp_spikes(ice):
+    # the ICE 101 at the paper's trim (M 0.3, alpha 3.76 deg), 3,120 panels: its flat tip caps
+    # had a 2e-7 m^2 triangle at the sharp trailing edge with Cp -29,013 (the tip strip's
+    # potential jump over 0.2 mm) and quads of -1,454 and -286 beside it. Pinched where thinner
+    # than the tip strip is wide, the lowest Cp is -5.7 (the tip strip's trailing-edge panel,
+    # at the corner of tip and trailing edge); the highest stays the nose's 0.300, the surface
+    # gradient not reaching across the folds (across them it gave 0.73 at the tip)
+    res = tl.solve(ice, tl.FlightCondition(mach=0.3, alpha=math.radians(3.76), altitude=0.0),
+                   "panel", panels=3000)
+    cp = res.surface["cp"]
+    assert res.settings["panels"] == 3120 and len(res.mesh.folds) > 0
+    assert cp.min() > -10.0 and cp.max() < 0.35

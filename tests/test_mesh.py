@@ -134,15 +134,24 @@ def test_check_catches_degenerate_and_warped_panels():
         SurfaceMesh(nodes, m.panels, m.component, m.component_names).check()
 
 
-def test_fine_mesh_of_a_thin_section_passes_the_check(rect_factory):
-    # 128 cosine-spaced panels a side on a 4 % section: the tip caps' trailing-edge triangles
-    # are about 1e-9 m^2 (1e-10 of the wing's size squared, which an absolute threshold called
-    # degenerate) but well shaped: area over longest edge squared about 0.05
-    mesh = tl.panel_mesh(rect_factory(semispan=3.0, airfoil="0004", n_chord=128, n_span=4))
-    c = mesh.corners
-    edge = np.linalg.norm(c - np.roll(c, -1, axis=1), axis=2).max(axis=1)
-    small = np.argmin(mesh.areas)
-    assert mesh.areas[small] < 1e-8 and mesh.areas[small] / edge[small] ** 2 > 1e-3
+def test_thin_tips_close_by_pinching_not_by_slivers(rect_factory):
+    # 128 cosine-spaced panels a side on a 4 % section: a flat tip cap's panels at the
+    # trailing edge were 1e-9 m^2 triangles 1e-4 m high. A tip station thinner than the strip
+    # beside it is pinched to its mean line (geometry/meshing.py pinched_ends): on 4 strips a
+    # half span (0.75 m wide) the whole tip, on 40 cosine strips the cap keeps its middle,
+    # every panel of it at least as high as the tip strip is wide; the upper and lower panels
+    # meeting on a pinched edge are the mesh's folds
+    coarse = tl.panel_mesh(rect_factory(semispan=3.0, airfoil="0004", n_chord=128, n_span=4))
+    caps = np.abs(coarse.normals[:, 1]) > 0.9
+    assert not caps.any() and coarse.n_triangles == 0 and len(coarse.folds) == 2 * 128
+    for a, b in coarse.folds:       # each pair shares its tip edge (and the trailing edge)
+        assert len(set(coarse.panels[a]) & set(coarse.panels[b]) - {-1}) >= 2
+    fine = tl.panel_mesh(rect_factory(semispan=3.0, airfoil="0004", n_chord=128, n_span=40))
+    caps = np.flatnonzero(np.abs(fine.normals[:, 1]) > 0.9)
+    y = np.unique(np.round(fine.nodes[:, 1], 9))
+    width = y[-1] - y[-2]
+    assert len(caps) > 100 and 0 < len(fine.folds) < 2 * 128
+    assert np.ptp(fine.corners[caps, :, 2], axis=1).min() >= width * (1 - 1e-9)
 
 
 def test_zero_thickness_needs_vlm(rect_factory):

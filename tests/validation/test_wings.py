@@ -176,10 +176,11 @@ def test_roll_side_force_off_the_tip_caps_is_the_lattices_suction():
     # its flat tip caps the panel method's pressures give the first, as the lattice's bound
     # vortices do (reference: the lattice without its legs' forces, AVL 3.40's default, itself
     # tested against AVL). Measured, 45-deg swept wing, AR 4, 4 % section, 24 x 24, body
-    # axes: CY_p 0.1047 / 0.1126, Cn_p -0.0367 / -0.0405 (panels off the caps / lattice);
-    # 0.1039 / -0.0369 at 24 x 48 and 0.1031 / -0.0366 at 24 x 96 uniform. The caps' share is
-    # not converged (CY_p 0.221 / 0.195 at 24 / 48 cosine strips, 0.784 / 0.254 at 24 / 96
-    # uniform; benchmarks/RESULTS.md), nor is the lattice's legs' stand-in for it (+0.079).
+    # axes: CY_p 0.1076 / 0.1126, Cn_p -0.0382 / -0.0405 (panels off the caps / lattice);
+    # 0.1046 / -0.0374 at 24 x 48. The caps' share is not converged (CY_p 0.136 / 0.186 at
+    # 24 / 48 cosine strips; the caps pinched where thinner than the tip strip is wide, 0.221 /
+    # 0.195 as flat caps to the trailing edge), nor is the lattice's legs' stand-in for it
+    # (+0.079).
     cond = tl.FlightCondition(speed=10.0, alpha=math.radians(4.0), altitude=0.0)
     wing = swept_wing(45.0, "0004", n_chord=24, n_span=24)
     b, area = wing.reference.span, wing.reference.area

@@ -29,12 +29,14 @@ FADE_CHORDS = 0.25  # distance they move undeflected, and over this many chords 
 class Part:
     """One closed piece of the panel mesh: rings (M, 2N, 3) of nodes per span station
     (trailing edge, lower surface to the leading edge, upper surface back), the same
-    undeflected, and N, the leading edge's index in a ring."""
+    undeflected, N, the leading edge's index in a ring, and whether its first and last rings
+    are free tips (not a surface's root, where it may stand on another)."""
 
     name: str
     rings: np.ndarray
     rest: np.ndarray
     n: int
+    tips: tuple[bool, bool] = (True, True)
 
 
 def join_end_to_end(parts: list[Part]) -> list[Part]:
@@ -94,7 +96,8 @@ def _continued(a: Part, b: Part) -> Part | None:
             one, two = a.rings[::step_a], b.rings[::step_b]
             seam = 0.5 * (one[-1] + two[0])
             return Part(f"{a.name}+{b.name}", np.concatenate([one[:-1], seam[None], two[1:]]),
-                         np.concatenate([first, second[1:]]), a.n)
+                        np.concatenate([first, second[1:]]), a.n,
+                        (a.tips[::step_a][0], b.tips[::step_b][-1]))
     return None
 
 

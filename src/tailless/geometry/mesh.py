@@ -41,7 +41,10 @@ class SurfaceMesh:
     nodes: (n, 3) [m]; panels: (N, 4) node indices counter-clockwise seen from outside (normals
     outward), the fourth index -1 for a triangle; component: (N,) index into
     ``component_names`` (each component is closed on its own); wake_edges: trailing edges with
-    their upper and lower panels; separation_edges: optional leading-edge separation edges.
+    their upper and lower panels; separation_edges: optional leading-edge separation edges;
+    folds: (F, 2) the panel pairs that meet back to back on an edge where an open end was
+    closed by pinching (:func:`~tailless.geometry.meshing.pinched_ends`), as the upper and
+    lower panels at a trailing edge do.
     """
 
     nodes: np.ndarray
@@ -50,6 +53,7 @@ class SurfaceMesh:
     component_names: tuple[str, ...]
     wake_edges: EdgeSet = field(default_factory=EdgeSet.empty)
     separation_edges: EdgeSet = field(default_factory=EdgeSet.empty)
+    folds: np.ndarray = field(default_factory=lambda: np.zeros((0, 2), dtype=np.int64))
 
     # -- sizes ---------------------------------------------------------------------------
     @property

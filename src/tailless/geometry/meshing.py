@@ -31,6 +31,7 @@ from .spacing import MAX_CHORDWISE, MAX_SPANWISE, is_count
 from .stations import Side, SurfaceStations, sample_surface, span_stations
 
 _MERGE_TOL = 1e-9  # nodes closer than this times the piece size are one node
+PINCH = 1.0  # an open end's thickness, in widths of the strip beside it, below which it closes
 
 
 def check_counts(n_chord, n_span) -> None:
@@ -50,6 +51,7 @@ class _Piece:
     strip_centre: np.ndarray  # (M - 1,) as SurfaceStations.strip_centre, in the piece's order
     chord_fractions: tuple    # (vortex (N,), control (M - 1, N)) as SurfaceStations
     camber: np.ndarray | None  # (M - 1, N) :func:`camber_angles` for a lattice, else None
+    tips: tuple[bool, bool] = (False, True)   # whether the first and last rows are free tips
 
 
 def _pieces(aircraft: Aircraft, surface: LiftingSurface, sides: tuple[Side, ...],
@@ -81,11 +83,12 @@ def _pieces(aircraft: Aircraft, surface: LiftingSurface, sides: tuple[Side, ...]
         centres = np.concatenate([1.0 - centre[::-1], centre])
         controls = np.concatenate([control[::-1], control])
         return [_Piece(surface.name, joined, rest, centres, (vortex, controls),
-                       camber(rest.get("camber"), centres, controls))]
+                       camber(rest.get("camber"), centres, controls), (True, True))]
     strips = camber(undeflected.get("camber"), centre, control)
     return [_Piece(f"{surface.name}_left", {s: g[::-1] for s, g in left.items()},
                    {s: g[::-1] for s, g in left_rest.items()}, 1.0 - centre[::-1],
-                   (vortex, control[::-1]), None if strips is None else strips[::-1]),
+                   (vortex, control[::-1]), None if strips is None else strips[::-1],
+                   (True, False)),
             _Piece(f"{surface.name}_right", right, undeflected, centre, (vortex, control),
                    strips)]
 
@@ -150,7 +153,8 @@ def panel_mesh(aircraft: Aircraft, n_chord: int | None = None, n_span: int | Non
     for surface in aircraft.surfaces:
         for piece in _pieces(aircraft, surface, ("upper", "lower"), n_chord, n_span, halves):
             n = piece.grids["lower"].shape[1] - 1
-            parts.append(Part(piece.name, _rings(piece.grids, n), _rings(piece.rest, n), n))
+            parts.append(Part(piece.name, _rings(piece.grids, n), _rings(piece.rest, n), n,
+                              piece.tips))
     parts = join_end_to_end(parts)
     check_unjoined_ends(parts)
     return _assemble(parts, leading_edge_separation, check)
@@ -281,6 +285,30 @@ def ring_panels(rings: np.ndarray, caps: bool) -> tuple[np.ndarray, np.ndarray]:
     return rings.reshape(-1, 3), np.concatenate(quads)
 
 
+def pinched_ends(rings: np.ndarray, n: int, tips: tuple[bool, bool]) -> np.ndarray:
+    """The rings (M, 2N, 3) with each free tip's (``tips``: of the first and last ring) upper
+    and lower nodes joined at their mean (the section's thickness there taken to zero) at
+    every chord station where the tip's thickness is below PINCH times the width of the strip
+    beside it. Near a sharp trailing edge (and a thin leading edge) a flat cap's panels are
+    thinner than the mesh resolves, and the potential's jump across them (the tip strip's
+    circulation) over a vanishing height gave them a Cp of -29,000 (ICE 101, 3,160 panels, a
+    2e-7 m^2 triangle) and the cap a side force that grows with each refinement of the
+    trailing edge. A surface's root keeps its cap: the wall where it stands on another."""
+    out = rings.copy()
+    k = np.arange(1, n)
+    for end, beside, tip in ((0, 1, tips[0]), (-1, -2, tips[1])):
+        if len(rings) < 2 or not tip:
+            continue
+        upper, lower = rings[end, k], rings[end, 2 * n - k]
+        thickness = np.linalg.norm(upper - lower, axis=1)
+        width = 0.5 * (np.linalg.norm(upper - rings[beside, k], axis=1)
+                       + np.linalg.norm(lower - rings[beside, 2 * n - k], axis=1))
+        thin = k[thickness < PINCH * width]
+        mean = 0.5 * (rings[end, thin] + rings[end, 2 * n - thin])
+        out[end, thin] = out[end, 2 * n - thin] = mean
+    return out
+
+
 def merge_nodes(nodes: np.ndarray, quads: np.ndarray):
     """Merge coincident nodes and reduce collapsed quads: returns (nodes, panels (P', 4) with -1
     for triangles, index in ``quads`` of each kept panel, new index of every old node)."""
@@ -304,10 +332,10 @@ def merge_nodes(nodes: np.ndarray, quads: np.ndarray):
 
 
 def _assemble(parts: list[Part], leading_edge_separation: bool, check: bool) -> SurfaceMesh:
-    nodes_all, panels_all, comp_all, wake, sep = [], [], [], [], []
+    nodes_all, panels_all, comp_all, wake, sep, folds = [], [], [], [], [], []
     offset_nodes = offset_panels = 0
     for c, part in enumerate(parts):
-        rings, n = part.rings, part.n
+        rings, n = pinched_ends(part.rings, part.n, part.tips), part.n
         nodes, quads = ring_panels(rings, caps=True)
         nodes, panels, kept, label = merge_nodes(nodes, quads)
         panels = orient_outward(nodes, panels)
@@ -319,6 +347,7 @@ def _assemble(parts: list[Part], leading_edge_separation: bool, check: bool) -> 
         chord = np.linalg.norm(rings[:, n] - rings[:, 0], axis=1)   # LE node n, TE node 0
         wake.append(_edges(side, node_of, chord, node_col=0, upper_col=k_count - 1,
                            lower_col=0))
+        folds.append(_folds(side, node_of, n))
         if leading_edge_separation:
             sep.append(_edges(side, node_of, chord, node_col=n, upper_col=n, lower_col=n - 1))
         nodes_all.append(nodes)
@@ -328,8 +357,24 @@ def _assemble(parts: list[Part], leading_edge_separation: bool, check: bool) -> 
         offset_panels += len(panels)
     mesh = SurfaceMesh(np.concatenate(nodes_all), np.concatenate(panels_all),
                        np.concatenate(comp_all), tuple(p.name for p in parts),
-                       _concat_edges(wake), _concat_edges(sep))
+                       _concat_edges(wake), _concat_edges(sep), np.concatenate(folds))
     return mesh.check() if check else mesh
+
+
+def _folds(side: np.ndarray, node_of: np.ndarray, n: int) -> np.ndarray:
+    """(F, 2) the lower and upper side panels of a piece's end strips that share their end
+    edge, where :func:`pinched_ends` joined both of its nodes (``side``: panel ids (M - 1, 2N)
+    by strip and ring column, -1 where dropped; ``node_of``: node ids (M, 2N))."""
+    k = np.arange(n)
+    mirror = 2 * n - 1 - k          # the upper column above lower column k
+    pairs = []
+    for strip, row in ((0, 0), (-1, -1)):
+        nodes = node_of[row]
+        shared = ((nodes[k] == nodes[(2 * n - k) % (2 * n)])
+                  & (nodes[k + 1] == nodes[2 * n - k - 1]))
+        pairs.append(np.column_stack([side[strip, k], side[strip, mirror]])[shared])
+    out = np.concatenate(pairs)
+    return out[np.all(out >= 0, axis=1)].astype(np.int64)
 
 
 def _edges(side, node_of, chord, node_col: int, upper_col: int, lower_col: int) -> EdgeSet:

@@ -2,7 +2,8 @@
 
 For each panel the gradient in its tangent plane is fitted to the differences to its edge
 neighbours (weights 1/distance^2), leaving out neighbours across wake-shedding edges, where the
-doublet strength jumps by the wake strength. Each neighbour offset is unfolded into the tangent
+doublet strength jumps by the wake strength, and across the folds of pinched ends (the same jump:
+the end strip's circulation, across a zero-thickness edge). Each neighbour offset is unfolded into the tangent
 plane: its direction is the projection of the centroid offset, its length the path over the
 shared edge (centroid to edge midpoint to the neighbour's centroid), the distance along the
 surface that the straight offset cuts short where the surface turns tightly (a thin section's
@@ -21,7 +22,8 @@ from ...geometry.mesh import SurfaceMesh
 
 
 def neighbours(mesh: SurfaceMesh) -> tuple[np.ndarray, np.ndarray]:
-    """(N, 4) edge neighbours of each panel (-1 where none), wake edges excluded, and (N, 4, 2)
+    """(N, 4) edge neighbours of each panel (-1 where none), wake edges and folds excluded, and
+    (N, 4, 2)
     the two nodes of the edge shared with each (-1 where none)."""
     edges = mesh.directed_edges()
     key = np.sort(edges[:, :2], axis=1)
@@ -29,11 +31,12 @@ def neighbours(mesh: SurfaceMesh) -> tuple[np.ndarray, np.ndarray]:
     key, owner = key[order], edges[order, 2]
     same = np.all(key[1:] == key[:-1], axis=1)
     pairs = np.column_stack([owner[:-1][same], owner[1:][same], key[:-1][same]])
-    wake = mesh.wake_edges
-    if len(wake):
+    apart = np.concatenate([np.column_stack([mesh.wake_edges.upper, mesh.wake_edges.lower]),
+                            mesh.folds]).astype(np.int64)
+    if len(apart):
         def code(a, b):   # one integer per unordered panel pair
             return np.minimum(a, b) * mesh.n_panels + np.maximum(a, b)
-        pairs = pairs[~np.isin(code(pairs[:, 0], pairs[:, 1]), code(wake.upper, wake.lower))]
+        pairs = pairs[~np.isin(code(pairs[:, 0], pairs[:, 1]), code(apart[:, 0], apart[:, 1]))]
     # both directions of every pair, grouped by panel; the first four of each panel kept
     rows = np.concatenate([pairs, pairs[:, [1, 0, 2, 3]]])
     rows = rows[np.argsort(rows[:, 0], kind="stable")]
