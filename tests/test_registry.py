@@ -192,3 +192,39 @@ def test_a_trim_near_a_control_limit_probes_inside_it(external, limit_deg, feasi
     else:
         assert "control 'elevon_left' needs 0.27 deg, outside its limits [-0.25, 0.25]" in \
             result.reason and "(not solved)" in str(result)
+
+
+def test_a_fidelity_computes_on_its_blas_threads():
+    # solve, derivatives, trim and the step study run in the fidelity's BLAS thread count
+    # (the lattice: one, its short BLAS calls sitting between the compiled kernels), however
+    # the fidelity is given, and leave the process's count as it was
+    from threadpoolctl import threadpool_info
+
+    def blas_threads():
+        return {i["num_threads"] for i in threadpool_info() if i["user_api"] == "blas"}
+
+    seen = []
+
+    class Counting(External):
+        name = "vlm-threads"
+        blas_threads = 1
+
+        def build_solver(self, aircraft, condition, options, like=None):
+            seen.append(blas_threads())
+            return super().build_solver(aircraft, condition, options, like)
+
+    before = blas_threads()
+    fidelity = tl.register_fidelity(Counting())
+    try:
+        tl.solve(ICE, FC, "vlm-threads", n_chord=8, n_span=8)
+        tl.derivatives(ICE, FC, fidelity, n_chord=8, n_span=8, controls=())
+        tl.step_study(ICE, FC, "alpha", [1e-4], fidelity="vlm-threads", n_chord=8, n_span=8)
+        n = len(seen)
+        tl.trim(ICE, FC, pitch={"elevon_left": 1.0, "elevon_right": 1.0},
+                fidelity="vlm-threads", n_chord=8, n_span=8)
+        assert len(seen) > n
+    finally:
+        registry._REGISTERED.pop(fidelity.name)
+    assert len(seen) >= 3 and all(s == {1} for s in seen)
+    assert blas_threads() == before
+    assert VLM.blas_threads == 1 and tl.get_fidelity("panel").blas_threads is None

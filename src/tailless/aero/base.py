@@ -13,6 +13,7 @@ differences, one batch or one solve per condition).
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 from abc import ABC, abstractmethod
 from collections.abc import Mapping, Sequence
@@ -137,6 +138,17 @@ class Fidelity(ABC):
     capabilities: ClassVar[Capabilities]
     study_resolution: ClassVar[dict[str, dict]]   # the options of the paper's study's mesh,
                                                   # "default" and "quick" (a coarse one)
+    blas_threads: ClassVar[int | None] = None     # BLAS threads while it computes (None: as
+                                                  # the process has them; :meth:`threads`)
+
+    def threads(self):
+        """A context in which BLAS runs on :attr:`blas_threads` threads (threadpoolctl), for
+        a fidelity whose many short BLAS calls sit between the compiled kernels: BLAS's
+        threads, waiting on after each call, take the cores from the kernels' threads."""
+        if self.blas_threads is None:
+            return contextlib.nullcontext()
+        from threadpoolctl import threadpool_limits
+        return threadpool_limits(limits=self.blas_threads, user_api="blas")
 
     def options(self, options: SolverOptions | None = None, **settings) -> SolverOptions:
         """This fidelity's options: ``options`` (default: all defaults) with ``settings``

@@ -8,7 +8,9 @@ package registers its own with :func:`register_fidelity`.
 
 from __future__ import annotations
 
+import functools
 import importlib
+import inspect
 import pkgutil
 
 from ..errors import InputError
@@ -48,6 +50,20 @@ def get_fidelity(name: str | Fidelity) -> Fidelity:
     if name not in _REGISTERED:
         raise InputError("fidelity", name, f"one of {', '.join(fidelity_names())}")
     return _REGISTERED[name]
+
+
+def in_fidelity_threads(compute):
+    """Decorator: ``compute`` (a function with a ``fidelity`` argument) runs in that
+    fidelity's :meth:`~tailless.aero.base.Fidelity.threads`."""
+    signature = inspect.signature(compute)
+    default = signature.parameters["fidelity"].default
+
+    @functools.wraps(compute)
+    def run(*args, **kwargs):
+        given = signature.bind_partial(*args, **kwargs).arguments.get("fidelity", default)
+        with get_fidelity(given).threads():
+            return compute(*args, **kwargs)
+    return run
 
 
 def _load_built_ins() -> None:

@@ -17,12 +17,13 @@ from ..conditions import FlightCondition
 from ..errors import InputError
 from ..geometry.aircraft import Aircraft
 from .base import Fidelity, SolverOptions
-from .registry import get_fidelity
+from .registry import get_fidelity, in_fidelity_threads
 from .result import AeroResult
 
 Progress = Callable[[int, int, str], None]   # progress(done, total, step)
 
 
+@in_fidelity_threads
 def solve(aircraft: Aircraft, condition: FlightCondition | Sequence[FlightCondition],
           fidelity: str | Fidelity = "vlm", options: SolverOptions | None = None, *,
           progress: Progress | None = None, **settings) -> AeroResult | list[AeroResult]:

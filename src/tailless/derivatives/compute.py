@@ -38,7 +38,7 @@ import numpy as np
 
 from ..aero.base import FLOW_VARIABLES, Fidelity, SolverOptions
 from ..aero.diagnostics import SolverWarning
-from ..aero.registry import get_fidelity
+from ..aero.registry import get_fidelity, in_fidelity_threads
 from ..aero.result import AeroResult
 from ..conditions import FlightCondition
 from ..errors import InputError
@@ -106,6 +106,7 @@ def choose_method(fidelity: Fidelity, method: str | None) -> str:
     return method
 
 
+@in_fidelity_threads
 def derivatives(aircraft: Aircraft, condition: FlightCondition, fidelity: str | Fidelity = "vlm",
                 method: str | None = None, options: SolverOptions | None = None, *,
                 controls: tuple[str, ...] | None = None,
@@ -234,6 +235,7 @@ def _control_derivative(aircraft, condition, name, solver, solver_for, base: dic
     return {k: sign * (-3 * base[k] + 4 * f1[k] - f2[k]) / (2 * h) for k in base}
 
 
+@in_fidelity_threads
 def step_study(aircraft: Aircraft, condition: FlightCondition, variable: str = "alpha",
                steps=None, fidelity: str | Fidelity = "vlm",
                options: SolverOptions | None = None, **settings) -> dict:

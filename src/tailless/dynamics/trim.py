@@ -35,7 +35,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..aero.base import Fidelity, SolverOptions
-from ..aero.registry import get_fidelity
+from ..aero.registry import get_fidelity, in_fidelity_threads
 from ..conditions import G0, FlightCondition
 from ..derivatives.compute import LINEAR_STEPS, STEPS, perturbed
 from ..derivatives.table import StabilityDerivatives
@@ -105,6 +105,7 @@ def _limits_violation(aircraft: Aircraft, deflections: dict) -> str:
     return ""
 
 
+@in_fidelity_threads
 def trim(aircraft: Aircraft, condition: FlightCondition, mass: MassProperties | None = None,
          pitch: dict | None = None, gamma: float = 0.0, fidelity: str | Fidelity = "vlm",
          options: SolverOptions | None = None, *,

@@ -98,7 +98,10 @@ class VortexLatticeSolver(Solver):
         self.aircraft, self.lattice, self.mach = aircraft, lattice, mach
         self.options = options
         self.vortex_lift = options.vortex_lift
-        self.geometry = g = LatticeGeometry(lattice, options.trailing_legs)
+        same = (like is not None and like.lattice is lattice
+                and like.geometry.trailing_legs == options.trailing_legs)
+        self.geometry = g = like.geometry if same else LatticeGeometry(lattice,
+                                                                       options.trailing_legs)
         rows, is_te = g.legs[:2]
         # one built like another keeps its checks: its results serve derivatives and
         # iterations, whose reported results come from solvers of their own
