@@ -490,3 +490,17 @@ def test_ice101_tips_carry_no_cp_spikes(ice):
     cp = res.surface["cp"]
     assert res.settings["panels"] == 3120 and len(res.mesh.folds) > 0
     assert cp.min() > -10.0 and cp.max() < 0.35
+
+
+def test_a_lattice_too_coarse_for_its_deflection_warns(ice):
+    # the ICE 101's elevons at -30 deg, alpha 10 deg: on 322 vortices (2 chordwise panels on
+    # the elevons) CL -0.026 against -0.050 on 2,958, and the elevons' strips take 43 % of the
+    # wing's largest strip load from the induced velocity; on 1,190 vortices 18 % (no warning),
+    # CL -0.044, Cm within 0.7 % of 2,958's
+    cond = tl.FlightCondition(mach=0.12, alpha=math.radians(10.0), altitude=0.0,
+                              deflections={"elevon_left": math.radians(-30.0),
+                                           "elevon_right": math.radians(-30.0)})
+    coarse, fine = (tl.solve(ice, cond, "vlm", panels=n) for n in (300, 1200))
+    assert coarse.diagnostics.has("induced_share") and not fine.diagnostics.has("induced_share")
+    assert coarse.diagnostics.checks["induced_share"] == pytest.approx(0.43, abs=0.01)
+    assert fine.diagnostics.checks["induced_share"] == pytest.approx(0.18, abs=0.01)

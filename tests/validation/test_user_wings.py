@@ -60,7 +60,7 @@ def test_user_flying_wings_with_winglets_against_avl(tmp_path, sspace, twist, re
     for name in COMPARED:
         assert ours[name] == pytest.approx(theirs[name], rel=0.02), name
     assert_pitch_stability(ours, theirs, reflexed, 0.002)
-    assert not diagnostics.has("lift_gap")
+    assert not diagnostics.has("lift_gap") and not diagnostics.has("induced_share")
 
 
 @pytest.mark.parametrize("case", [
@@ -79,7 +79,7 @@ def test_user_flying_wing_variants_against_avl(tmp_path, case):
         assert ours[name] == pytest.approx(theirs[name], rel=0.02), name
     assert_pitch_stability(ours, theirs, case.get("reflexed", True),
                            0.003 if case.get("winglet_sspace") == 1.0 else 0.002)
-    assert not diagnostics.has("lift_gap")
+    assert not diagnostics.has("lift_gap") and not diagnostics.has("induced_share")
 
 
 def assert_pitch_stability(ours, theirs, reflexed, neutral_point):
@@ -96,10 +96,19 @@ def assert_pitch_stability(ours, theirs, reflexed, neutral_point):
 def test_an_unresolved_joint_warns(tmp_path):
     # the winglet from its tip down with 5 sine-spaced strips (a 37 mm strip at its free tip,
     # 6 mm at the joint) on the twisted, reflexed wing: our surface loads' CL 0.366 against the
-    # wake's 0.202 and AVL's 0.222. With 10 strips the same wing is within 3 % of AVL; the same
-    # layout on the flat-sectioned twisted wing (Cm_alpha 36 % off, lift gap 0.9 %) is the one
-    # case of this family found wrong without a warning (issue 16's note)
+    # wake's 0.202 and AVL's 0.222 (the lift gap); with 10 strips the same wing is within 3 %
+    # of AVL. The same layout on the flat-sectioned twisted wing had its lift within 0.9 % of
+    # the wake's and Cm_alpha -0.383 against AVL's -0.282 and the converged lattice's -0.270
+    # (20 cosine winglet strips, 32 on the wing), silently: its joint strip takes 44 % of the
+    # winglet's largest strip load from the induced velocity (the family above: at most 3 %)
     ours, theirs, diagnostics = compare(tmp_path, avl_user_flying_wing(-2.0, winglet_top_down=True))
     gap = [w for w in diagnostics.warnings if w.code == "lift_gap"]
     assert gap and set(gap[0].surfaces) >= {"wing", "winglet_right"}
     assert "joint" in gap[0].message and "Sspace" in gap[0].message
+    ours, theirs, diagnostics = compare(tmp_path, avl_user_flying_wing(
+        -2.0, twist=-2.0, reflexed=False, winglet_top_down=True))
+    assert abs(ours["Cm_alpha"] / theirs["Cm_alpha"] - 1) > 0.3 and not diagnostics.has("lift_gap")
+    strips = [w for w in diagnostics.warnings if w.code == "induced_share"]
+    assert {w.surfaces for w in strips} == {("winglet_left",), ("winglet_right",)}
+    assert "joint" in strips[0].message and "Sspace" in strips[0].message
+    assert diagnostics.checks["induced_share"] == pytest.approx(0.44, abs=0.01)

@@ -14,6 +14,8 @@ CODES = {
     "overlap": "closed components reach into one another",
     "wake_plane": "control points lie in another surface's wake plane, beside its trailing "
                   "legs",
+    "induced_share": "a lattice strip takes much of its load from the induced velocity: "
+                     "vortex lines pass closer to its bound vortices than the lattice resolves",
     "control_caveat": "what a control does is not physical at this fidelity",
     "flow_range": "the condition is beyond what potential flow represents (separation, "
                   "transonic flow)",

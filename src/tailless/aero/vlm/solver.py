@@ -66,7 +66,7 @@ from ..potential.range_checks import area_warnings, condition_warnings
 from ..potential.viscous import ProfileDrag
 from ..result import AeroResult
 from ..potential.system import InfluenceSystem
-from .checks import wake_plane_warnings
+from .checks import induced_share_warnings, wake_plane_warnings
 from .geometry import LatticeGeometry
 from .influence import LatticeInfluence
 from .options import VortexLatticeOptions
@@ -176,9 +176,12 @@ class VortexLatticeSolver(Solver):
         gap, cl_loads, parted = self._lift_check(force, loading, condition)
         warned = lift_gap_warning(gap, cl_loads, loading.CL, condition.alpha,
                                   LATTICE_ADVICE, parted)
+        free = condition.rho * gamma[:, None] * np.cross(wind[:g.n], g.b - g.a)
+        share, strips = induced_share_warnings(self.lattice, force, free, g.normal, g.area, q)
+        checks = {"lift_gap": gap, "induced_share": share}
         return AeroResult(coeffs, condition, "vlm", self.lattice, surface, settings, timings,
-                          loading, Diagnostics(checks={"lift_gap": gap},
-                                               warnings=tuple(self.warnings + warned
+                          loading, Diagnostics(checks=checks,
+                                               warnings=tuple(self.warnings + warned + strips
                                                               + condition_warnings(condition))))
 
     def _lift_check(self, force: np.ndarray, loading, condition: FlightCondition):
