@@ -144,7 +144,7 @@ def slow(*a):
     time.sleep(0.4)
     return real(*a)
 executor.run_case = slow
-executor.run_cases(DATA, small_cases(12), ResultsStore(sys.argv[1]), workers=1,
+executor.run_cases(DATA, small_cases(24), ResultsStore(sys.argv[1]), workers=1,
                    show_progress=False)
 """
 
@@ -167,12 +167,12 @@ def test_killed_study_resumes_without_recomputing(tmp_path, monkeypatch, sig):
     proc.wait(timeout=30)
     store = ResultsStore(db)
     finished = len(store)
-    assert 3 <= finished < 12
+    assert 3 <= finished < 24    # 24 cases of 0.4 s at least: it stops after the third
     calls = []
     monkeypatch.setattr(executor, "run_case", lambda *a: calls.append(a) or run_case(*a))
-    results = run_cases(DATA, small_cases(12), store, workers=1, show_progress=False)
-    assert len(results) == 12 and len(calls) == 12 - finished
-    fresh = run_cases(DATA, small_cases(12), ResultsStore(tmp_path / "fresh.sqlite"),
+    results = run_cases(DATA, small_cases(24), store, workers=1, show_progress=False)
+    assert len(results) == 24 and len(calls) == 24 - finished
+    fresh = run_cases(DATA, small_cases(24), ResultsStore(tmp_path / "fresh.sqlite"),
                       workers=1, show_progress=False)
     assert strip(results) == strip(fresh)
 
