@@ -29,6 +29,7 @@ bench: $(STAMP)
 	$(PY) benchmarks/study.py
 	$(PY) benchmarks/interactive.py --no-study
 	$(PY) benchmarks/memory.py
+	$(PY) benchmarks/unsteady.py
 
 compare: $(STAMP)
 	$(PY) -m pip install --quiet -e '.[compare]'

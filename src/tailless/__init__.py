@@ -16,13 +16,16 @@ The public API (README.md, Use)::
 from .aero.base import Capabilities, Fidelity, Solver, SolverOptions
 from .aero.coefficients import Coefficients
 from .aero.diagnostics import Diagnostics, SolverWarning
+from .aero.motion import Motion, Oscillation, SteadyFlight
 from .aero.panel.options import PanelOptions
 from .aero.registry import fidelities, get_fidelity, register_fidelity
 from .aero.result import AeroResult
 from .aero.solve import solve
 from .aero.vlm.options import VortexLatticeOptions
+from .aero.vlm.unsteady import UnsteadyHistory, time_march
 from .conditions import FlightCondition, isa
 from .derivatives.compute import derivatives, step_study
+from .derivatives.harmonics import first_harmonic
 from .derivatives.table import StabilityDerivatives
 from .dynamics.analysis import FlightAnalysis, analyse
 from .dynamics.handling import handling_qualities
@@ -53,6 +56,7 @@ __all__ = [
     "derivatives",
     "handling_qualities", "linearize", "modes", "sideslip_trim", "static_stability",
     "step_study", "trim",
+    "Motion", "Oscillation", "SteadyFlight", "UnsteadyHistory", "first_harmonic", "time_march",
     "Aircraft", "Airfoil", "ConstrainedPolynomial", "ControlSurface", "EdgeSet",
     "FileFormatError", "InputError", "Lattice", "LatticeSurface", "LiftingSurface",
     "MassProperties", "MeshError", "Reference", "SchemaError", "Section", "SurfaceMesh",

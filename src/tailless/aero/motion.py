@@ -81,3 +81,36 @@ class SteadyFlight(Motion):
                              "hats p b/2V, q c/2V, r b/2V = " + ", ".join(f"{h:.3g}" for h in
                                                                            hats) + ")")
         return freestream_geometry(condition) - turning
+
+
+class Oscillation(Motion):
+    """Harmonic pitch or plunge of the aircraft flying at ``condition``, from t = 0: pitch
+    about the ``reference`` point, alpha(t) = alpha + amplitude sin(w t) [rad] with q = alpha-dot
+    (the flight path fixed); plunge, a vertical displacement h(t) = amplitude sin(w t) [m] of
+    the whole aircraft (the relative wind gains -h-dot along the geometry's z). w [rad/s] from
+    the reduced frequency k = w c / (2 V) on the reference chord c (Theodorsen's k on the
+    semichord)."""
+
+    KINDS = ("pitch", "plunge")
+
+    def __init__(self, condition: FlightCondition, reference: Reference, kind: str,
+                 amplitude: float, reduced_frequency: float):
+        if kind not in self.KINDS:
+            raise InputError("kind", kind, " or ".join(repr(k) for k in self.KINDS))
+        for name, value in (("amplitude", amplitude), ("reduced_frequency", reduced_frequency)):
+            if not (isinstance(value, (int, float)) and math.isfinite(value)):
+                raise InputError(name, value, "a finite number")
+        if reduced_frequency <= 0:
+            raise InputError("reduced_frequency", reduced_frequency, "k = w c / (2 V) > 0")
+        self.condition, self.reference, self.kind = condition, reference, kind
+        self.amplitude = float(amplitude)
+        self.omega = 2.0 * condition.V * reduced_frequency / reference.chord
+
+    def relative_wind(self, points, t: float = 0.0) -> np.ndarray:
+        phase, rate = math.sin(self.omega * t), self.omega * math.cos(self.omega * t)
+        c = self.condition
+        if self.kind == "pitch":
+            now = c.replace(alpha=c.alpha + self.amplitude * phase, q=self.amplitude * rate)
+            return SteadyFlight(now, self.reference).relative_wind(points, t)
+        wind = SteadyFlight(c, self.reference).relative_wind(points, t)
+        return wind - np.array([0.0, 0.0, self.amplitude * rate])

@@ -1,0 +1,252 @@
+"""Unsteady vortex lattice: vortex rings marched in time behind a rigid aircraft in a prescribed
+motion, with a prescribed wake.
+
+The lattice is the steady one's (:mod:`.solver`): the same bound vortices, control points,
+normals and chordwise lines. Each panel carries a vortex ring, its front on the panel's bound
+vortex, its back on the next panel's (the last on the trailing edge), its sides along the
+lattice's chordwise lines. The wake is rings too, shed from the trailing edge once a step and
+carried downstream rigidly, a step's flight (V dt) apart, along the mean freestream (``wake
+"freestream"``) or along +x (``"x"``, as the steady lattice lays its legs); the vorticity shed
+in the last step lies SHED of a step's flight behind the trailing edge (Katz & Plotkin's
+placement, Low-Speed Aerodynamics sec. 13.12: the trailing-edge rings reach a quarter panel
+past the edge, V dt a panel long). The newest wake ring has the trailing-edge ring's
+circulation of the same step (the Kutta condition, implicit); older ones keep what they had
+when shed.
+
+Written as horseshoes (each ring the difference of two horseshoes with the same legs), the
+panels carry their bound vortices' strengths g (a strip's rings' differences, the steady
+lattice's unknowns), and the wake adds, on each of its spanwise lines, a horseshoe of the
+vorticity shed there: the difference of the strengths of the two rings it parts. The body's
+matrix is the steady lattice's with the first wake line's horseshoes, whose strength holds the
+unknown trailing-edge circulation, folded in; it is the same at every step (the body frame)
+and is factorized once a run. Once the circulation stops changing, the wake lines carry nothing
+but the starting vortex, far downstream, and the solution is the steady lattice's.
+
+Forces (the unsteady Kutta-Joukowski form, Simpson, Palacios & Murua, J. Aircraft 50(5), 2013):
+the steady lattice's loads on the bound vortices with the instantaneous relative wind and the
+velocity the body and the wake induce there, plus rho dGamma/dt A n on each panel, Gamma its
+ring's circulation (the jump of the potential across it), dGamma/dt by the second-order
+backward difference (first order at the first step). Compressibility: the steady lattice's
+Prandtl-Glauert stretch (quasi-steady in M).
+
+Measured against the exact 2-D results (``tests/validation/test_unsteady.py``; AR 1000, V dt a
+chordwise panel): Wagner's impulsive start within 1.8 % at s = 1 and 0.5 % from s = 4 (24
+panels a chord); Theodorsen's lift in pitch about the quarter chord and in plunge converges at
+first order in the chordwise count, 12 and 16 panels a chord extrapolated within 0.42 % and
+0.3 deg at k = 0.1 to 1 (16 alone: 0.04 % / 0.4 deg at k = 0.1, 3.3 % / 1.0 deg at k = 1).
+With SHED 1 (the shed vorticity a whole step behind the edge) the start was 34 % high at s = 1.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.linalg
+
+from ...conditions import FlightCondition
+from ...errors import InputError
+from ...geometry.aircraft import Aircraft
+from ...geometry.meshing import vortex_lattice
+from .. import kernels
+from ..coefficients import coefficients
+from ..motion import Motion, freestream_geometry
+from ..potential.compressibility import beta as pg_beta
+from ..potential.compressibility import stretch
+from ..potential.options import mesh_counts
+from .geometry import LatticeGeometry
+from .options import VortexLatticeOptions
+
+WAKES = ("freestream", "x")
+STEPS_PER_CHORD = 16   # default time step: the flight of 1/16 reference chord (Katz & Plotkin's
+                       # V dt / c for their impulsive starts)
+SHED = 0.25            # the newest shed vorticity's distance behind the trailing edge, in a
+                       # step's flight (older lines a step apart behind it; module docstring)
+BANK_BYTES = 2**30     # the most memory [bytes] the wake lines' stored influence may take
+HISTORY = ("CL", "CD_nearfield", "CX", "CY", "CZ", "Cl", "Cm", "Cn")
+
+
+@dataclass(frozen=True)
+class UnsteadyHistory:
+    """What a run gives at each step: ``time`` (T,) [s] and ``coefficients`` {name: (T,)} (body
+    and, about the mean condition's flow angles, wind axes: CL, CD_nearfield (the loads' drag)),
+    ``circulation`` (T, S) [m^2/s] of the trailing-edge strips, and the run's settings."""
+
+    time: np.ndarray
+    coefficients: dict
+    circulation: np.ndarray
+    settings: dict = field(default_factory=dict)
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        return self.coefficients[name]
+
+
+class _Wake:
+    """The wake lines: line r (r = 1, 2, ...) the trailing-edge nodes moved r steps' flight
+    along ``d``, in stretched coordinates, each strip a horseshoe across it."""
+
+    def __init__(self, te_nodes: list[np.ndarray], step: np.ndarray, d: np.ndarray):
+        self.te_nodes, self.step, self.d = te_nodes, step, d
+
+    def legs(self, lines: range) -> tuple:
+        """Horseshoe legs (rows, is_te, at_a, at_b) across the wake lines ``lines``, strips in
+        the lattice's order within each line."""
+        rows, at_a = [], []
+        offset = 0
+        for r in lines:
+            for nodes in self.te_nodes:
+                rows.append(nodes + (r - 1 + SHED) * self.step)
+                at_a.append(offset + np.arange(len(nodes) - 1))
+                offset += len(nodes)
+        rows = np.concatenate(rows)
+        at_a = np.concatenate(at_a)
+        return rows, np.ones(len(rows), dtype=bool), at_a, at_a + 1
+
+
+class _WakeBank:
+    """The velocity the wake lines induce at the body's points (T, 3) [stretched]: the wake is
+    fixed in the body frame, so each line's influence per unit strength is computed once, when
+    it is shed, and kept while the bank fits in BANK_BYTES (else each step sums the lines by the
+    kernel again)."""
+
+    def __init__(self, lines: _Wake, targets: np.ndarray, steps: int, n_strips: int):
+        self.lines, self.targets = lines, targets
+        size = steps * len(targets) * 3 * n_strips * 8
+        self.kept = (np.empty((steps, n_strips, len(targets) * 3)) if size <= BANK_BYTES
+                     else None)
+        self.filled = 0
+
+    def velocity(self, strengths: np.ndarray | None, n: int) -> np.ndarray:
+        """At step n, lines 1 .. n with ``strengths`` (n * S,) (None: nothing known yet)."""
+        if strengths is None:
+            return np.zeros((len(self.targets), 3))
+        if self.kept is None:
+            return kernels.horseshoe_velocity(self.targets, self.lines.legs(range(1, n + 1)),
+                                              self.lines.d, strengths)
+        for r in range(self.filled + 1, n + 1):
+            unit = kernels.horseshoe_velocity_matrix(self.targets,
+                                                     self.lines.legs(range(r, r + 1)),
+                                                     self.lines.d)
+            self.kept[r - 1] = unit.transpose(2, 1, 0).reshape(len(unit[0, 0]), -1)
+        self.filled = max(self.filled, n)
+        flat = self.kept[:n].reshape(-1, self.kept.shape[2])
+        return (strengths @ flat).reshape(-1, 3)
+
+
+def time_march(aircraft: Aircraft, motion: Motion, condition: FlightCondition, steps: int,
+               dt: float | None = None, options: VortexLatticeOptions | None = None, *,
+               wake: str = "freestream",
+               progress: Callable[[int, int, str], None] | None = None,
+               **settings) -> UnsteadyHistory:
+    """March the vortex rings of ``aircraft`` (its lattice at the fidelity 'vlm' options, as
+    :func:`tailless.solve` takes them) through ``steps`` steps of ``dt`` [s] (default: the
+    flight of 1/16 reference chord at ``condition``'s speed) in ``motion`` (a
+    :class:`~tailless.aero.motion.Motion`: relative wind at body points at time t), starting
+    from rest with no wake: an impulsive start into the motion at t = dt. ``condition``: the
+    mean flight condition (speed, density, Mach number; the wind axes of CL and CD).
+    ``progress(done, total, step)`` is called every 10 steps."""
+    if not isinstance(motion, Motion):
+        raise InputError("motion", type(motion).__name__, "a tailless Motion (SteadyFlight, "
+                         "Oscillation)")
+    if isinstance(steps, bool) or not isinstance(steps, int) or not 1 <= steps <= 100_000:
+        raise InputError("steps", steps, "a whole number from 1 to 100,000")
+    if wake not in WAKES:
+        raise InputError("wake", wake, " or ".join(repr(w) for w in WAKES))
+    if aircraft.z_symmetry:
+        raise InputError("z_symmetry", aircraft.z_symmetry, "0: the unsteady lattice has no "
+                         "image plane yet")
+    ref = aircraft.reference
+    dt = ref.chord / (STEPS_PER_CHORD * condition.V) if dt is None else dt
+    if not (isinstance(dt, (int, float)) and math.isfinite(dt) and dt > 0):
+        raise InputError("dt", dt, "a time step > 0 [s]")
+    from ..registry import get_fidelity
+    opts = get_fidelity("vlm").options(options, **settings)
+    n_chord, n_span = mesh_counts(aircraft, opts, per_strip=1)
+    lattice = vortex_lattice(aircraft, n_chord, n_span, condition.deflections)
+    g = LatticeGeometry(lattice, opts.trailing_legs)
+    s = pg_beta(condition.M, "vlm")
+    along = (freestream_geometry(condition) if wake == "freestream"
+             else np.array([condition.V, 0.0, 0.0]))
+    d = along / np.linalg.norm(along)
+    d_s = d * np.array([1.0 / s, 1.0, 1.0])
+    d_s /= np.linalg.norm(d_s)
+    rows, is_te, at_a, at_b = g.legs
+    legs = (stretch(rows, s), is_te, at_a, at_b)
+    control, mid = stretch(g.control, s), stretch(g.mid, s)
+    normal = g.normal * np.array([1.0 / s, 1.0, 1.0])
+    te_nodes = [stretch(surf.grid[:, -1], s) for surf in lattice.surfaces]
+    lines = _Wake(te_nodes, stretch((condition.V * dt * d)[None], s)[0], d_s)
+    n_strips = sum(len(t) - 1 for t in te_nodes)
+    strip_of = np.repeat(np.arange(n_strips), [surf.shape[1] for surf in lattice.surfaces
+                                               for _ in range(surf.shape[0])])
+    sums = np.zeros((n_strips, g.n))            # strip circulation = sums @ g
+    sums[strip_of, np.arange(g.n)] = 1.0
+    first = lines.legs(range(1, 2))
+    system = (kernels.horseshoe_normalwash(control, normal, legs, d_s)
+              - kernels.horseshoe_normalwash(control, normal, first, d_s) @ sums)
+    lu = scipy.linalg.lu_factor(system)
+    velocity = (kernels.horseshoe_velocity_matrix(mid, legs, d_s)
+                - np.einsum("kps,sq->kpq", kernels.horseshoe_velocity_matrix(mid, first, d_s),
+                            sums))
+    centroid = lattice.corners.mean(axis=1)
+    shed = np.zeros((steps + 1, n_strips))     # trailing-edge circulation after each step
+    before = (np.zeros(g.n), np.zeros(g.n))   # the rings' circulations one and two steps back
+    times, rows_out = [], {k: [] for k in HISTORY}
+    targets = np.concatenate([control, mid])
+    bank = _WakeBank(lines, targets, steps, n_strips)
+    for n in range(1, steps + 1):
+        t = n * dt
+        wind = motion.relative_wind(g.force_points, t)
+        wind_cp = motion.relative_wind(g.control, t)
+        induced = bank.velocity(_wake_strengths(shed, n), n)
+        wash = np.einsum("ij,ij->i", induced[:g.n], normal)
+        rhs = -np.einsum("ij,ij->i", wind_cp, g.normal) - wash
+        strength = scipy.linalg.lu_solve(lu, rhs)
+        shed[n] = sums @ strength
+        v_mid = np.einsum("kpq,q->pk", velocity, strength) + induced[g.n:]
+        v_mid[:, 0] /= s
+        force, moment, _ = g.loads(strength, v_mid, wind, condition, ref.point, False, None)
+        ring = _rings(lattice, strength)
+        rate = ((ring - before[0]) if n == 1 else
+                (1.5 * ring - 2.0 * before[0] + 0.5 * before[1])) / dt
+        pressure = (condition.rho * rate * g.area)[:, None] * g.normal
+        force = force + pressure.sum(0)
+        moment = moment + np.cross(centroid - np.asarray(ref.point), pressure).sum(0)
+        before = (ring, before[0])
+        c = coefficients(force, moment, condition, ref, cdi=0.0)
+        times.append(t)
+        for k in HISTORY:
+            rows_out[k].append(getattr(c, k))
+        if progress and (n % 10 == 0 or n == steps):
+            progress(n, steps, f"t = {t:.4g} s")
+    return UnsteadyHistory(np.array(times), {k: np.array(v) for k, v in rows_out.items()},
+                           shed[1:], {"panels": g.n, "n_chord": n_chord, "n_span": n_span,
+                                      "dt": dt, "wake": wake, "mach": condition.M})
+
+
+def _wake_strengths(shed: np.ndarray, n: int) -> np.ndarray | None:
+    """(n * S,) the known strengths of the horseshoes on wake lines 1 .. n at step n (None at
+    the first step, where line 1 holds only the unknown): line r parts the rings shed at steps
+    n - r + 1 (ahead) and n - r (behind); line 1's ahead ring is this step's (the unknown, in
+    the body's matrix), line n's behind ring none."""
+    if n == 1:
+        return None
+    ahead = shed[n - np.arange(1, n + 1) + 1]     # ring between line r - 1 and r: shed at n-r+1
+    behind = np.vstack([shed[n - np.arange(1, n) ], np.zeros((1, shed.shape[1]))])
+    out = behind - ahead
+    out[0] = behind[0]                            # line 1: the unknown part is in the matrix
+    return out.ravel()
+
+
+def _rings(lattice, strength: np.ndarray) -> np.ndarray:
+    """(P,) each panel's ring circulation [m^2/s]: its strip's bound strengths summed from the
+    leading edge to it (the potential's jump across the panel)."""
+    out, panel = [], 0
+    for surf in lattice.surfaces:
+        n_strips, n_chord = surf.shape
+        block = strength[panel:panel + n_strips * n_chord]
+        out.append(block.reshape(n_strips, n_chord).cumsum(axis=1).ravel())
+        panel += n_strips * n_chord
+    return np.concatenate(out)

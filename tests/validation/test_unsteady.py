@@ -1,0 +1,108 @@
+"""The unsteady vortex lattice (time marching, aero/vlm/unsteady.py) against the exact 2-D
+results of Wagner and Theodorsen on a wing of aspect ratio 1000, and against our steady lattice
+at the end of Katz & Plotkin's impulsive starts."""
+
+import math
+
+import numpy as np
+import pytest
+
+import tailless as tl
+
+SPEED = 10.0
+
+
+def rectangle(aspect: float, n_chord: int, n_span: int, span_spacing=1.0) -> tl.Aircraft:
+    """Flat rectangular wing, chord 1 m, equal chordwise panels, ``n_span`` strips a side
+    (cosine spaced by default); moments about the quarter chord."""
+    wing = tl.LiftingSurface(
+        name="wing", mirrored=True, n_chord=n_chord, n_span=n_span, chord_spacing=0.0,
+        span_spacing=span_spacing, sections=(tl.Section(leading_edge=(0, 0, 0), chord=1.0),
+                                    tl.Section(leading_edge=(0, aspect / 2, 0), chord=1.0)))
+    return tl.Aircraft(name=f"AR {aspect:g}", surfaces=(wing,),
+                       reference=tl.Reference(area=aspect, chord=1.0, span=aspect,
+                                              point=(0.25, 0.0, 0.0)))
+
+
+@pytest.mark.parametrize("aspect", [4.0, 8.0])
+def test_impulsive_start_ends_at_the_steady_lattice(aspect):
+    # Katz & Plotkin, Low-Speed Aerodynamics (2nd ed.) sec. 13.12: rectangular wings, alpha
+    # 5 deg, 4 x 13 panels, V dt / c = 1/16. After 20 chords of flight, with the wake along x
+    # as the steady lattice lays its legs, the CL is the steady lattice's but for the starting
+    # vortex 20 chords behind: measured 0.08 % (AR 4) and 0.22 % (AR 8) below
+    wing = rectangle(aspect, 4, 13, span_spacing=0.0)
+    fc = tl.FlightCondition(speed=SPEED, alpha=math.radians(5.0), altitude=0.0)
+    run = tl.time_march(wing, tl.SteadyFlight(fc, wing.reference), fc, 320, wake="x")
+    steady = tl.solve(wing, fc, "vlm")
+    assert run["CL"][-1] == pytest.approx(steady.CL, rel=0.005)
+    assert run["CL"][0] > 5 * steady.CL                  # the start's added-mass impulse
+    assert run["CL"][16] < 0.92 * run["CL"][-1]           # a chord on, 0.91 and 0.84 of it
+    assert run.circulation.shape == (320, 26) and run.settings["panels"] == 104
+
+
+def test_wagner_impulsive_start():
+    # Wagner's function phi(s) (Wagner 1925; R. T. Jones, NACA Report 681, 1940: 0.6006,
+    # 0.6693, 0.7580, 0.8750, 0.9367 at s = Ut/b = 1, 2, 4, 10, 20), b the semichord; C_L(s) /
+    # C_L(inf), C_L(inf) our steady lattice's. Measured, 24 panels a chord, V dt one panel:
+    # +1.8, +0.9, +0.5, +0.3, +0.3 %
+    wing = rectangle(1000.0, 24, 12)
+    fc = tl.FlightCondition(speed=SPEED, alpha=math.radians(2.0), altitude=0.0)
+    dt = 1.0 / (24 * SPEED)
+    run = tl.time_march(wing, tl.SteadyFlight(fc, wing.reference), fc, 241, dt=dt, wake="x")
+    s = 2.0 * SPEED * run.time / 1.0
+    ratio = run["CL"] / tl.solve(wing, fc, "vlm").CL
+    for s_at, phi in ((1, 0.6006), (2, 0.6693), (4, 0.7580), (10, 0.8750), (20, 0.9367)):
+        assert np.interp(s_at, s, ratio) == pytest.approx(phi, rel=0.02), s_at
+
+
+def oscillation(kind: str, k: float, n_chord: int, periods: int) -> tuple[complex, float]:
+    """(C_L's first harmonic over the last period / (2 pi times the motion's angle), the two
+    last periods' relative difference) of the AR-1000 wing in pitch about its quarter chord
+    (1 deg) or plunge (0.01 chord), V dt one chordwise panel."""
+    wing = rectangle(1000.0, n_chord, 12)
+    fc = tl.FlightCondition(speed=SPEED, alpha=0.0, altitude=0.0)
+    amplitude = math.radians(1.0) if kind == "pitch" else 0.01
+    motion = tl.Oscillation(fc, wing.reference, kind, amplitude, k)
+    per_period = int(round(2 * math.pi / motion.omega * n_chord * SPEED))
+    run = tl.time_march(wing, motion, fc, periods * per_period,
+                        dt=2 * math.pi / motion.omega / per_period, wake="x")
+    c, change = tl.first_harmonic(run.time, run["CL"], motion.omega)
+    # pitch: alpha = A sin(wt) = Re(-i A e^(iwt)); plunge: alpha = -hdot / V = Re(-A w/V e^(iwt))
+    angle = -1j * amplitude if kind == "pitch" else -amplitude * motion.omega / SPEED
+    return c / (2 * math.pi * angle), change
+
+
+@pytest.mark.parametrize("kind, k, modulus, phase_deg", [
+    ("pitch", 0.1, 0.8476, -2.6), ("pitch", 0.5, 0.7292, 33.1), ("pitch", 1.0, 1.0168, 67.5),
+    ("plunge", 0.2, 0.7330, -6.9), ("plunge", 0.5, 0.6061, 9.4)])
+def test_theodorsen_oscillations(kind, k, modulus, phase_deg):
+    # Theodorsen (NACA Report 496, 1935): C_L / (2 pi theta_0) of pitch about the quarter chord
+    # and of plunge (normalized by the effective angle -hdot/V), lift leading the motion by the
+    # phase. The lattice converges at first order in its chordwise count (V dt one panel);
+    # 12 and 16 panels a chord, extrapolated (H = (16 H16 - 12 H12) / 4), measured within
+    # 0.42 % and 0.3 deg (k = 1: 1.0125 / 67.2 deg); the third period's first harmonic is
+    # asserted within 0.5 % of the second's (the start has died away)
+    (h12, _), (h16, change) = (oscillation(kind, k, n, 3) for n in (12, 16))
+    h = (16 * h16 - 12 * h12) / 4
+    assert abs(h) == pytest.approx(modulus, rel=0.01)
+    assert math.degrees(np.angle(h)) == pytest.approx(phase_deg, abs=1.0)
+    assert change < 0.005
+
+
+def test_bad_input_is_refused_naming_the_field():
+    wing = rectangle(4.0, 4, 4)
+    fc = tl.FlightCondition(speed=SPEED, alpha=0.05, altitude=0.0)
+    flight = tl.SteadyFlight(fc, wing.reference)
+    for kwargs, field in ((dict(steps=0), "steps"), (dict(steps=2.5), "steps"),
+                          (dict(steps=3, dt=-1.0), "dt"), (dict(steps=3, wake="free"), "wake")):
+        with pytest.raises(tl.InputError, match=field):
+            tl.time_march(wing, flight, fc, **kwargs)
+    with pytest.raises(tl.InputError, match="motion"):
+        tl.time_march(wing, "pitch", fc, 3)
+    with pytest.raises(tl.InputError, match="kind"):
+        tl.Oscillation(fc, wing.reference, "roll", 0.01, 0.5)
+    with pytest.raises(tl.InputError, match="reduced_frequency"):
+        tl.Oscillation(fc, wing.reference, "pitch", 0.01, 0.0)
+    run = tl.time_march(wing, flight, fc, 4)
+    with pytest.raises(tl.InputError, match="two periods"):
+        tl.first_harmonic(run.time, run["CL"], 1.0)
