@@ -134,8 +134,10 @@ def test_rerun_reuses_finished_cases(tmp_path, monkeypatch):
 
 
 SCRIPT = """
-import sys, time
+import signal, sys, time
 import tailless as tl
+signal.signal(signal.SIGINT, signal.default_int_handler)   # Ctrl-C as in a terminal, even
+                                                           # where started with SIGINT ignored
 from tailless.study import executor
 from tailless.study.store import ResultsStore
 from tests.test_study import DATA, small_cases
