@@ -22,7 +22,7 @@ from .aero.registry import fidelities, get_fidelity, register_fidelity
 from .aero.result import AeroResult
 from .aero.solve import solve
 from .aero.vlm.options import VortexLatticeOptions
-from .aero.vlm.unsteady import UnsteadyHistory, time_march
+from .aero.vlm.unsteady import UnsteadyHistory, harmonic_response, time_march
 from .conditions import FlightCondition, isa
 from .derivatives.compute import derivatives, step_study
 from .derivatives.harmonics import first_harmonic
@@ -56,7 +56,8 @@ __all__ = [
     "derivatives",
     "handling_qualities", "linearize", "modes", "sideslip_trim", "static_stability",
     "step_study", "trim",
-    "Motion", "Oscillation", "SteadyFlight", "UnsteadyHistory", "first_harmonic", "time_march",
+    "Motion", "Oscillation", "SteadyFlight", "UnsteadyHistory", "first_harmonic",
+    "harmonic_response", "time_march",
     "Aircraft", "Airfoil", "ConstrainedPolynomial", "ControlSurface", "EdgeSet",
     "FileFormatError", "InputError", "Lattice", "LatticeSurface", "LiftingSurface",
     "MassProperties", "MeshError", "Reference", "SchemaError", "Section", "SurfaceMesh",

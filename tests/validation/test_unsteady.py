@@ -1,6 +1,7 @@
-"""The unsteady vortex lattice (time marching, aero/vlm/unsteady.py) against the exact 2-D
-results of Wagner and Theodorsen on a wing of aspect ratio 1000, and against our steady lattice
-at the end of Katz & Plotkin's impulsive starts."""
+"""The unsteady vortex lattice (aero/vlm/unsteady.py), time marching and its frequency-domain
+solve, against the exact 2-D results of Wagner and Theodorsen on a wing of aspect ratio 1000,
+against each other, and against our steady lattice at the end of Katz & Plotkin's impulsive
+starts."""
 
 import math
 
@@ -55,26 +56,33 @@ def test_wagner_impulsive_start():
         assert np.interp(s_at, s, ratio) == pytest.approx(phi, rel=0.02), s_at
 
 
-def oscillation(kind: str, k: float, n_chord: int, periods: int) -> tuple[complex, float]:
-    """(C_L's first harmonic over the last period / (2 pi times the motion's angle), the two
-    last periods' relative difference) of the AR-1000 wing in pitch about its quarter chord
-    (1 deg) or plunge (0.01 chord), V dt one chordwise panel."""
+def oscillation(kind: str, k: float, n_chord: int, periods: int | None) -> tuple[complex, float]:
+    """(C_L's first harmonic / (2 pi times the motion's angle), the two last periods' relative
+    difference) of the AR-1000 wing in pitch about its quarter chord (1 deg) or plunge (0.01
+    chord), V dt one chordwise panel: time marching over ``periods``, or (None) the
+    frequency-domain solve (its change 0)."""
     wing = rectangle(1000.0, n_chord, 12)
     fc = tl.FlightCondition(speed=SPEED, alpha=0.0, altitude=0.0)
     amplitude = math.radians(1.0) if kind == "pitch" else 0.01
     motion = tl.Oscillation(fc, wing.reference, kind, amplitude, k)
     per_period = int(round(2 * math.pi / motion.omega * n_chord * SPEED))
-    run = tl.time_march(wing, motion, fc, periods * per_period,
-                        dt=2 * math.pi / motion.omega / per_period, wake="x")
-    c, change = tl.first_harmonic(run.time, run["CL"], motion.omega)
+    dt = 2 * math.pi / motion.omega / per_period
+    if periods is None:
+        c, change = tl.harmonic_response(wing, motion, fc, dt, wake="x")["CL"], 0.0
+    else:
+        run = tl.time_march(wing, motion, fc, periods * per_period, dt=dt, wake="x")
+        c, change = tl.first_harmonic(run.time, run["CL"], motion.omega)
     # pitch: alpha = A sin(wt) = Re(-i A e^(iwt)); plunge: alpha = -hdot / V = Re(-A w/V e^(iwt))
     angle = -1j * amplitude if kind == "pitch" else -amplitude * motion.omega / SPEED
     return c / (2 * math.pi * angle), change
 
 
-@pytest.mark.parametrize("kind, k, modulus, phase_deg", [
-    ("pitch", 0.1, 0.8476, -2.6), ("pitch", 0.5, 0.7292, 33.1), ("pitch", 1.0, 1.0168, 67.5),
-    ("plunge", 0.2, 0.7330, -6.9), ("plunge", 0.5, 0.6061, 9.4)])
+THEODORSEN = [("pitch", 0.1, 0.8476, -2.6), ("pitch", 0.5, 0.7292, 33.1),
+              ("pitch", 1.0, 1.0168, 67.5), ("plunge", 0.2, 0.7330, -6.9),
+              ("plunge", 0.5, 0.6061, 9.4)]
+
+
+@pytest.mark.parametrize("kind, k, modulus, phase_deg", THEODORSEN)
 def test_theodorsen_oscillations(kind, k, modulus, phase_deg):
     # Theodorsen (NACA Report 496, 1935): C_L / (2 pi theta_0) of pitch about the quarter chord
     # and of plunge (normalized by the effective angle -hdot/V), lift leading the motion by the
@@ -87,6 +95,37 @@ def test_theodorsen_oscillations(kind, k, modulus, phase_deg):
     assert abs(h) == pytest.approx(modulus, rel=0.01)
     assert math.degrees(np.angle(h)) == pytest.approx(phase_deg, abs=1.0)
     assert change < 0.005
+
+
+@pytest.mark.parametrize("kind, k, modulus, phase_deg", THEODORSEN)
+def test_theodorsen_by_the_frequency_domain_solve(kind, k, modulus, phase_deg):
+    # the same, by one complex solve each (its wake three wavelengths long): 12 and 16 panels
+    # a chord extrapolated, measured within 0.76 % and 0.6 deg (k = 1 pitch 1.0091 / 67.3 deg,
+    # k = 0.5 plunge 0.6059 / 8.8 deg); 0.3 to 2.7 s against 5 to 50 s of time marching
+    (h12, _), (h16, _) = (oscillation(kind, k, n, None) for n in (12, 16))
+    h = (16 * h16 - 12 * h12) / 4
+    assert abs(h) == pytest.approx(modulus, rel=0.01)
+    assert math.degrees(np.angle(h)) == pytest.approx(phase_deg, abs=1.0)
+
+
+@pytest.mark.parametrize("kind, k", [("pitch", 0.5), ("plunge", 0.3)])
+def test_the_frequency_domain_solve_gives_time_marchings_harmonics(ice, kind, k):
+    # the ICE 101 (368 vortices) at alpha 4 deg in small oscillations (0.5 deg, or 0.5 % of
+    # its chord): the first harmonics of CL and Cm by one complex solve are those of four
+    # periods of time marching (its last period) with the same wake spacing, measured within
+    # 0.13 % and 0.04 deg (also at k = 0.2; the time marching's dGamma/dt a second-order
+    # difference, the frequency solve's exact), in a fifth to a tenth of the time
+    fc = tl.FlightCondition(speed=SPEED, alpha=math.radians(4.0), altitude=0.0)
+    amplitude = math.radians(0.5) if kind == "pitch" else 0.005 * ice.reference.chord
+    motion = tl.Oscillation(fc, ice.reference, kind, amplitude, k)
+    per_period = int(round(2 * math.pi / motion.omega * 16 * SPEED / ice.reference.chord))
+    dt = 2 * math.pi / motion.omega / per_period
+    harmonic = tl.harmonic_response(ice, motion, fc, dt, panels=400)
+    run = tl.time_march(ice, motion, fc, 4 * per_period, dt=dt, panels=400)
+    for name in ("CL", "Cm"):
+        marched, change = tl.first_harmonic(run.time, run[name], motion.omega)
+        assert abs(harmonic[name] - marched) < 0.005 * abs(marched), name
+        assert change < 0.005
 
 
 def test_bad_input_is_refused_naming_the_field():
@@ -106,3 +145,5 @@ def test_bad_input_is_refused_naming_the_field():
     run = tl.time_march(wing, flight, fc, 4)
     with pytest.raises(tl.InputError, match="two periods"):
         tl.first_harmonic(run.time, run["CL"], 1.0)
+    with pytest.raises(tl.InputError, match="motion"):
+        tl.harmonic_response(wing, flight, fc)

@@ -49,6 +49,24 @@ def rates_geometry(condition: FlightCondition) -> np.ndarray:
     return vector_geometry_to_body(np.array([condition.p, condition.q, condition.r]))
 
 
+def wind_derivatives(points, condition: FlightCondition, reference: Reference) -> dict:
+    """d(relative wind)/dx (N, 3) [m/s per unit x] at points, geometry axes, for the flow
+    variables (rates as p^ = p b / 2V, q^ = q c / 2V, r^ = r b / 2V)."""
+    v = condition.V
+    r = np.asarray(points, dtype=float) - np.asarray(reference.point)
+    n = len(r)
+    d_motion = {k: v * flight_direction_derivative(condition, k) for k in ("alpha", "beta")}
+    out = {k: np.broadcast_to(vector_geometry_to_body(-d), (n, 3)).copy()
+           for k, d in d_motion.items()}
+    scale = {"p": 2 * v / reference.span, "q": 2 * v / reference.chord,
+             "r": 2 * v / reference.span}
+    for k, axis in (("p", 0), ("q", 1), ("r", 2)):
+        omega_b = np.zeros(3)
+        omega_b[axis] = scale[k]
+        out[k] = -np.cross(vector_geometry_to_body(omega_b), r)
+    return out
+
+
 class Motion(ABC):
     """A prescribed rigid-body motion of the aircraft."""
 
@@ -105,6 +123,19 @@ class Oscillation(Motion):
         self.condition, self.reference, self.kind = condition, reference, kind
         self.amplitude = float(amplitude)
         self.omega = 2.0 * condition.V * reduced_frequency / reference.chord
+
+    def harmonic_wind(self, points) -> np.ndarray:
+        """(N, 3) complex: the relative wind's first-order change at body points, as the
+        amplitude w of Re(w e^(i omega t)) (the motion's linearization about ``condition``)."""
+        c = self.condition
+        if self.kind == "plunge":     # h-dot = Re(A w e^(iwt)), the wind gains -h-dot along z
+            out = np.zeros((len(points), 3), dtype=complex)
+            out[:, 2] = -self.amplitude * self.omega
+            return out
+        d = wind_derivatives(points, c, self.reference)   # per rad, and per q c / 2V
+        q_hat = self.omega * self.reference.chord / (2.0 * c.V)
+        # alpha = Re(-i A e^(iwt)), q = Re(A w e^(iwt))
+        return self.amplitude * (-1j * d["alpha"] + q_hat * d["q"])
 
     def relative_wind(self, points, t: float = 0.0) -> np.ndarray:
         phase, rate = math.sin(self.omega * t), self.omega * math.cos(self.omega * t)

@@ -48,11 +48,11 @@ from ..base import FLOW_VARIABLES, Solver
 from ..coefficients import coefficients
 from ..diagnostics import Diagnostics
 from ..loading import span_loading
-from ..motion import SteadyFlight
+from ..motion import SteadyFlight, wind_derivatives
 from ..potential.images import image_plane
 from ..potential.lift_check import lift_gap, lift_gap_floor, lift_gap_warning
 from ..potential.range_checks import area_warnings, condition_warnings
-from ..potential.sensitivity import body_coefficient_derivatives, directional, wind_derivatives
+from ..potential.sensitivity import body_coefficient_derivatives, directional
 from ..potential.trefftz import trefftz_forces, trefftz_plane
 from ..potential.viscous import ProfileDrag
 from ..result import AeroResult

@@ -3,8 +3,9 @@
 Both solvers are linear in the relative wind: their singularity strengths s solve A s = R w,
 with w the relative wind at the solver's points, and their loads (surface forces, moments and
 the Trefftz drag) are quadratic forms in (s, w). For a flow variable x (alpha, beta, and the
-nondimensional body rates p^, q^, r^) the wind derivative dw/dx is analytic (below), ds/dx
-solves A ds = R dw on the same factorization, and since a quadratic form Q satisfies exactly
+nondimensional body rates p^, q^, r^) the wind derivative dw/dx is analytic
+(:func:`..motion.wind_derivatives`), ds/dx solves A ds = R dw on the same factorization, and
+since a quadratic form Q satisfies exactly
 
     dQ(s, w)[ds, dw] = (Q(s + ds, w + dw) - Q(s - ds, w - dw)) / 2,
 
@@ -22,24 +23,6 @@ from ...frames import vector_geometry_to_body
 from ...geometry.aircraft import Reference
 from ..base import FLOW_VARIABLES
 from ..motion import flight_direction_derivative
-
-
-def wind_derivatives(points, condition: FlightCondition, reference: Reference) -> dict:
-    """d(relative wind)/dx (N, 3) [m/s per unit x] at points, geometry axes, for the flow
-    variables (rates as p^ = p b / 2V, q^ = q c / 2V, r^ = r b / 2V)."""
-    v = condition.V
-    r = np.asarray(points, dtype=float) - np.asarray(reference.point)
-    n = len(r)
-    d_motion = {k: v * flight_direction_derivative(condition, k) for k in ("alpha", "beta")}
-    out = {k: np.broadcast_to(vector_geometry_to_body(-d), (n, 3)).copy()
-           for k, d in d_motion.items()}
-    scale = {"p": 2 * v / reference.span, "q": 2 * v / reference.chord,
-             "r": 2 * v / reference.span}
-    for k, axis in (("p", 0), ("q", 1), ("r", 2)):
-        omega_b = np.zeros(3)
-        omega_b[axis] = scale[k]
-        out[k] = -np.cross(vector_geometry_to_body(omega_b), r)
-    return out
 
 
 def directional(loads, state, dstate, wind, dwind, quadratic: bool):

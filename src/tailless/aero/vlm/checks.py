@@ -70,12 +70,13 @@ def induced_share_warnings(lattice: Lattice, force: np.ndarray, free: np.ndarray
     along the panels' ``normal``), as a share of the largest strip normal force of its
     surface without it, or (near zero load) of the load of its largest strip at 2 deg
     (``area`` (P,) [m^2], ``q`` [Pa], lift slope 2 pi: the ICE 101 with a 30-deg leading-edge
-    flap at alpha 0, CL -0.001, had 0.45 of its largest strip load). The induced velocity at a lattice's bound vortices is nearly normal to
-    the surface and turns their forces into induced drag; one that gives a strip a normal
-    force of its own comes from vortex lines passing close by, which the lattice does not
-    resolve: a flat, twisted wing whose winglet (a surface of its own, 5 sine-spaced strips)
-    is written from its tip down had 75 % at the winglet's joint strip and Cm_alpha 36 % off
-    AVL's (42 % off the converged lattice), with its lift within 1 % of the wake's."""
+    flap at alpha 0, CL -0.001, had 0.45 of its largest strip load). The induced velocity at
+    a lattice's bound vortices is nearly normal to the surface and turns their forces into
+    induced drag; one that gives a strip a normal force of its own comes from vortex lines
+    passing close by, which the lattice does not resolve: a flat, twisted wing whose winglet
+    (a surface of its own, 5 sine-spaced strips) is written from its tip down had 44 % at the
+    winglet's joint strip and Cm_alpha 36 % off AVL's (42 % off the converged lattice), with
+    its lift within 1 % of the wake's."""
     induced = np.einsum("ij,ij->i", force - free, normal)
     alone = np.einsum("ij,ij->i", free, normal)
     worst, out, panel = 0.0, [], 0

@@ -147,12 +147,13 @@ class LatticeGeometry:
                               condition.rho, image, centres)
 
     def loads(self, gamma, induced, wind, condition: FlightCondition, reference_point,
-              vortex_lift: bool, image, per_panel: bool = False):
+              vortex_lift: bool, image, per_panel: bool = False, trefftz: bool = True):
         """(force [N], moment about ``reference_point`` [N m], Trefftz drag [N]) in geometry
         axes for circulations (P,), the induced velocity (P, 3) [m/s] at the bound vortices
         and the relative wind at :attr:`force_points`; quadratic in (gamma, induced, wind)
         unless the suction analogy is on. ``per_panel`` adds the bound vortices' forces
-        (P, 3)."""
+        (P, 3); ``trefftz`` False leaves the drag out (0: an unsteady wake has no Trefftz
+        plane)."""
         rho, n = condition.rho, self.n
         ref = np.asarray(reference_point)
         force = rho * gamma[:, None] * np.cross(wind[:n] + induced, self.b - self.a)
@@ -166,7 +167,7 @@ class LatticeGeometry:
         if vortex_lift:
             extra_f, extra_m = self.suction_analogy(force, ref)
             force_total, moment_total = force_total + extra_f, moment_total + extra_m
-        drag = self.trefftz(gamma, condition, image)[2]
+        drag = self.trefftz(gamma, condition, image)[2] if trefftz else 0.0
         if per_panel:
             return force_total, moment_total, drag, force
         return force_total, moment_total, np.array(drag)

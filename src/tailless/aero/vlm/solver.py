@@ -58,8 +58,8 @@ from ..base import FLOW_VARIABLES, Solver
 from ..coefficients import coefficients
 from ..diagnostics import Diagnostics
 from ..loading import span_loading
-from ..motion import SteadyFlight
-from ..potential.sensitivity import body_coefficient_derivatives, directional, wind_derivatives
+from ..motion import SteadyFlight, wind_derivatives
+from ..potential.sensitivity import body_coefficient_derivatives, directional
 from ..potential.lift_check import (LIFT_GAP, gap_surfaces, lift_gap, lift_gap_floor,
                                     lift_gap_warning)
 from ..potential.range_checks import area_warnings, condition_warnings

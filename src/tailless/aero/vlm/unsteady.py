@@ -1,5 +1,6 @@
 """Unsteady vortex lattice: vortex rings marched in time behind a rigid aircraft in a prescribed
-motion, with a prescribed wake.
+motion, with a prescribed wake (:func:`time_march`), and the same lattice's small harmonic
+oscillations solved in the frequency domain (:func:`harmonic_response`).
 
 The lattice is the steady one's (:mod:`.solver`): the same bound vortices, control points,
 normals and chordwise lines. Each panel carries a vortex ring, its front on the panel's bound
@@ -35,6 +36,13 @@ panels a chord); Theodorsen's lift in pitch about the quarter chord and in plung
 first order in the chordwise count, 12 and 16 panels a chord extrapolated within 0.42 % and
 0.3 deg at k = 0.1 to 1 (16 alone: 0.04 % / 0.4 deg at k = 0.1, 3.3 % / 1.0 deg at k = 1).
 With SHED 1 (the shed vorticity a whole step behind the edge) the start was 34 % high at s = 1.
+
+The frequency-domain solve linearizes the lattice about its steady state in the motion's
+amplitude: with the wake fixed in the body frame, line r of it carries the trailing-edge
+circulation's harmonic times e^(-i w r dt) - e^(-i w (r - 1) dt), so the body's matrix gains
+those lines' influence, phase-weighted, and one complex solve gives the first harmonics
+(dGamma/dt exactly i w Gamma). On the ICE 101 (368 vortices) it gives four periods of time
+marching's first harmonics within 0.13 % and 0.04 deg, in a fifth to a tenth of the time.
 """
 
 from __future__ import annotations
@@ -52,7 +60,7 @@ from ...geometry.aircraft import Aircraft
 from ...geometry.meshing import vortex_lattice
 from .. import kernels
 from ..coefficients import coefficients
-from ..motion import Motion, freestream_geometry
+from ..motion import Motion, Oscillation, SteadyFlight, freestream_geometry
 from ..potential.compressibility import beta as pg_beta
 from ..potential.compressibility import stretch
 from ..potential.options import mesh_counts
@@ -64,7 +72,9 @@ STEPS_PER_CHORD = 16   # default time step: the flight of 1/16 reference chord (
                        # V dt / c for their impulsive starts)
 SHED = 0.25            # the newest shed vorticity's distance behind the trailing edge, in a
                        # step's flight (older lines a step apart behind it; module docstring)
-BANK_BYTES = 2**30     # the most memory [bytes] the wake lines' stored influence may take
+WAVELENGTHS = 3.0      # the harmonic wake's length, in wavelengths of the shed vorticity
+LINE_CHUNK = 64        # wake lines per kernel call in the frequency-domain solve
+BANK_BYTES = 2**32     # the most memory [bytes] the wake lines' stored influence may take
 HISTORY = ("CL", "CD_nearfield", "CX", "CY", "CZ", "Cl", "Cm", "Cn")
 
 
@@ -103,6 +113,87 @@ class _Wake:
         rows = np.concatenate(rows)
         at_a = np.concatenate(at_a)
         return rows, np.ones(len(rows), dtype=bool), at_a, at_a + 1
+
+
+class RingLattice:
+    """The unsteady lattice of ``aircraft`` at ``condition`` (module docstring), in the
+    stretched coordinates of its Mach number: the steady lattice's ``geometry``, its control
+    points and bound-vortex midpoints (``targets``, those then these), the wake ``lines`` a
+    step ``dt`` [s] of flight apart along ``wake``'s direction, the body's horseshoes'
+    normalwash ``wash`` (P, P) and velocity at the midpoints ``velocity`` (3, P, P), and those
+    of the first wake line's horseshoes per strip, ``first_wash`` (P, S), ``first_velocity``
+    (3, P, S); ``sums`` (S, P) turns bound strengths into strip circulations."""
+
+    def __init__(self, aircraft: Aircraft, condition: FlightCondition, dt: float | None,
+                 wake: str, options: VortexLatticeOptions | None = None, **settings):
+        if wake not in WAKES:
+            raise InputError("wake", wake, " or ".join(repr(w) for w in WAKES))
+        if aircraft.z_symmetry:
+            raise InputError("z_symmetry", aircraft.z_symmetry, "0: the unsteady lattice has "
+                             "no image plane yet")
+        ref = aircraft.reference
+        dt = ref.chord / (STEPS_PER_CHORD * condition.V) if dt is None else dt
+        if not (isinstance(dt, (int, float)) and math.isfinite(dt) and dt > 0):
+            raise InputError("dt", dt, "a time step > 0 [s]")
+        from ..registry import get_fidelity
+        opts = get_fidelity("vlm").options(options, **settings)
+        n_chord, n_span = mesh_counts(aircraft, opts, per_strip=1)
+        self.lattice = lattice = vortex_lattice(aircraft, n_chord, n_span,
+                                                condition.deflections)
+        self.geometry = g = LatticeGeometry(lattice, opts.trailing_legs)
+        self.aircraft, self.condition, self.dt = aircraft, condition, dt
+        self.beta = s = pg_beta(condition.M, "vlm")
+        along = (freestream_geometry(condition) if wake == "freestream"
+                 else np.array([condition.V, 0.0, 0.0]))
+        d = along / np.linalg.norm(along)
+        d_s = d * np.array([1.0 / s, 1.0, 1.0])
+        d_s /= np.linalg.norm(d_s)
+        rows, is_te, at_a, at_b = g.legs
+        legs = (stretch(rows, s), is_te, at_a, at_b)
+        control, mid = stretch(g.control, s), stretch(g.mid, s)
+        self.normal = normal = g.normal * np.array([1.0 / s, 1.0, 1.0])
+        self.targets = np.concatenate([control, mid])
+        te_nodes = [stretch(surf.grid[:, -1], s) for surf in lattice.surfaces]
+        self.lines = _Wake(te_nodes, stretch((condition.V * dt * d)[None], s)[0], d_s)
+        self.n_strips = n_strips = sum(len(t) - 1 for t in te_nodes)
+        strip_of = np.repeat(np.arange(n_strips), [surf.shape[1] for surf in lattice.surfaces
+                                                   for _ in range(surf.shape[0])])
+        self.sums = np.zeros((n_strips, g.n))
+        self.sums[strip_of, np.arange(g.n)] = 1.0
+        first = self.lines.legs(range(1, 2))
+        self.wash = kernels.horseshoe_normalwash(control, normal, legs, d_s)
+        self.first_wash = kernels.horseshoe_normalwash(control, normal, first, d_s)
+        self.velocity = kernels.horseshoe_velocity_matrix(mid, legs, d_s)
+        self.first_velocity = kernels.horseshoe_velocity_matrix(mid, first, d_s)
+        self.centroid = lattice.corners.mean(axis=1)
+        self.settings = {"panels": g.n, "n_chord": n_chord, "n_span": n_span, "dt": dt,
+                         "wake": wake, "mach": condition.M}
+
+    def rings(self, strength: np.ndarray) -> np.ndarray:
+        """(P,) each panel's ring circulation [m^2/s]: its strip's bound strengths summed from
+        the leading edge to it (the potential's jump across the panel)."""
+        out, panel = [], 0
+        for surf in self.lattice.surfaces:
+            n_strips, n_chord = surf.shape
+            block = strength[panel:panel + n_strips * n_chord]
+            out.append(block.reshape(n_strips, n_chord).cumsum(axis=1).ravel())
+            panel += n_strips * n_chord
+        return np.concatenate(out)
+
+    def loads(self, strength, induced, wind, ring_rate) -> tuple[np.ndarray, np.ndarray]:
+        """(force [N], moment [N m] about the reference point), geometry axes: the steady
+        loads of bound strengths (P,) with the stretched ``induced`` velocity (P, 3) at the
+        midpoints and the relative ``wind`` at the force points, plus rho ``ring_rate`` A n
+        (the rings' dGamma/dt (P,) [m^2/s^2]); bilinear in (strength, induced + wind) and
+        linear in ring_rate, so it serves complex amplitudes too."""
+        g, c, ref = self.geometry, self.condition, np.asarray(self.aircraft.reference.point)
+        physical = induced.copy()
+        physical[:, 0] /= self.beta
+        force, moment, _ = g.loads(strength, physical, wind, c, ref, False, None,
+                                   trefftz=False)
+        pressure = (c.rho * ring_rate * g.area)[:, None] * g.normal
+        return (force + pressure.sum(0),
+                moment + np.cross(self.centroid - ref, pressure).sum(0))
 
 
 class _WakeBank:
@@ -152,50 +243,15 @@ def time_march(aircraft: Aircraft, motion: Motion, condition: FlightCondition, s
                          "Oscillation)")
     if isinstance(steps, bool) or not isinstance(steps, int) or not 1 <= steps <= 100_000:
         raise InputError("steps", steps, "a whole number from 1 to 100,000")
-    if wake not in WAKES:
-        raise InputError("wake", wake, " or ".join(repr(w) for w in WAKES))
-    if aircraft.z_symmetry:
-        raise InputError("z_symmetry", aircraft.z_symmetry, "0: the unsteady lattice has no "
-                         "image plane yet")
-    ref = aircraft.reference
-    dt = ref.chord / (STEPS_PER_CHORD * condition.V) if dt is None else dt
-    if not (isinstance(dt, (int, float)) and math.isfinite(dt) and dt > 0):
-        raise InputError("dt", dt, "a time step > 0 [s]")
-    from ..registry import get_fidelity
-    opts = get_fidelity("vlm").options(options, **settings)
-    n_chord, n_span = mesh_counts(aircraft, opts, per_strip=1)
-    lattice = vortex_lattice(aircraft, n_chord, n_span, condition.deflections)
-    g = LatticeGeometry(lattice, opts.trailing_legs)
-    s = pg_beta(condition.M, "vlm")
-    along = (freestream_geometry(condition) if wake == "freestream"
-             else np.array([condition.V, 0.0, 0.0]))
-    d = along / np.linalg.norm(along)
-    d_s = d * np.array([1.0 / s, 1.0, 1.0])
-    d_s /= np.linalg.norm(d_s)
-    rows, is_te, at_a, at_b = g.legs
-    legs = (stretch(rows, s), is_te, at_a, at_b)
-    control, mid = stretch(g.control, s), stretch(g.mid, s)
-    normal = g.normal * np.array([1.0 / s, 1.0, 1.0])
-    te_nodes = [stretch(surf.grid[:, -1], s) for surf in lattice.surfaces]
-    lines = _Wake(te_nodes, stretch((condition.V * dt * d)[None], s)[0], d_s)
-    n_strips = sum(len(t) - 1 for t in te_nodes)
-    strip_of = np.repeat(np.arange(n_strips), [surf.shape[1] for surf in lattice.surfaces
-                                               for _ in range(surf.shape[0])])
-    sums = np.zeros((n_strips, g.n))            # strip circulation = sums @ g
-    sums[strip_of, np.arange(g.n)] = 1.0
-    first = lines.legs(range(1, 2))
-    system = (kernels.horseshoe_normalwash(control, normal, legs, d_s)
-              - kernels.horseshoe_normalwash(control, normal, first, d_s) @ sums)
-    lu = scipy.linalg.lu_factor(system)
-    velocity = (kernels.horseshoe_velocity_matrix(mid, legs, d_s)
-                - np.einsum("kps,sq->kpq", kernels.horseshoe_velocity_matrix(mid, first, d_s),
-                            sums))
-    centroid = lattice.corners.mean(axis=1)
+    body = RingLattice(aircraft, condition, dt, wake, options, **settings)
+    g, ref, dt = body.geometry, aircraft.reference, body.dt
+    n_strips, sums, normal = body.n_strips, body.sums, body.normal
+    lu = scipy.linalg.lu_factor(body.wash - body.first_wash @ sums)
+    velocity = body.velocity - np.einsum("kps,sq->kpq", body.first_velocity, sums)
     shed = np.zeros((steps + 1, n_strips))     # trailing-edge circulation after each step
     before = (np.zeros(g.n), np.zeros(g.n))   # the rings' circulations one and two steps back
     times, rows_out = [], {k: [] for k in HISTORY}
-    targets = np.concatenate([control, mid])
-    bank = _WakeBank(lines, targets, steps, n_strips)
+    bank = _WakeBank(body.lines, body.targets, steps, n_strips)
     for n in range(1, steps + 1):
         t = n * dt
         wind = motion.relative_wind(g.force_points, t)
@@ -206,24 +262,18 @@ def time_march(aircraft: Aircraft, motion: Motion, condition: FlightCondition, s
         strength = scipy.linalg.lu_solve(lu, rhs)
         shed[n] = sums @ strength
         v_mid = np.einsum("kpq,q->pk", velocity, strength) + induced[g.n:]
-        v_mid[:, 0] /= s
-        force, moment, _ = g.loads(strength, v_mid, wind, condition, ref.point, False, None)
-        ring = _rings(lattice, strength)
+        ring = body.rings(strength)
         rate = ((ring - before[0]) if n == 1 else
                 (1.5 * ring - 2.0 * before[0] + 0.5 * before[1])) / dt
-        pressure = (condition.rho * rate * g.area)[:, None] * g.normal
-        force = force + pressure.sum(0)
-        moment = moment + np.cross(centroid - np.asarray(ref.point), pressure).sum(0)
         before = (ring, before[0])
-        c = coefficients(force, moment, condition, ref, cdi=0.0)
+        c = coefficients(*body.loads(strength, v_mid, wind, rate), condition, ref, cdi=0.0)
         times.append(t)
         for k in HISTORY:
             rows_out[k].append(getattr(c, k))
         if progress and (n % 10 == 0 or n == steps):
             progress(n, steps, f"t = {t:.4g} s")
     return UnsteadyHistory(np.array(times), {k: np.array(v) for k, v in rows_out.items()},
-                           shed[1:], {"panels": g.n, "n_chord": n_chord, "n_span": n_span,
-                                      "dt": dt, "wake": wake, "mach": condition.M})
+                           shed[1:], {**body.settings, "steps": steps})
 
 
 def _wake_strengths(shed: np.ndarray, n: int) -> np.ndarray | None:
@@ -240,13 +290,57 @@ def _wake_strengths(shed: np.ndarray, n: int) -> np.ndarray | None:
     return out.ravel()
 
 
-def _rings(lattice, strength: np.ndarray) -> np.ndarray:
-    """(P,) each panel's ring circulation [m^2/s]: its strip's bound strengths summed from the
-    leading edge to it (the potential's jump across the panel)."""
-    out, panel = [], 0
-    for surf in lattice.surfaces:
-        n_strips, n_chord = surf.shape
-        block = strength[panel:panel + n_strips * n_chord]
-        out.append(block.reshape(n_strips, n_chord).cumsum(axis=1).ravel())
-        panel += n_strips * n_chord
-    return np.concatenate(out)
+def harmonic_response(aircraft: Aircraft, motion: Oscillation, condition: FlightCondition,
+                      dt: float | None = None, options: VortexLatticeOptions | None = None, *,
+                      wake: str = "freestream", wavelengths: float = WAVELENGTHS,
+                      **settings) -> dict:
+    """The first harmonics of the coefficients (HISTORY) in a small harmonic ``motion`` about
+    ``condition``, each the complex amplitude c of Re(c e^(i omega t)), from one complex solve:
+    the time-marching lattice (its wake lines ``dt`` of flight apart, as :func:`time_march`)
+    linearized in the motion's amplitude, its wake's shed vorticity carried as the
+    trailing-edge circulation's harmonic e^(-i omega r dt) on line r, over ``wavelengths`` of
+    its wavelength (at least 20 reference chords; on the AR-1000 wing at k = 0.1, 2 / 3 / 6
+    wavelengths give |C_L| 0.8526 / 0.8509 / 0.8493)."""
+    if not isinstance(motion, Oscillation):
+        raise InputError("motion", type(motion).__name__, "a tailless Oscillation")
+    if not (isinstance(wavelengths, (int, float)) and 0 < wavelengths <= 100):
+        raise InputError("wavelengths", wavelengths, "a wake length from 0 to 100 wavelengths")
+    body = RingLattice(aircraft, condition, dt, wake, options, **settings)
+    g, ref, dt, w = body.geometry, aircraft.reference, body.dt, motion.omega
+    length = max(wavelengths * 2 * math.pi * condition.V / w, 20.0 * ref.chord)
+    shed = _harmonic_wake(body, w, int(math.ceil(length / (condition.V * dt))))
+    n = g.n
+    wake_wash = np.einsum("stk,tk->ts", shed[:, :n], body.normal)
+    mean_wind = SteadyFlight(condition, ref)
+    mean = scipy.linalg.solve(body.wash, -np.einsum(
+        "ij,ij->i", mean_wind.relative_wind(g.control), g.normal))
+    rhs = -np.einsum("ij,ij->i", motion.harmonic_wind(g.control), g.normal)
+    strength = scipy.linalg.solve(body.wash + wake_wash @ body.sums, rhs)
+    mean_mid = np.einsum("kpq,q->pk", body.velocity, mean)
+    wind = mean_wind.relative_wind(g.force_points)
+    induced = (np.einsum("kpq,q->pk", body.velocity, strength)
+               + np.einsum("stk,s->tk", shed[:, n:], body.sums @ strength))
+    rate = 1j * w * body.rings(strength)
+    first = body.loads(strength, mean_mid, wind, rate)
+    second = body.loads(mean, induced, motion.harmonic_wind(g.force_points), np.zeros(n))
+    force, moment = first[0] + second[0], first[1] + second[1]
+    real = coefficients(force.real, moment.real, condition, ref, cdi=0.0)
+    imag = coefficients(force.imag, moment.imag, condition, ref, cdi=0.0)
+    return {k: complex(getattr(real, k), getattr(imag, k)) for k in HISTORY}
+
+
+def _harmonic_wake(body: RingLattice, omega: float, n_lines: int) -> np.ndarray:
+    """(S, T, 3) complex: the stretched velocity at the body's targets of the harmonic wake per
+    unit trailing-edge circulation of each strip: line r carries e^(-i omega r dt) -
+    e^(-i omega (r - 1) dt) of it, lines 1 .. n_lines, summed LINE_CHUNK lines a kernel call."""
+    s_count, dt = body.n_strips, body.dt
+    out = np.zeros((s_count, len(body.targets), 3), dtype=complex)
+    for first in range(1, n_lines + 1, LINE_CHUNK):
+        r = np.arange(first, min(first + LINE_CHUNK, n_lines + 1))
+        unit = kernels.horseshoe_velocity_matrix(body.targets, body.lines.legs(range(r[0],
+                                                                                     r[-1] + 1)),
+                                                 body.lines.d)   # (3, T, lines x strips)
+        phase = np.exp(-1j * omega * r * dt) - np.exp(-1j * omega * (r - 1) * dt)
+        out += np.einsum("ktls,l->stk", unit.reshape(3, len(body.targets), len(r), s_count),
+                         phase)
+    return out
