@@ -147,3 +147,31 @@ def test_bad_input_is_refused_naming_the_field():
         tl.first_harmonic(run.time, run["CL"], 1.0)
     with pytest.raises(tl.InputError, match="motion"):
         tl.harmonic_response(wing, flight, fc)
+
+
+def test_pitch_minus_plunge_gives_the_steady_pitch_damping_and_the_alphadot_terms(ice):
+    # tl.derivatives(..., dynamic=k): the ICE 101 (368 vortices) at the paper's alpha 3.76 deg,
+    # k = 0.1 by the frequency-domain solve. Pitch gives C_q + C_alphadot, plunge C_alphadot;
+    # their difference is the steady lattice's C_q (issue 17: pitch minus plunge at low k gives
+    # the steady Cm_q within 2 %): measured Cm_q -0.5356 against -0.5354, CZ_q
+    # -1.8459 against -1.8519 (k = 0.05: -0.5359, -1.8505). Cm_alphadot -0.172, a quarter of the
+    # pitch damping Cm_q + Cm_alphadot (-0.707), as the issue expects of this planform
+    fc = tl.FlightCondition(mach=0.3, alpha=math.radians(3.76), altitude=0.0)
+    steady = tl.derivatives(ice, fc, "vlm", panels=400, controls=())
+    dynamic = tl.derivatives(ice, fc, "vlm", panels=400, controls=(), dynamic=0.1)
+    notes = dynamic.notes["dynamic"]
+    assert notes["k"] == 0.1
+    assert notes["q"]["Cm"] == pytest.approx(steady.body["Cm_q"], rel=0.02)
+    assert notes["q"]["CZ"] == pytest.approx(steady.body["CZ_q"], rel=0.02)
+    assert notes["alpha"]["Cm"] == pytest.approx(steady.body["Cm_alpha"], abs=0.003)
+    share = dynamic.body["Cm_alphadot"] / notes["q_plus_alphadot"]["Cm"]
+    assert 0.2 < share < 0.3 and steady.body["Cm_alphadot"] == 0.0
+    assert dynamic.body["Cm_q"] == steady.body["Cm_q"]          # the q slots stay the steady
+    mass = ice.mass
+    a_steady = tl.linearize(steady, mass, fc).longitudinal.A
+    a_dynamic = tl.linearize(dynamic, mass, fc).longitudinal.A
+    assert np.abs(a_dynamic - a_steady).max() > 0.01 * np.abs(a_steady).max()
+    with pytest.raises(tl.InputError, match="dynamic"):
+        tl.derivatives(ice, fc, "panel", panels=300, controls=(), dynamic=0.1)
+    with pytest.raises(tl.InputError, match="dynamic"):
+        tl.derivatives(ice, fc, "vlm", panels=300, controls=(), dynamic=-1.0)

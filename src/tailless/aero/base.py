@@ -193,6 +193,13 @@ class Fidelity(ABC):
         deflections at the same one), whose mesh and factorization the new one may reuse
         (``capabilities.shared_factorization``; otherwise ignored)."""
 
+    def harmonic_response(self, aircraft: Aircraft, motion, condition: FlightCondition,
+                          options: SolverOptions) -> dict:
+        """The first harmonics {coefficient: complex amplitude} of the coefficients in a small
+        harmonic ``motion`` (an :class:`~tailless.aero.motion.Oscillation`) about ``condition``,
+        with prepared ``options`` (``capabilities.unsteady``; refused otherwise)."""
+        raise InputError("fidelity", self.name, "a fidelity with unsteady solutions (vlm)")
+
     def __str__(self) -> str:
         return f"{self.name}: {self.title} ({', '.join(self.capabilities.words())})"
 

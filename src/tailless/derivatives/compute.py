@@ -38,6 +38,7 @@ import numpy as np
 
 from ..aero.base import FLOW_VARIABLES, Fidelity, SolverOptions
 from ..aero.diagnostics import SolverWarning
+from ..aero.motion import Oscillation
 from ..aero.registry import get_fidelity, in_fidelity_threads
 from ..aero.result import AeroResult
 from ..conditions import FlightCondition
@@ -111,18 +112,23 @@ def derivatives(aircraft: Aircraft, condition: FlightCondition, fidelity: str | 
                 method: str | None = None, options: SolverOptions | None = None, *,
                 controls: tuple[str, ...] | None = None,
                 progress: Callable[[int, int, str], None] | None = None,
+                dynamic: float | None = None,
                 **settings) -> StabilityDerivatives:
     """Static, speed, rotary and control derivatives at ``condition`` (module docstring).
-    ``controls``: the controls to differentiate (default: all of the aircraft's).
+    ``controls``: the controls to differentiate (default: all of the aircraft's). ``dynamic``:
+    a reduced frequency k = w c / 2V at which the alpha-dot derivatives come from forced
+    oscillation (:func:`dynamic_derivatives`; fidelities with unsteady solutions), else none.
     ``progress(done, total, step)`` is called before each step. ``options`` and ``settings``:
     the fidelity's solver options, as :func:`tailless.solve` takes them."""
     fid = get_fidelity(fidelity)
     method = choose_method(fid, method)
+    if dynamic is not None:
+        check_dynamic(fid, dynamic)
     prepared = fid.setup(aircraft, options, **settings)
     controls = aircraft.control_names if controls is None else tuple(controls)
     for name in controls:
         aircraft.control_parts(name)
-    steps = 2 + len(controls)
+    steps = 2 + len(controls) + (dynamic is not None)
     done = [0]
 
     def tick(label: str) -> None:
@@ -164,6 +170,11 @@ def derivatives(aircraft: Aircraft, condition: FlightCondition, fidelity: str | 
                                            linear))
     if progress:
         progress(steps, steps, "done")
+    dynamic_notes = {}
+    if dynamic is not None:
+        tick("dynamic derivatives")
+        table["alphadot"], dynamic_notes = dynamic_derivatives(fid, aircraft, condition,
+                                                               prepared, dynamic)
     for var in table:
         table[var] = {k: table[var][k] for k in COEFFICIENTS}
     warnings = tuple(base_result.warnings) + tuple(control_caveats(aircraft, controls))
@@ -173,7 +184,37 @@ def derivatives(aircraft: Aircraft, condition: FlightCondition, fidelity: str | 
         warnings=warnings,
         notes={"n_chord": prepared.n_chord, "n_span": prepared.n_span,
                "panels": base_result.settings["panels"], "steps": steps_used,
-               "mach": condition.M})
+               "mach": condition.M, **dynamic_notes})
+
+
+def check_dynamic(fid: Fidelity, k) -> None:
+    """Refuse a ``dynamic`` reduced frequency that is not from 0 to 10, or a fidelity without
+    unsteady solutions."""
+    if not fid.capabilities.unsteady:
+        raise InputError("dynamic", k, f"None: fidelity '{fid.name}' has no unsteady "
+                         "solutions (the vortex lattice, 'vlm', has)")
+    if isinstance(k, bool) or not isinstance(k, (int, float)) or not 0 < k <= 10:
+        raise InputError("dynamic", k, "a reduced frequency k = w c / 2V from 0 to 10")
+
+
+def dynamic_derivatives(fid: Fidelity, aircraft: Aircraft, condition: FlightCondition,
+                        prepared: SolverOptions, k: float) -> tuple[dict, dict]:
+    """({coefficient: d/d(alphadot c / 2V)} in body axes, notes): from the first harmonics of a
+    small plunge at reduced frequency ``k``, where alpha = -hdot/V = a cos(w t) and alpha-dot
+    alone is out of phase (C_1 = a (C_alpha + i k C_alphadot)), and of a small pitch about the
+    reference point (C_1 = A (k (C_q + C_alphadot) - i C_alpha)), whose damping sum and
+    in-phase slope go in the notes ("dynamic": k, "q_plus_alphadot", "q", "alpha")."""
+    check_dynamic(fid, k)
+    ref = aircraft.reference
+    pitch = Oscillation(condition, ref, "pitch", 1.0, k)            # 1 rad: the solve is linear
+    plunge = Oscillation(condition, ref, "plunge", condition.V / pitch.omega, k)   # a = -1 rad
+    c_pitch = fid.harmonic_response(aircraft, pitch, condition, prepared)
+    c_plunge = fid.harmonic_response(aircraft, plunge, condition, prepared)
+    alphadot = {c: -c_plunge[c].imag / k for c in COEFFICIENTS}
+    damping = {c: c_pitch[c].real / k for c in COEFFICIENTS}
+    return alphadot, {"dynamic": {"k": k, "q_plus_alphadot": damping,
+                                  "q": {c: damping[c] - alphadot[c] for c in COEFFICIENTS},
+                                  "alpha": {c: -c_pitch[c].imag for c in COEFFICIENTS}}}
 
 
 def mirrored(derivative: dict) -> dict:

@@ -21,7 +21,7 @@ class VortexLattice(Fidelity):
     elements = "vortices"
     Options = VortexLatticeOptions
     capabilities = Capabilities(batch=True, exact_sensitivities=True,
-                                shared_factorization=True)
+                                shared_factorization=True, unsteady=True)
     study_resolution = {"default": {"panels": 1200}, "quick": {"panels": 400}}
     blas_threads = 1   # its LU and products are short (1,152 vortices: 576 x 576 halves)
     # beside the kernels; with BLAS's two threads waiting on after each call, a derivative
@@ -47,6 +47,12 @@ class VortexLattice(Fidelity):
         solver = VortexLatticeSolver(aircraft, lattice, condition.M, options, profile, like)
         solver.deflections = deflections
         return solver
+
+    def harmonic_response(self, aircraft: Aircraft, motion, condition: FlightCondition,
+                          options: VortexLatticeOptions) -> dict:
+        """The frequency-domain solve of :mod:`.unsteady` (its default wake and spacing)."""
+        from .unsteady import harmonic_response
+        return harmonic_response(aircraft, motion, condition, options=options)
 
 
 FIDELITY = VortexLattice()
