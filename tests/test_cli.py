@@ -69,6 +69,19 @@ def test_derivatives_and_modes_commands(tmp_path):
     assert result.exit_code == 0, result.output
     for word in ("short period", "Dutch roll", "spiral", "Cn_beta", "MIL-F-8785C"):
         assert word in result.output
+    # --dynamic k: the alpha-dot terms by forced oscillation (the lattice's frequency solve),
+    # which the modes then use; refused for a fidelity without unsteady solutions
+    result = runner.invoke(app, ["derivatives", "--alpha", "4", "--panels", "300", "--json",
+                                 "--dynamic", "0.3"])
+    assert result.exit_code == 0, result.output
+    dynamic = json.loads(result.output[result.output.index("{"):])
+    assert dynamic["stability"]["Cm_alphadot"] < 0 and data["stability"]["Cm_alphadot"] == 0
+    result = runner.invoke(app, ["modes", "--alpha", "9.4", "--panels", "300", "--json",
+                                 "--dynamic", "0.3"])
+    assert result.exit_code == 0, result.output
+    result = runner.invoke(app, ["derivatives", "--fidelity", "panel", "--panels", "300",
+                                 "--dynamic", "0.3"])
+    assert result.exit_code == 2 and "dynamic" in result.output
     # a bad category is refused before anything is computed (the study's after a minute)
     for command in (["modes", "--panels", "300"], ["study", "--out", str(tmp_path / "s")]):
         result = runner.invoke(app, command + ["--category", "Z"])

@@ -70,6 +70,9 @@ MethodOption = Annotated[Optional[str], typer.Option(
     help="linear (exact sensitivities) or fd (central differences); default: linear where "
          "the fidelity has exact sensitivities, else fd.")]
 JsonOption = Annotated[bool, typer.Option("--json", help="Print JSON only.")]
+DynamicOption = Annotated[Optional[float], typer.Option(
+    "--dynamic", help="Reduced frequency k = w c / 2V at which the alpha-dot derivatives come "
+                      "from forced oscillation (vlm's frequency-domain solve); default none.")]
 
 
 def _category(value: str) -> str:
@@ -362,11 +365,12 @@ def _progress_bar(what: str):
         yield progress
 
 
-def _derivatives_at(ac, cond, fidelity, method, settings):
-    """The derivatives at ``cond``, with a progress bar on stderr."""
+def _derivatives_at(ac, cond, fidelity, method, settings, dynamic=None):
+    """The derivatives at ``cond`` (``dynamic``: the alpha-dot terms' reduced frequency), with
+    a progress bar on stderr."""
     with _progress_bar("derivatives") as progress:
         return compute_derivatives(ac, cond, fidelity, method, progress=progress,
-                                   **_given(settings))
+                                   dynamic=dynamic, **_given(settings))
 
 
 def _with_mass(aircraft: str) -> Aircraft:
@@ -437,13 +441,13 @@ def derivatives(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = 
                 mach: MachOption = None, alpha: AlphaOption = 0.0, beta: BetaOption = 0.0,
                 altitude: AltitudeOption = None, density: DensityOption = None,
                 temperature: TemperatureOption = None, method: MethodOption = None,
-                as_json: JsonOption = False, **settings):
+                dynamic: DynamicOption = None, as_json: JsonOption = False, **settings):
     """Stability and control derivatives (stability axes, per rad) at one condition."""
     def body():
         ac = load(aircraft)
         cond = condition_from_options(mach, None, alpha, beta, 0.0, 0.0, 0.0, altitude,
                                       density, temperature, {})
-        der = _derivatives_at(ac, cond, fidelity, method, settings)
+        der = _derivatives_at(ac, cond, fidelity, method, settings, dynamic)
         if as_json:
             print(json.dumps(der.to_dict(), indent=2, default=float))
         else:
@@ -461,8 +465,8 @@ def modes(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vlm",
           trim_first: Annotated[bool, typer.Option(
               "--trim", help="Trim first (as 'tailless trim'; --alpha is then its result).")
           ] = False,
-          pitch: PitchOption = [], category: CategoryOption = "A", as_json: JsonOption = False,
-          **settings):
+          pitch: PitchOption = [], category: CategoryOption = "A", dynamic: DynamicOption = None,
+          as_json: JsonOption = False, **settings):
     """Linear model, modes, static criteria and handling qualities at one condition (the
     aircraft's mass properties, moments about its c.g.): the trimmed one with --trim, else
     give the trimmed alpha (a condition out of trim is warned of)."""
@@ -480,7 +484,7 @@ def modes(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vlm",
             cond = result.condition
             err_console.print(f"trimmed: alpha {to_deg(result.alpha):+.4f} deg, " + ", ".join(
                 f"{k} {to_deg(v):+.4f} deg" for k, v in result.deflections.items()))
-        der = _derivatives_at(ac, cond, fidelity, method, settings)
+        der = _derivatives_at(ac, cond, fidelity, method, settings, dynamic)
         found = analyse(der, ac.mass, cond, gamma=deg(gamma), category=category)
         static = found.static
         if as_json:
