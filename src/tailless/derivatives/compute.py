@@ -203,8 +203,8 @@ def dynamic_derivatives(fid: Fidelity, aircraft: Aircraft, condition: FlightCond
     small plunge at reduced frequency ``k``, where alpha = -hdot/V = a cos(w t) and alpha-dot
     alone is out of phase (C_1 = a (C_alpha + i k C_alphadot)), and of a small pitch about the
     reference point (C_1 = A (k (C_q + C_alphadot) - i C_alpha)), whose damping sum and
-    in-phase slope go in the notes ("dynamic": k, "q_plus_alphadot", "q", "alpha")."""
-    check_dynamic(fid, k)
+    in-phase slope go in the notes ("dynamic": k, "q_plus_alphadot", "q", "alpha"); ``k`` as
+    :func:`check_dynamic` accepts it."""
     ref = aircraft.reference
     pitch = Oscillation(condition, ref, "pitch", 1.0, k)            # 1 rad: the solve is linear
     plunge = Oscillation(condition, ref, "plunge", condition.V / pitch.omega, k)   # a = -1 rad

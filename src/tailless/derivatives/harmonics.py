@@ -2,8 +2,8 @@
 
 A coefficient C(t) answering a motion x(t) = A sin(w t) is, once the start has died away,
 C0 + Re(c e^(i w t)) + higher harmonics; its first harmonic c (complex) is the discrete Fourier
-coefficient over the last whole period. Whether the start has died away is told by the period
-before: :func:`first_harmonic` gives the relative change of c between the two.
+coefficient over the last whole period. :func:`first_harmonic` also returns c's relative change
+from the period before, small once the start has died away.
 """
 
 from __future__ import annotations

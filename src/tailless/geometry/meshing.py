@@ -31,7 +31,8 @@ from .spacing import MAX_CHORDWISE, MAX_SPANWISE, is_count
 from .stations import Side, SurfaceStations, sample_surface, span_stations
 
 _MERGE_TOL = 1e-9  # nodes closer than this times the piece size are one node
-PINCH = 1.0  # an open end's thickness, in widths of the strip beside it, below which it closes
+PINCH = 1.0  # a free tip's thickness, in widths of the strip beside it, below which it closes
+             # (a threshold chosen here: cap panels no thinner than the mesh beside them)
 
 
 def check_counts(n_chord, n_span) -> None:
@@ -291,9 +292,10 @@ def pinched_ends(rings: np.ndarray, n: int, tips: tuple[bool, bool]) -> np.ndarr
     every chord station where the tip's thickness is below PINCH times the width of the strip
     beside it. Near a sharp trailing edge (and a thin leading edge) a flat cap's panels are
     thinner than the mesh resolves, and the potential's jump across them (the tip strip's
-    circulation) over a vanishing height gave them a Cp of -29,000 (ICE 101, 3,160 panels, a
-    2e-7 m^2 triangle) and the cap a side force that grows with each refinement of the
-    trailing edge. A surface's root keeps its cap: the wall where it stands on another."""
+    circulation) over a vanishing height gives them a Cp of order -10^4 (ICE 101, 3,160
+    panels: -29,000 on a 2e-7 m^2 triangle) and the cap a side force that grows with each
+    refinement of the trailing edge. A surface's root keeps its cap: the wall where it stands
+    on another."""
     out = rings.copy()
     k = np.arange(1, n)
     for end, beside, tip in ((0, 1, tips[0]), (-1, -2, tips[1])):

@@ -15,6 +15,7 @@ INDUCED_SHARE = 0.25    # of a surface's largest strip load: the most the induce
                         # 322 / 1,190 / 2,958 vortices, CL -0.026 / -0.044 / -0.050; joints
                         # the lattice does not resolve 0.44 and 49.5)
 LOAD_FLOOR = 2 * np.pi * np.radians(2.0)   # a strip's normal-force coefficient at 2 deg
+                                           # (thin-airfoil lift slope 2 pi; 2 deg chosen here)
 WAKE_PLANE_GAP = 0.25   # strip widths: a trailing leg nearer a control point than this warns
                         # (a threshold chosen here: 0.05 m off the tail case of
                         # wake_plane_warnings, 0.35 widths, leaves Cm_alpha within 1.3 %)
@@ -70,11 +71,11 @@ def induced_share_warnings(lattice: Lattice, force: np.ndarray, free: np.ndarray
     along the panels' ``normal``), as a share of the largest strip normal force of its
     surface without it, or (near zero load) of the load of its largest strip at 2 deg
     (``area`` (P,) [m^2], ``q`` [Pa], lift slope 2 pi: the ICE 101 with a 30-deg leading-edge
-    flap at alpha 0, CL -0.001, had 0.45 of its largest strip load). The induced velocity at
+    flap at alpha 0, CL -0.001, has 0.45 of its largest strip load). The induced velocity at
     a lattice's bound vortices is nearly normal to the surface and turns their forces into
     induced drag; one that gives a strip a normal force of its own comes from vortex lines
     passing close by, which the lattice does not resolve: a flat, twisted wing whose winglet
-    (a surface of its own, 5 sine-spaced strips) is written from its tip down had 44 % at the
+    (a surface of its own, 5 sine-spaced strips) is written from its tip down has 44 % at the
     winglet's joint strip and Cm_alpha 36 % off AVL's (42 % off the converged lattice), with
     its lift within 1 % of the wake's."""
     induced = np.einsum("ij,ij->i", force - free, normal)

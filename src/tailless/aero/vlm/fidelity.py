@@ -24,8 +24,8 @@ class VortexLattice(Fidelity):
                                 shared_factorization=True, unsteady=True)
     study_resolution = {"default": {"panels": 1200}, "quick": {"panels": 400}}
     blas_threads = 1   # its LU and products are short (1,152 vortices: 576 x 576 halves)
-    # beside the kernels; with BLAS's two threads waiting on after each call, a derivative
-    # set took 0.21-0.26 s, with one 0.13-0.15 s (trim + modes 0.65 s, 0.33 s)
+    # beside the kernels, and BLAS's second thread, waiting on after each call, takes a core
+    # from them: a derivative set 0.21-0.26 s on two BLAS threads, 0.13-0.15 s on one
 
     def prepare(self, aircraft: Aircraft, options: VortexLatticeOptions) -> VortexLatticeOptions:
         n_chord, n_span = mesh_counts(aircraft, options, per_strip=1)

@@ -35,7 +35,8 @@ chordwise panel): Wagner's impulsive start within 1.8 % at s = 1 and 0.5 % from 
 panels a chord); Theodorsen's lift in pitch about the quarter chord and in plunge converges at
 first order in the chordwise count, 12 and 16 panels a chord extrapolated within 0.42 % and
 0.3 deg at k = 0.1 to 1 (16 alone: 0.04 % / 0.4 deg at k = 0.1, 3.3 % / 1.0 deg at k = 1).
-With SHED 1 (the shed vorticity a whole step behind the edge) the start was 34 % high at s = 1.
+SHED matters: with the shed vorticity a whole step behind the edge the start is 34 % high at
+s = 1 (4 panels a chord).
 
 The frequency-domain solve linearizes the lattice about its steady state in the motion's
 amplitude: with the wake fixed in the body frame, line r of it carries the trailing-edge
@@ -94,8 +95,9 @@ class UnsteadyHistory:
 
 
 class _Wake:
-    """The wake lines: line r (r = 1, 2, ...) the trailing-edge nodes moved r steps' flight
-    along ``d``, in stretched coordinates, each strip a horseshoe across it."""
+    """The wake lines: line r (r = 1, 2, ...) the trailing-edge nodes moved r - 1 + SHED
+    steps' flight (``step``) along ``d``, in stretched coordinates, each strip a horseshoe
+    across it."""
 
     def __init__(self, te_nodes: list[np.ndarray], step: np.ndarray, d: np.ndarray):
         self.te_nodes, self.step, self.d = te_nodes, step, d
