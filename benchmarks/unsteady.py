@@ -1,10 +1,19 @@
-"""Benchmark: time marching of the unsteady vortex lattice (aero/vlm/unsteady.py), seconds per
-step, on the ICE 101 in harmonic pitch (1 deg, k = 0.1, M 0.3) at two lattice sizes, and the
-AR-1000 wing of Wagner's test (24 x 24 vortices); and the frequency-domain solve of the ICE 101's
-pitch at k = 0.1 (368 and 1,190 vortices) beside three periods of time marching to the same
-first harmonic (368). Issue 17's anchors: VortexJE about 10 s a
-step at 5,000 panels with its free wake, DUST 1.7 s a step at 1,200 thick panels, Ptera
-Software 9.6 s a step at 2,000 thin panels. Run: ``python benchmarks/unsteady.py``.
+"""Benchmark: the unsteady vortex lattice (aero/vlm/unsteady.py).
+
+1. Time marching, seconds per step: the ICE 101 in harmonic pitch (1 deg, k = 0.1, M 0.3) at
+   two lattice sizes, and the AR-1000 wing of Wagner's test (24 x 24 vortices).
+2. The longitudinal dynamic derivatives of the ICE 101 (M 0.3, alpha 3.76 deg, k = 0.3) at
+   about 1,000 vortices (panels=1200: 1,190) from pitch and plunge: by the frequency-domain
+   solve (both motions on one factorization) and by three periods of time marching each (the
+   last period's first harmonic), side by side, with their ratio of times and the values'
+   largest difference (issue 17, point 6: <= 1 s, >= 20x faster, within 1 %).
+3. All five oscillations (pitch, roll, yaw, plunge, sideslip) by the frequency solve, and the
+   whole ``tl.derivatives(..., dynamic=0.3)`` set (static, rotary, Mach and 8 controls too).
+
+Issue 17's anchors (their measurements on this machine; none of those codes is installed here
+to run beside ours): VortexJE about 10 s a step at 5,000 panels with its free wake, DUST 1.7 s
+a step at 1,200 thick panels, Ptera Software 9.6 s a step at 2,000 thin panels. Run:
+``python benchmarks/unsteady.py``.
 """
 
 from __future__ import annotations
@@ -13,6 +22,9 @@ import math
 import time
 
 import tailless as tl
+
+K = 0.3
+PANELS = 1200
 
 
 def ice101_pitch(panels: int, steps: int):
@@ -24,9 +36,9 @@ def ice101_pitch(panels: int, steps: int):
     return time.perf_counter() - t0, run
 
 
-def main():
+def per_step():
     print("case                                vortices  steps  time s  s/step")
-    for panels, steps in ((400, 200), (1200, 200)):
+    for panels, steps in ((400, 200), (PANELS, 200)):
         seconds, run = ice101_pitch(panels, steps)
         print(f"ICE 101 pitch k 0.1 (dt c/16V)      {run.settings['panels']:8d} {steps:6d} "
               f"{seconds:7.2f} {seconds / steps:7.4f}")
@@ -43,22 +55,79 @@ def main():
     seconds = time.perf_counter() - t0
     print(f"AR 1000 impulsive start (Wagner)    {run.settings['panels']:8d} {241:6d} "
           f"{seconds:7.2f} {seconds / 241:7.4f}")
-    print("\nICE 101 pitch k 0.1, Cm's first harmonic   time s  Cm_1")
+
+
+def longitudinal(harmonics: dict, k: float) -> dict:
+    """Cm and CZ's alpha-dot terms and damping sums from the first harmonics of a 1-rad pitch
+    and a plunge of V / omega (as tailless.derivatives.compute.dynamic_derivatives)."""
+    pitch, plunge = harmonics["pitch"], harmonics["plunge"]
+    out = {}
+    for c in ("Cm", "CZ"):
+        out[f"{c}_alphadot"] = -plunge[c].imag / k
+        out[f"{c}_q+alphadot"] = pitch[c].real / k
+        out[f"{c}_alpha"] = -pitch[c].imag
+    return out
+
+
+def frequency_against_time_marching():
     ac = tl.ice101()
     fc = tl.FlightCondition(mach=0.3, alpha=math.radians(3.76), altitude=0.0)
-    motion = tl.Oscillation(fc, ac.reference, "pitch", math.radians(1.0), 0.1)
-    per = int(round(2 * math.pi / motion.omega / (ac.reference.chord / (16 * fc.V))))
-    dt = 2 * math.pi / motion.omega / per
-    for panels in (400, 1200):
-        t0 = time.perf_counter()
-        harmonic = tl.harmonic_response(ac, motion, fc, dt, panels=panels)["Cm"]
-        print(f"  frequency domain, one complex solve       "
-              f"{time.perf_counter() - t0:7.2f}  {harmonic:.5f}  (panels={panels})")
+    unit = tl.Oscillation(fc, ac.reference, "pitch", 1.0, K)
+    per = int(round(2 * math.pi / unit.omega / (ac.reference.chord / (16 * fc.V))))
+    dt = 2 * math.pi / unit.omega / per
+    small = math.radians(0.5)                    # time marching's amplitude, scaled to 1 rad
+    sizes = {"pitch": 1.0, "plunge": fc.V / unit.omega}
     t0 = time.perf_counter()
-    run = tl.time_march(ac, motion, fc, 3 * per, dt=dt, panels=400)
-    marched = tl.first_harmonic(run.time, run["Cm"], motion.omega)[0]
-    print(f"  time marching, 3 periods ({3 * per} steps)    "
-          f"{time.perf_counter() - t0:7.2f}  {marched:.5f}  (panels=400)")
+    motions = [tl.Oscillation(fc, ac.reference, kind, size, K) for kind, size in sizes.items()]
+    found = tl.harmonic_responses(ac, motions, fc, dt, panels=PANELS)
+    frequency_s = time.perf_counter() - t0
+    frequency = longitudinal(dict(zip(sizes, found)), K)
+    marched_h, march_s, vortices = {}, 0.0, 0
+    for kind, size in sizes.items():
+        motion = tl.Oscillation(fc, ac.reference, kind, small * size, K)
+        t0 = time.perf_counter()
+        run = tl.time_march(ac, motion, fc, 3 * per, dt=dt, panels=PANELS)
+        march_s += time.perf_counter() - t0
+        vortices = run.settings["panels"]
+        marched_h[kind] = {c: tl.first_harmonic(run.time, run[c], motion.omega)[0] / small
+                           for c in ("Cm", "CZ")}
+    marched = longitudinal(marched_h, K)
+    print(f"\nICE 101 longitudinal dynamic derivatives, k {K}, M 0.3, alpha 3.76 deg, "
+          f"{vortices} vortices")
+    print("derivative          frequency solve  time marching  difference")
+    worst = 0.0
+    for name in frequency:
+        gap = abs(frequency[name] - marched[name]) / abs(marched[name])
+        worst = max(worst, gap)
+        print(f"{name:18s} {frequency[name]:15.5f} {marched[name]:14.5f} {100 * gap:9.3f} %")
+    print(f"time s             {frequency_s:15.2f} {march_s:14.2f}   ratio {march_s / frequency_s:.0f}"
+          f"x  (pitch + plunge; time marching 3 periods of {per} steps each)")
+    print(f"largest difference {100 * worst:.3f} %")
+
+
+def whole_sets():
+    ac = tl.ice101()
+    fc = tl.FlightCondition(mach=0.3, alpha=math.radians(3.76), altitude=0.0)
+    motions = [tl.Oscillation(fc, ac.reference, kind, 1.0, K) for kind in tl.Oscillation.KINDS]
+    t0 = time.perf_counter()
+    tl.harmonic_responses(ac, motions, fc, panels=PANELS)
+    five = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    tl.derivatives(ac, fc, "vlm", panels=PANELS)
+    steady = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    der = tl.derivatives(ac, fc, "vlm", panels=PANELS, dynamic=K)
+    dynamic = time.perf_counter() - t0
+    print(f"\nfive oscillations by the frequency solve ({der.notes['panels']} vortices)  "
+          f"{five:6.2f} s")
+    print(f"tl.derivatives, steady set (8 controls)             {steady:6.2f} s")
+    print(f"tl.derivatives, with dynamic=k (alpha-dot, beta-dot)  {dynamic:6.2f} s")
+
+
+def main():
+    per_step()
+    frequency_against_time_marching()
+    whole_sets()
 
 
 if __name__ == "__main__":

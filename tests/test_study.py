@@ -277,6 +277,31 @@ def test_report_files(report):
     assert data["trim"]["feasible"]
 
 
+def test_report_dynamic_derivatives(report):
+    # the alpha-dot and beta-dot terms by the lattice's forced oscillation at the four
+    # conditions and along k at trim; the modes with them beside those without. Measured (368
+    # vortices, k 0.05): Cm_alphadot -0.170 at trim, Cm_q by pitch minus plunge -0.5370
+    # against the steady -0.5369; the short period's real root -5.30 without, -7.15 with
+    page, result = report
+    out, dynamic = page.parent, result.dynamic
+    assert dynamic.fidelity == "vlm" and set(dynamic.sets) == set(result.analyses)
+    trim = dynamic.sets["trim"]
+    assert trim.notes["dynamic"]["k"] == 0.05 and trim["Cm_alphadot"] < -0.1
+    assert trim.notes["dynamic"]["q"]["Cm"] == pytest.approx(
+        result.derivative_sets["trim"]["Cm_q"], rel=0.02)
+    with_terms = dynamic.analyses["trim"].derivatives
+    assert with_terms["Cm_alphadot"] == trim["Cm_alphadot"]
+    assert with_terms["Cm_q"] == result.derivative_sets["trim"]["Cm_q"]
+    assert with_terms.notes["unsteady"] == {"fidelity": "vlm", "method": "linear", "k": 0.05}
+    assert sorted(dynamic.sweep) == [0.02, 0.05, 0.1, 0.2, 0.5, 1.0]
+    for name in ("modes_dynamic.csv", "dynamic_derivatives.csv", "fig_pitch_damping.png"):
+        assert (out / name).stat().st_size > 100, name
+    text = (out / "report.md").read_text()
+    assert "Dynamic derivatives (forced oscillation)" in text and "k = w c / 2V = 0.05" in text
+    data = json.loads((out / "results.json").read_text())
+    assert set(data["dynamic"]["modes"]) == set(result.analyses)
+
+
 def test_a_stored_solve_keeps_its_surface(tmp_path):
     # the Table 2 record keeps the mesh and Cp, so the report draws the surface it was solved
     # on; the JSON round trip gives the same numbers to the last bit

@@ -71,8 +71,9 @@ MethodOption = Annotated[Optional[str], typer.Option(
          "the fidelity has exact sensitivities, else fd.")]
 JsonOption = Annotated[bool, typer.Option("--json", help="Print JSON only.")]
 DynamicOption = Annotated[Optional[float], typer.Option(
-    "--dynamic", help="Reduced frequency k = w c / 2V at which the alpha-dot derivatives come "
-                      "from forced oscillation (vlm's frequency-domain solve); default none.")]
+    "--dynamic", help="Reduced frequency k = w c / 2V at which the alpha-dot and beta-dot "
+                      "derivatives come from forced oscillation (vlm's frequency-domain solve); "
+                      "default none.")]
 
 
 def _category(value: str) -> str:
@@ -366,8 +367,8 @@ def _progress_bar(what: str):
 
 
 def _derivatives_at(ac, cond, fidelity, method, settings, dynamic=None):
-    """The derivatives at ``cond`` (``dynamic``: the alpha-dot terms' reduced frequency), with
-    a progress bar on stderr."""
+    """The derivatives at ``cond`` (``dynamic``: the alpha-dot and beta-dot terms' reduced
+    frequency), with a progress bar on stderr."""
     with _progress_bar("derivatives") as progress:
         return compute_derivatives(ac, cond, fidelity, method, progress=progress,
                                    dynamic=dynamic, **_given(settings))

@@ -9,6 +9,8 @@ import numpy as np
 import pytest
 
 import tailless as tl
+from tailless.derivatives.compute import dynamic_derivatives
+from tests.validation.wings import avl_flying_wing
 
 SPEED = 10.0
 
@@ -99,9 +101,10 @@ def test_theodorsen_oscillations(kind, k, modulus, phase_deg):
 
 @pytest.mark.parametrize("kind, k, modulus, phase_deg", THEODORSEN)
 def test_theodorsen_by_the_frequency_domain_solve(kind, k, modulus, phase_deg):
-    # the same, by one complex solve each (its wake three wavelengths long): 12 and 16 panels
-    # a chord extrapolated, measured within 0.76 % and 0.6 deg (k = 1 pitch 1.0091 / 67.3 deg,
-    # k = 0.5 plunge 0.6059 / 8.8 deg); 0.3 to 2.7 s against 5 to 50 s of time marching
+    # the same, by one complex solve each (its wake six wavelengths long, tapered over the last,
+    # its far lines lumped): 12 and 16 panels a chord extrapolated, measured within 0.23 % and
+    # 0.14 deg (k = 0.5 pitch 0.7309 / 33.12 deg, k = 1 pitch 1.0178 / 67.36 deg); 0.25 s
+    # against 5 to 50 s of time marching
     (h12, _), (h16, _) = (oscillation(kind, k, n, None) for n in (12, 16))
     h = (16 * h16 - 12 * h12) / 4
     assert abs(h) == pytest.approx(modulus, rel=0.01)
@@ -113,8 +116,8 @@ def test_the_frequency_domain_solve_gives_time_marchings_harmonics(ice, kind, k)
     # the ICE 101 (368 vortices) at alpha 4 deg in small oscillations (0.5 deg, or 0.5 % of
     # its chord): the first harmonics of CL and Cm by one complex solve are those of four
     # periods of time marching (its last period) with the same wake spacing, measured within
-    # 0.13 % and 0.04 deg (also at k = 0.2; the time marching's dGamma/dt a second-order
-    # difference, the frequency solve's exact), in a fifth to a tenth of the time
+    # 0.12 % and 0.035 deg (the time marching's dGamma/dt a second-order difference, the
+    # frequency solve's exact)
     fc = tl.FlightCondition(speed=SPEED, alpha=math.radians(4.0), altitude=0.0)
     amplitude = math.radians(0.5) if kind == "pitch" else 0.005 * ice.reference.chord
     motion = tl.Oscillation(fc, ice.reference, kind, amplitude, k)
@@ -139,7 +142,7 @@ def test_bad_input_is_refused_naming_the_field():
     with pytest.raises(tl.InputError, match="motion"):
         tl.time_march(wing, "pitch", fc, 3)
     with pytest.raises(tl.InputError, match="kind"):
-        tl.Oscillation(fc, wing.reference, "roll", 0.01, 0.5)
+        tl.Oscillation(fc, wing.reference, "heave", 0.01, 0.5)
     with pytest.raises(tl.InputError, match="reduced_frequency"):
         tl.Oscillation(fc, wing.reference, "pitch", 0.01, 0.0)
     run = tl.time_march(wing, flight, fc, 4)
@@ -153,8 +156,8 @@ def test_pitch_minus_plunge_gives_the_steady_pitch_damping_and_the_alphadot_term
     # tl.derivatives(..., dynamic=k): the ICE 101 (368 vortices) at the paper's alpha 3.76 deg,
     # k = 0.1 by the frequency-domain solve. Pitch gives C_q + C_alphadot, plunge C_alphadot;
     # their difference is the steady lattice's C_q (issue 17: pitch minus plunge at low k gives
-    # the steady Cm_q within 2 %): measured Cm_q -0.5356 against -0.5354, CZ_q
-    # -1.8459 against -1.8519 (k = 0.05: -0.5359, -1.8505). Cm_alphadot -0.172, a quarter of the
+    # the steady Cm_q within 2 %): measured Cm_q -0.5360 against -0.5354, CZ_q
+    # -1.8489 against -1.8519 (k = 0.05: -0.5363, -1.8534). Cm_alphadot -0.171, a quarter of the
     # pitch damping Cm_q + Cm_alphadot (-0.707), as the issue expects of this planform
     fc = tl.FlightCondition(mach=0.3, alpha=math.radians(3.76), altitude=0.0)
     steady = tl.derivatives(ice, fc, "vlm", panels=400, controls=())
@@ -175,3 +178,75 @@ def test_pitch_minus_plunge_gives_the_steady_pitch_damping_and_the_alphadot_term
         tl.derivatives(ice, fc, "panel", panels=300, controls=(), dynamic=0.1)
     with pytest.raises(tl.InputError, match="dynamic"):
         tl.derivatives(ice, fc, "vlm", panels=300, controls=(), dynamic=-1.0)
+
+
+@pytest.fixture(scope="module")
+def flying_wing(tmp_path_factory):
+    """A user's tailless aircraft as an AVL file: swept, tapered, 5 deg of dihedral, elevons to
+    the tip and a winglet there, a SURFACE of its own (tests/validation/wings.py)."""
+    path = tmp_path_factory.mktemp("fw") / "flying_wing.avl"
+    path.write_text(avl_flying_wing()[0])
+    return tl.load_aircraft(path)
+
+
+def test_the_five_oscillations_at_low_frequency_give_the_steady_lattice(flying_wing):
+    # Forced oscillation's quasi-steady limit: at k = 0.005, with the wake along x as the
+    # steady lattice lays its legs, pitch, roll and yaw less their alpha-dot and beta-dot
+    # parts (from plunge and sideslip) give the steady rate derivatives, and plunge's and
+    # sideslip's in-phase parts the steady alpha and beta derivatives (752 vortices, alpha
+    # 4 deg): measured within 2.7e-4 (CZ_q -5.5215 / -5.5230), Cn_p -0.02619 / -0.02619, CY_r
+    # 0.19732 / 0.19732. With the default wake along the freestream, Cn_p is 4 % off at k 0.02
+    fc = tl.FlightCondition(speed=30.0, alpha=math.radians(4.0), altitude=0.0)
+    steady = tl.derivatives(flying_wing, fc, "vlm", controls=()).body
+    _, betadot, notes = dynamic_derivatives(
+        lambda motions: tl.harmonic_responses(flying_wing, motions, fc, wake="x"),
+        flying_wing, fc, 0.005)
+    notes = notes["dynamic"]
+    for variable, names in (("p", ("CY", "Cl", "Cn")), ("r", ("CY", "Cl", "Cn")),
+                            ("q", ("CZ", "Cm")), ("beta", ("CY", "Cl", "Cn")),
+                            ("alpha", ("CZ", "Cm"))):
+        for name in names:
+            assert notes[variable][name] == pytest.approx(steady[f"{name}_{variable}"],
+                                                          rel=1e-3), (name, variable)
+    assert abs(betadot["CY"]) > 1e-3          # the winglets' sidewash lags the sideslip
+
+
+@pytest.mark.parametrize("kind", ["roll", "sideslip"])
+def test_lateral_oscillations_by_the_frequency_domain_solve_and_by_time_marching(flying_wing,
+                                                                                  kind):
+    # the flying wing (312 vortices) at alpha 4 deg rolling 0.5 deg, or moving sideways 0.5 %
+    # of its chord, at k = 0.3: the frequency solve's first harmonics of CY, Cl and Cn are those
+    # of three periods of time marching, measured within 0.13 % and 0.02 deg (four periods;
+    # yaw the same, within 0.02 %)
+    fc = tl.FlightCondition(speed=SPEED, alpha=math.radians(4.0), altitude=0.0)
+    chord = flying_wing.reference.chord
+    amplitude = math.radians(0.5) if kind == "roll" else 0.005 * chord
+    motion = tl.Oscillation(fc, flying_wing.reference, kind, amplitude, 0.3)
+    per_period = int(round(2 * math.pi / motion.omega * 16 * SPEED / chord))
+    dt = 2 * math.pi / motion.omega / per_period
+    harmonic = tl.harmonic_response(flying_wing, motion, fc, dt, panels=300)
+    run = tl.time_march(flying_wing, motion, fc, 3 * per_period, dt=dt, panels=300)
+    for name in ("CY", "Cl", "Cn"):
+        marched, change = tl.first_harmonic(run.time, run[name], motion.omega)
+        assert abs(harmonic[name] - marched) < 0.005 * abs(marched), name
+        assert change < 0.01
+
+
+def test_the_far_wake_lumped_and_tapered(ice):
+    # the frequency solve's wake: its far lines lumped (a group at most 0.1 of its distance
+    # behind the trailing edge, an eighth of a wavelength) against every line summed, on the
+    # ICE 101 (368 vortices) at k = 0.1 in pitch and roll: measured within 6.9e-6 of the
+    # largest harmonic (1,190 vortices, five motions: 2.3e-5, 0.9 s against 16 s). The taper
+    # over the wake's last wavelength makes its length matter little: 3 and 12 wavelengths
+    # within 7e-7
+    fc = tl.FlightCondition(mach=0.3, alpha=math.radians(3.76), altitude=0.0)
+    motions = [tl.Oscillation(fc, ice.reference, kind, 1.0, 0.1) for kind in ("pitch", "roll")]
+    lumped = tl.harmonic_responses(ice, motions, fc, panels=400)
+    every = tl.harmonic_responses(ice, motions, fc, panels=400, lumping=0.0)
+    short = tl.harmonic_responses(ice, motions, fc, panels=400, wavelengths=3)
+    long = tl.harmonic_responses(ice, motions, fc, panels=400, wavelengths=12)
+    for names, index in ((("CL", "Cm"), 0), (("Cl", "Cn"), 1)):
+        scale = max(abs(every[index][n]) for n in names)
+        for name in names:
+            assert abs(lumped[index][name] - every[index][name]) < 1e-4 * scale, name
+            assert abs(short[index][name] - long[index][name]) < 1e-5 * scale, name

@@ -193,11 +193,12 @@ class Fidelity(ABC):
         deflections at the same one), whose mesh and factorization the new one may reuse
         (``capabilities.shared_factorization``; otherwise ignored)."""
 
-    def harmonic_response(self, aircraft: Aircraft, motion, condition: FlightCondition,
-                          options: SolverOptions) -> dict:
-        """The first harmonics {coefficient: complex amplitude} of the coefficients in a small
-        harmonic ``motion`` (an :class:`~tailless.aero.motion.Oscillation`) about ``condition``,
-        with prepared ``options`` (``capabilities.unsteady``; refused otherwise)."""
+    def harmonic_responses(self, aircraft: Aircraft, motions, condition: FlightCondition,
+                           options: SolverOptions) -> list[dict]:
+        """The first harmonics {coefficient: complex amplitude} of the coefficients in each
+        small harmonic motion of ``motions`` (:class:`~tailless.aero.motion.Oscillation` s of
+        one frequency) about ``condition``, with prepared ``options``
+        (``capabilities.unsteady``; refused otherwise)."""
         raise InputError("fidelity", self.name, "a fidelity with unsteady solutions (vlm)")
 
     def __str__(self) -> str:

@@ -102,14 +102,20 @@ class SteadyFlight(Motion):
 
 
 class Oscillation(Motion):
-    """Harmonic pitch or plunge of the aircraft flying at ``condition``, from t = 0: pitch
-    about the ``reference`` point, alpha(t) = alpha + amplitude sin(w t) [rad] with q = alpha-dot
-    (the flight path fixed); plunge, a vertical displacement h(t) = amplitude sin(w t) [m] of
-    the whole aircraft (the relative wind gains -h-dot along the geometry's z). w [rad/s] from
-    the reduced frequency k = w c / (2 V) on the reference chord c (Theodorsen's k on the
-    semichord)."""
+    """A small harmonic motion of the aircraft flying at ``condition``, from t = 0, at the
+    reduced frequency k = w c / (2 V) on the reference chord c (Theodorsen's k on the
+    semichord; the lateral derivatives' k_b = w b / (2 V) follows from w). Rotations
+    ("pitch", "roll", "yaw": about the body's y, x, z axes through the ``reference`` point,
+    angle theta(t) = amplitude sin(w t) [rad], the flight path fixed, so the wind turns in the
+    body frame and the body rate is theta-dot) and translations ("plunge": up, normal to the
+    flight path in the plane of symmetry, alpha = alpha0 - h-dot / V; "sideslip": to the
+    right, normal to the path, beta = beta0 + y-dot / V; displacement amplitude sin(w t) [m]).
+    To first order, pitch turns alpha by theta, roll beta by theta sin(alpha), yaw beta by
+    -theta cos(alpha) (at beta 0)."""
 
-    KINDS = ("pitch", "plunge")
+    ROTATIONS = {"roll": 0, "pitch": 1, "yaw": 2}   # body axis of each rotation
+    TRANSLATIONS = ("plunge", "sideslip")
+    KINDS = tuple(ROTATIONS) + TRANSLATIONS
 
     def __init__(self, condition: FlightCondition, reference: Reference, kind: str,
                  amplitude: float, reduced_frequency: float):
@@ -124,24 +130,57 @@ class Oscillation(Motion):
         self.amplitude = float(amplitude)
         self.omega = 2.0 * condition.V * reduced_frequency / reference.chord
 
+    @property
+    def direction(self) -> np.ndarray:
+        """Geometry axes: a rotation's axis (unit), or a translation's direction of motion
+        (plunge along d(wind)/d(alpha) / V, sideslip along -d(wind)/d(beta) / V: unit at beta
+        0)."""
+        if self.kind in self.ROTATIONS:
+            axis = np.zeros(3)
+            axis[self.ROTATIONS[self.kind]] = 1.0
+            return vector_geometry_to_body(axis)
+        d = wind_derivatives(np.asarray(self.reference.point)[None], self.condition,
+                             self.reference)
+        return (d["alpha"][0] if self.kind == "plunge" else -d["beta"][0]) / self.condition.V
+
+    def flow_angle_turns(self) -> tuple[float, float]:
+        """(d alpha, d beta) per radian of a rotation's angle (the flight path fixed): the mean
+        wind's turn -e x W0 resolved on d(wind)/d(alpha), d(wind)/d(beta) and the wind itself
+        (the speed, which a rotation keeps)."""
+        if self.kind not in self.ROTATIONS:
+            raise InputError("kind", self.kind, " or ".join(repr(k) for k in self.ROTATIONS))
+        c, point = self.condition, np.asarray(self.reference.point)[None]
+        d = wind_derivatives(point, c, self.reference)
+        mean = freestream_geometry(c)
+        basis = np.column_stack([d["alpha"][0], d["beta"][0], mean / c.V])
+        turns = np.linalg.solve(basis, -np.cross(self.direction, mean))
+        return float(turns[0]), float(turns[1])
+
     def harmonic_wind(self, points) -> np.ndarray:
         """(N, 3) complex: the relative wind's first-order change at body points, as the
-        amplitude w of Re(w e^(i omega t)) (the motion's linearization about ``condition``)."""
-        c = self.condition
-        if self.kind == "plunge":     # h-dot = Re(A w e^(iwt)), the wind gains -h-dot along z
-            out = np.zeros((len(points), 3), dtype=complex)
-            out[:, 2] = -self.amplitude * self.omega
-            return out
-        d = wind_derivatives(points, c, self.reference)   # per rad, and per q c / 2V
-        q_hat = self.omega * self.reference.chord / (2.0 * c.V)
-        # alpha = Re(-i A e^(iwt)), q = Re(A w e^(iwt))
-        return self.amplitude * (-1j * d["alpha"] + q_hat * d["q"])
+        amplitude w of Re(w e^(i omega t)) (the motion's linearization about ``condition``):
+        theta = Re(-i A e^(iwt)) turns the mean wind W0 by -theta e x W0 and the body rate
+        theta-dot e adds -theta-dot e x r; a translation's velocity Re(A w e^(iwt)) d adds
+        minus itself."""
+        e, a, w = self.direction, self.amplitude, self.omega
+        if self.kind in self.TRANSLATIONS:
+            return np.broadcast_to(-a * w * e, (len(points), 3)).astype(complex)
+        r = np.asarray(points, dtype=float) - np.asarray(self.reference.point)
+        mean = freestream_geometry(self.condition)
+        return a * (1j * np.cross(e, mean)[None] - w * np.cross(e, r))
 
     def relative_wind(self, points, t: float = 0.0) -> np.ndarray:
-        phase, rate = math.sin(self.omega * t), self.omega * math.cos(self.omega * t)
-        c = self.condition
-        if self.kind == "pitch":
-            now = c.replace(alpha=c.alpha + self.amplitude * phase, q=self.amplitude * rate)
-            return SteadyFlight(now, self.reference).relative_wind(points, t)
-        wind = SteadyFlight(c, self.reference).relative_wind(points, t)
-        return wind - np.array([0.0, 0.0, self.amplitude * rate])
+        """The relative wind at ``t``: the mean wind turned into the rotated body (Rodrigues'
+        formula, exact at any angle) less the body rate's turning, or less the translation's
+        velocity."""
+        e, w = self.direction, self.omega
+        value, rate = self.amplitude * math.sin(w * t), self.amplitude * w * math.cos(w * t)
+        steady = SteadyFlight(self.condition, self.reference)
+        if self.kind in self.TRANSLATIONS:
+            return steady.relative_wind(points, t) - rate * e
+        mean = freestream_geometry(self.condition)
+        turned = (mean * math.cos(value) - np.cross(e, mean) * math.sin(value)
+                  + e * (e @ mean) * (1.0 - math.cos(value)))
+        r = np.asarray(points, dtype=float) - np.asarray(self.reference.point)
+        return (turned - rate * np.cross(e, r)
+                - np.cross(rates_geometry(self.condition), r))

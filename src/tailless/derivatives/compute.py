@@ -23,10 +23,11 @@ a deflection limit (such as a spoiler at 0) gets the one-sided second-order diff
 deg) and, in the panel method, the jumps of the far-field switch between the solves (up to
 16 % of a small Cm_M). The speed derivative is C_u = V dC/dV at constant alpha = M dC/dM
 (potential flow depends on speed only through the Mach number; rates held at constant p^, q^,
-r^). Unsteady derivatives (alphadot, betadot) need the unsteady solvers and are reported
-missing. What a solver lays for its condition (the panel method's wake along the freestream)
-stays as laid for the perturbed flows and deflections, as a quasi-steady derivative should
-have it.
+r^). The unsteady derivatives (alphadot, betadot) come from forced oscillation
+(:func:`dynamic_derivatives`, ``dynamic=k``) on fidelities with unsteady solutions; without
+them they are reported missing. What a solver lays for its condition (the panel method's wake
+along the freestream) stays as laid for the perturbed flows and deflections, as a
+quasi-steady derivative should have it.
 """
 
 from __future__ import annotations
@@ -116,8 +117,8 @@ def derivatives(aircraft: Aircraft, condition: FlightCondition, fidelity: str | 
                 **settings) -> StabilityDerivatives:
     """Static, speed, rotary and control derivatives at ``condition`` (module docstring).
     ``controls``: the controls to differentiate (default: all of the aircraft's). ``dynamic``:
-    a reduced frequency k = w c / 2V at which the alpha-dot derivatives come from forced
-    oscillation (:func:`dynamic_derivatives`; fidelities with unsteady solutions), else none.
+    a reduced frequency k = w c / 2V at which the alpha-dot and beta-dot derivatives come from
+    forced oscillation (:func:`dynamic_derivatives`; fidelities with unsteady solutions), else none.
     ``progress(done, total, step)`` is called before each step. ``options`` and ``settings``:
     the fidelity's solver options, as :func:`tailless.solve` takes them."""
     fid = get_fidelity(fidelity)
@@ -173,8 +174,9 @@ def derivatives(aircraft: Aircraft, condition: FlightCondition, fidelity: str | 
     dynamic_notes = {}
     if dynamic is not None:
         tick("dynamic derivatives")
-        table["alphadot"], dynamic_notes = dynamic_derivatives(fid, aircraft, condition,
-                                                               prepared, dynamic)
+        table["alphadot"], table["betadot"], dynamic_notes = dynamic_derivatives(
+            lambda motions: fid.harmonic_responses(aircraft, motions, condition, prepared),
+            aircraft, condition, dynamic)
     for var in table:
         table[var] = {k: table[var][k] for k in COEFFICIENTS}
     warnings = tuple(base_result.warnings) + tuple(control_caveats(aircraft, controls))
@@ -197,24 +199,42 @@ def check_dynamic(fid: Fidelity, k) -> None:
         raise InputError("dynamic", k, "a reduced frequency k = w c / 2V from 0 to 10")
 
 
-def dynamic_derivatives(fid: Fidelity, aircraft: Aircraft, condition: FlightCondition,
-                        prepared: SolverOptions, k: float) -> tuple[dict, dict]:
-    """({coefficient: d/d(alphadot c / 2V)} in body axes, notes): from the first harmonics of a
-    small plunge at reduced frequency ``k``, where alpha = -hdot/V = a cos(w t) and alpha-dot
-    alone is out of phase (C_1 = a (C_alpha + i k C_alphadot)), and of a small pitch about the
-    reference point (C_1 = A (k (C_q + C_alphadot) - i C_alpha)), whose damping sum and
-    in-phase slope go in the notes ("dynamic": k, "q_plus_alphadot", "q", "alpha"); ``k`` as
-    :func:`check_dynamic` accepts it."""
+def dynamic_derivatives(responses: Callable[[list], list[dict]], aircraft: Aircraft,
+                        condition: FlightCondition, k: float) -> tuple[dict, dict, dict]:
+    """(alphadot, betadot, notes): {coefficient: d/d(alphadot c / 2V)} and {coefficient:
+    d/d(betadot b / 2V)} in body axes, from the first harmonics C_1 of five small oscillations
+    at reduced frequency ``k`` (k_b = k b / c), one factorization for all. Plunge (alpha =
+    -hdot/V = -cos(w t)) gives C_1 = -(C_alpha + i k C_alphadot) and sideslip (beta = ydot/V =
+    cos(w t)) C_1 = C_beta + i k_b C_betadot: the unsteady terms alone out of phase. Each
+    rotation of amplitude 1 rad (pitch, roll, yaw about body y, x, z: its rate q, p, r) turns
+    alpha by s_a and beta by s_b times its angle (pitch 1, 0; roll 0, sin(alpha); yaw 0,
+    -cos(alpha) at beta 0), so -Im C_1 = s_a C_alpha + s_b C_beta and Re C_1 = k_x C_x + s_a k
+    C_alphadot + s_b k_b C_betadot, from which the dynamic C_q, C_p, C_r (body rates) come.
+    ``responses(motions)``: the first harmonics of each motion (a fidelity's
+    ``harmonic_responses`` at the aircraft and condition).
+    notes: {"dynamic": {"k", "q_plus_alphadot" (Re C_1 / k of pitch), "q", "p", "r", "alpha",
+    "beta" (the in-phase slopes of plunge and sideslip)}}; ``k`` as :func:`check_dynamic`
+    accepts it."""
     ref = aircraft.reference
-    pitch = Oscillation(condition, ref, "pitch", 1.0, k)            # 1 rad: the solve is linear
-    plunge = Oscillation(condition, ref, "plunge", condition.V / pitch.omega, k)   # a = -1 rad
-    c_pitch = fid.harmonic_response(aircraft, pitch, condition, prepared)
-    c_plunge = fid.harmonic_response(aircraft, plunge, condition, prepared)
-    alphadot = {c: -c_plunge[c].imag / k for c in COEFFICIENTS}
-    damping = {c: c_pitch[c].real / k for c in COEFFICIENTS}
-    return alphadot, {"dynamic": {"k": k, "q_plus_alphadot": damping,
-                                  "q": {c: damping[c] - alphadot[c] for c in COEFFICIENTS},
-                                  "alpha": {c: -c_pitch[c].imag for c in COEFFICIENTS}}}
+    kinds = ("pitch", "roll", "yaw")
+    unit = Oscillation(condition, ref, "pitch", 1.0, k)
+    translation = condition.V / unit.omega          # the displacement whose angle is 1 rad
+    motions = [Oscillation(condition, ref, kind, 1.0, k) for kind in kinds] + [
+        Oscillation(condition, ref, kind, translation, k) for kind in ("plunge", "sideslip")]
+    pitch, roll, yaw, plunge, sideslip = responses(motions)
+    k_b = k * ref.span / ref.chord
+    alphadot = {c: -plunge[c].imag / k for c in COEFFICIENTS}
+    betadot = {c: sideslip[c].imag / k_b for c in COEFFICIENTS}
+    rates = {}
+    for kind, rate, c_1, k_x in (("pitch", "q", pitch, k), ("roll", "p", roll, k_b),
+                                 ("yaw", "r", yaw, k_b)):
+        s_a, s_b = Oscillation(condition, ref, kind, 1.0, k).flow_angle_turns()
+        rates[rate] = {c: (c_1[c].real - s_a * k * alphadot[c] - s_b * k_b * betadot[c]) / k_x
+                       for c in COEFFICIENTS}
+    notes = {"k": k, "q_plus_alphadot": {c: pitch[c].real / k for c in COEFFICIENTS}, **rates,
+             "alpha": {c: -plunge[c].real for c in COEFFICIENTS},
+             "beta": {c: sideslip[c].real for c in COEFFICIENTS}}
+    return alphadot, betadot, {"dynamic": notes}
 
 
 def mirrored(derivative: dict) -> dict:

@@ -243,3 +243,23 @@ class StabilityDerivatives:
 
     def with_missing(self, missing) -> "StabilityDerivatives":
         return dataclasses.replace(self, missing=tuple(missing))
+
+    def with_unsteady(self, other: "StabilityDerivatives") -> "StabilityDerivatives":
+        """This table with its alphadot and betadot derivatives taken from ``other`` (a set at
+        the same alpha0 with them, e.g. by forced oscillation at another fidelity), which its
+        notes name ("unsteady": fidelity, method, k)."""
+        unsteady = ("alphadot", "betadot")
+        lacking = [f"C*_{v}" for v in unsteady if f"C*_{v}" in other.missing]
+        if lacking or not math.isclose(self.alpha0, other.alpha0, abs_tol=1e-9):
+            raise InputError("other", f"{other.fidelity} at alpha "
+                             f"{math.degrees(other.alpha0):.4g} deg, missing {lacking}",
+                             f"alpha-dot and beta-dot derivatives at alpha "
+                             f"{math.degrees(self.alpha0):.4g} deg")
+        values = {**self.values, **{(c, v): other.value(c, v) for v in unsteady
+                                    for c in COEFFICIENTS}}
+        source = {"fidelity": other.fidelity, "method": other.method,
+                  "k": other.notes.get("dynamic", {}).get("k")}
+        return dataclasses.replace(self, values=values,
+                                   missing=tuple(m for m in self.missing
+                                                 if m not in {f"C*_{v}" for v in unsteady}),
+                                   notes={**self.notes, "unsteady": source})

@@ -22,8 +22,9 @@ from ..derivatives.compute import control_caveats  # noqa: E402
 from ..dynamics.handling import DUTCH_ROLL, SP_ZETA  # noqa: E402
 from ..atomic import json_safe, write_atomic  # noqa: E402
 from ..io.mesh_files import write_mesh  # noqa: E402
-from ..study.paper import (CROSS_CHECK, DERIVATIVE_SWEEP_DEG, EFFECTOR_DEFLECTION_DEG,  # noqa: E402
-                           EFFECTORS, PAPER, PAPER_CONDITIONS, SWEEP_DEG, TABLE2_ALPHA,
+from ..study.paper import (CROSS_CHECK, DERIVATIVE_SWEEP_DEG, DYNAMIC_K,  # noqa: E402
+                           EFFECTOR_DEFLECTION_DEG, EFFECTORS, PAPER,
+                           PAPER_CONDITIONS, SWEEP_DEG, TABLE2_ALPHA,
                            DerivativeSet, DerivativeSweepPoint, EffectorPoint, SweepPoint,
                            Table2Point, is_paper_aircraft)
 from ..study.run import StudyResult  # noqa: E402
@@ -276,8 +277,7 @@ def write_study_report(study: StudyResult, out: str | Path) -> Path:
     rows = []
     for n, d in dyn.items():
         for m in d.modes:
-            rows.append([n, m.name, f"{m.eigenvalue.real:+.5f}{m.eigenvalue.imag:+.5f}j",
-                         m.damping_ratio, m.natural_frequency, m.period,
+            rows.append([n, m.name, _eigenvalue(m), m.damping_ratio, m.natural_frequency, m.period,
                          m.time_to_half_or_double, "yes" if m.stable else
                          ("neutral" if m.neutral else "no"), m.note])
     rep.text("Linear models in level flight. The paper gives no mass, so at its three conditions "
@@ -301,6 +301,7 @@ def write_study_report(study: StudyResult, out: str | Path) -> Path:
                f"Eigenvalue map with MIL-F-8785C Class IV category {study.category} Level-1 "
                f"boundaries (short period and Dutch roll damping, Dutch roll zeta wn), "
                f"{mesh_words}")
+    _dynamic_section(rep, study)
     if t2.mesh is not None:
         write_mesh(t2.mesh, out / "surface_cp.vtp", {"Cp": t2.cp})
         path = render_mesh(t2.mesh, out / "fig_cp_tmp.png", t2.cp, "Cp",
@@ -319,11 +320,81 @@ def write_study_report(study: StudyResult, out: str | Path) -> Path:
                                 "A_longitudinal": d.linear.longitudinal.A.tolist(),
                                 "A_lateral": d.linear.lateral.A.tolist(),
                                 "handling": [v.__dict__ for v in d.handling]}
-                            for n, d in dyn.items()}}
+                            for n, d in dyn.items()},
+               "dynamic": {"fidelity": study.dynamic.fidelity, "k": DYNAMIC_K,
+                           "modes": {n: [m.row() for m in d.modes]
+                                     for n, d in study.dynamic.analyses.items()}}}
     write_atomic(out / "results.json",
                  json.dumps(json_safe(summary), indent=1, default=str, allow_nan=False))
     rep.write()
     return out / "index.html"
+
+
+DYNAMIC_DERIVATIVES = ("CL_alphadot", "Cm_alphadot", "CY_betadot", "Cl_betadot", "Cn_betadot")
+
+
+def _dynamic_section(rep: Report, study: StudyResult) -> None:
+    """The dynamic derivatives by forced oscillation, the modes without and with them, and the
+    pitch damping against reduced frequency."""
+    rep.heading("Dynamic derivatives (forced oscillation)")
+    dynamic, fid = study.dynamic, study.fidelity
+    if not dynamic.sets:
+        rep.text(f"No dynamic derivatives ({dynamic.error}): the linear models have no "
+                 "alpha-dot or beta-dot terms.")
+        return
+    words = (f"the {dynamic.fidelity} method's frequency-domain solve of small pitch, plunge, "
+             f"roll, yaw and sideslip oscillations ({_elements_of(dynamic)})")
+    rep.text(f"Alpha-dot and beta-dot derivatives by {words} at reduced frequency k = w c / 2V "
+             f"= {DYNAMIC_K:g} (the paper's short periods are k 0.02 to 0.07); the quasi-steady "
+             f"derivatives of the linear models stay the study's ({fid} method). Pitch gives "
+             "Cm_q + Cm_alphadot, plunge Cm_alphadot alone; 'Cm_q dynamic' is their difference, "
+             f"beside the {fid} method's steady Cm_q.")
+    sets = dynamic.sets
+    rows = [[n] + [sets[c][n] for c in sets] for n in DYNAMIC_DERIVATIVES]
+    rows.append(["Cm_q + Cm_alphadot"] + [sets[c].notes["dynamic"]["q_plus_alphadot"]["Cm"]
+                                          for c in sets])
+    rows.append(["Cm_q dynamic"] + [sets[c].notes["dynamic"]["q"]["Cm"] for c in sets])
+    rows.append([f"Cm_q steady ({fid})"] + [study.derivative_sets[c]["Cm_q"] for c in sets])
+    rep.table("dynamic_derivatives", f"Dynamic derivatives at k = {DYNAMIC_K:g} (stability "
+              "axes; per unit alphadot c/2V, betadot b/2V, q c/2V)", ["derivative"] + list(sets),
+              rows)
+    rows = []
+    for name, with_terms in dynamic.analyses.items():
+        without = {m.name: m for m in study.analyses[name].modes}
+        for m in with_terms.modes:
+            before = without.get(m.name)
+            rows.append([name, m.name, _eigenvalue(before) if before else "-",
+                         _eigenvalue(m), before.damping_ratio if before else "-",
+                         m.damping_ratio])
+    rep.table("modes_dynamic", "Modes without and with the alpha-dot and beta-dot terms",
+              ["condition", "mode", "eigenvalue without 1/s", "eigenvalue with 1/s",
+               "zeta without", "zeta with"], rows)
+    ks = sorted(dynamic.sweep)
+    notes = [dynamic.sweep[k].notes["dynamic"] for k in ks]
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    ax.semilogx(ks, [n["q_plus_alphadot"]["Cm"] for n in notes], "o-",
+                label="Cm_q + Cm_alphadot (pitch)")
+    ax.semilogx(ks, [n["q"]["Cm"] for n in notes], "s-", label="Cm_q (pitch - plunge)")
+    ax.semilogx(ks, [dynamic.sweep[k]["Cm_alphadot"] for k in ks], "^-",
+                label="Cm_alphadot (plunge)")
+    ax.axhline(study.derivative_sets[CROSS_CHECK]["Cm_q"], color="gray", ls="--",
+               label=f"Cm_q steady ({fid})")
+    ax.set_xlabel("reduced frequency k = w c / 2V")
+    ax.set_ylabel("per unit q c/2V or alphadot c/2V")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=8)
+    rep.figure(fig, "fig_pitch_damping", f"Pitch damping against reduced frequency at the "
+               f"paper's trim (alpha {PAPER_CONDITIONS[CROSS_CHECK][0]} deg, M 0.3), by {words}")
+
+
+def _eigenvalue(mode) -> str:
+    return f"{mode.eigenvalue.real:+.5f}{mode.eigenvalue.imag:+.5f}j"
+
+
+def _elements_of(dynamic) -> str:
+    """'N vortices' (or panels) of the dynamic derivatives' mesh."""
+    any_set = next(iter(dynamic.sets.values()))
+    return f"{any_set.notes['panels']} {_elements(dynamic.fidelity)}"
 
 
 def _solves(study: StudyResult) -> dict:

@@ -20,7 +20,8 @@ from ..version import __version__
 from .fingerprint import code_fingerprint
 
 KINDS = ("solve", "derivatives", "trim")
-REQUESTS = {"solve": ("keep_surface",), "derivatives": ("controls",), "trim": ("pitch",)}
+REQUESTS = {"solve": ("keep_surface",), "derivatives": ("controls", "dynamic"),
+            "trim": ("pitch",)}
 
 
 @dataclass(frozen=True)
@@ -39,8 +40,8 @@ class CaseId:
 class Case:
     """One unit of work: ``kind`` (solve | derivatives | trim), the ``condition`` in file form
     (degrees), the ``fidelity``, its solver ``options``, and the ``request`` of the kind beyond
-    them (a solve's ``keep_surface``, the ``controls`` of a derivative set, a trim's ``pitch``
-    gains); ``id`` says what it is in its study and is not part of its key."""
+    them (a solve's ``keep_surface``, the ``controls`` of a derivative set and its ``dynamic``
+    reduced frequency, a trim's ``pitch`` gains); ``id`` says what it is in its study and is not part of its key."""
 
     id: CaseId
     kind: str
@@ -99,7 +100,7 @@ def _run_case(aircraft_data: dict, case: Case) -> dict:
         return SolveRecord.of(res, case.request.get("keep_surface", False)).to_dict()
     if case.kind == "derivatives":
         der = derivatives(aircraft, cond, case.fidelity, controls=case.request.get("controls"),
-                          **case.options)
+                          dynamic=case.request.get("dynamic"), **case.options)
         return der.to_dict()
     result = trim(aircraft, cond, pitch=case.request["pitch"], fidelity=case.fidelity,
                   **case.options)

@@ -5,7 +5,9 @@ Cases: an alpha sweep -4 to 30 deg (2-deg steps); the Table 2 condition (alpha 3
 surface kept for the Cp picture and the VTK file); full derivative sets (every control) at the
 paper's trim (alpha 1.63 deg), climb (9.97 deg) and sideslip (3.76 deg, beta 5 deg) conditions
 and at our own trim; flow derivatives (no controls) at the paper's trim by the other fidelity,
-as a cross-check; derivatives without controls along alpha (0 to 28 deg, 4-deg steps);
+as a cross-check; the dynamic (alpha-dot, beta-dot) derivatives by forced oscillation at those
+four conditions (k = DYNAMIC_K) and along reduced frequency at the paper's trim, by the study's
+fidelity where it has unsteady solutions, else by the cheapest one that has; derivatives without controls along alpha (0 to 28 deg, 4-deg steps);
 30-deg deflections of the right AMT, DLEF and SSD along that alpha range (their effect is the
 difference to the sweep's clean solve at the same alpha); and the trim of the
 aircraft's mass at the paper's speed (symmetric elevons). The paper gives no flight-path angle
@@ -34,6 +36,9 @@ EFFECTORS = ("amt_right", "dlef_right", "ssd_right")
 EFFECTOR_DEFLECTION_DEG = 30.0
 CROSS_CHECK = "trim"   # the condition at which the other fidelity's derivatives are computed
 TABLE2_ALPHA = 3.76
+DYNAMIC_K = 0.05       # reduced frequency w c / 2V of the dynamic derivatives: the paper's short
+                       # periods (0.50 and 1.54 1/s) are k 0.021 and 0.066 on the ICE 101 at M 0.3
+DYNAMIC_SWEEP_K = (0.02, 0.05, 0.1, 0.2, 0.5, 1.0)   # the dynamic derivatives' k sweep, at trim
 
 
 # the paper's numbers: Tables 2, 6, 7 and 9 and the modes of Sec. V
@@ -113,6 +118,23 @@ class EffectorPoint(CaseId):
 
 
 @dataclass(frozen=True)
+class DynamicSet(CaseId):
+    """Flow and dynamic (alpha-dot, beta-dot) derivatives at a named condition, by forced
+    oscillation at DYNAMIC_K."""
+
+    condition: str
+    LABEL = "dynamic derivatives {condition}"
+
+
+@dataclass(frozen=True)
+class DynamicSweepPoint(CaseId):
+    """Flow and dynamic derivatives at the paper's trim at reduced frequency ``k``."""
+
+    k: float
+    LABEL = "dynamic derivatives trim, k {k:g}"
+
+
+@dataclass(frozen=True)
 class CrossCheck(CaseId):
     """Flow derivatives at the paper's trim by another ``fidelity``."""
 
@@ -140,6 +162,16 @@ def cross_check_case(fidelity: str, options: dict) -> Case:
     a, b = PAPER_CONDITIONS[CROSS_CHECK]
     return Case.make(CrossCheck(fidelity), "derivatives", condition(a, b), fidelity, options,
                      controls=())
+
+
+def dynamic_cases(fidelity: str, options: dict, trim: TrimRecord) -> list[Case]:
+    """The dynamic derivatives by ``fidelity`` (one with unsteady solutions) at the conditions
+    of the derivative sets (k = DYNAMIC_K) and along DYNAMIC_SWEEP_K at the paper's trim."""
+    cases = [Case.make(DynamicSet(name), "derivatives", cond, fidelity, options, controls=(),
+                       dynamic=DYNAMIC_K) for name, cond in derivative_conditions(trim).items()]
+    return cases + [Case.make(DynamicSweepPoint(k), "derivatives",
+                              condition(*PAPER_CONDITIONS["trim"]), fidelity, options,
+                              controls=(), dynamic=k) for k in DYNAMIC_SWEEP_K]
 
 
 def trimmed_cases(fidelity: str, options: dict, trim: TrimRecord) -> list[Case]:

@@ -18,9 +18,10 @@ from ..errors import InputError, TaillessError
 from ..geometry.aircraft import Aircraft, MassProperties
 from .cases import CaseId
 from .executor import check_executor, run_cases
-from .paper import (DERIVATIVE_SWEEP_DEG, EFFECTORS, SWEEP_DEG, DerivativeSet,
-                    DerivativeSweepPoint, EffectorPoint, SweepPoint, Table2Point, TrimCase,
-                    cross_check_case, derivative_conditions, study_cases, trim_case, trimmed_cases)
+from .paper import (DERIVATIVE_SWEEP_DEG, DYNAMIC_SWEEP_K, EFFECTORS, SWEEP_DEG, DerivativeSet,
+                    DerivativeSweepPoint, DynamicSet, DynamicSweepPoint, EffectorPoint,
+                    SweepPoint, Table2Point, TrimCase, cross_check_case, derivative_conditions,
+                    dynamic_cases, study_cases, trim_case, trimmed_cases)
 from .records import SolveRecord, TrimRecord
 from .store import ResultsStore
 
@@ -38,6 +39,22 @@ class CrossCheckResult:
 
 
 @dataclass(frozen=True)
+class DynamicResult:
+    """The dynamic derivatives: the ``fidelity`` that gave them (None: no registered fidelity
+    has unsteady solutions), the ``sets`` by condition name (flow and dynamic derivatives at
+    the paper's DYNAMIC_K), the ``sweep`` at the paper's trim (k -> set), and the
+    flight-dynamics ``analyses`` by condition with the study's derivatives and these sets'
+    alpha-dot and beta-dot terms; all empty, and the ``error`` saying why, where they could
+    not be computed."""
+
+    fidelity: str | None
+    sets: dict[str, StabilityDerivatives]
+    sweep: dict[float, StabilityDerivatives]
+    analyses: dict[str, FlightAnalysis]
+    error: str = ""
+
+
+@dataclass(frozen=True)
 class StudyResult:
     """Everything the study computed: the ``aircraft`` (moments about its c.g.), the
     ``fidelity`` and its solver ``options``; the ``trim`` of its mass; the alpha ``sweep``
@@ -45,7 +62,8 @@ class StudyResult:
     by condition name, the ``derivative_sweep`` (alpha [deg] -> flow derivatives), the
     ``effectors`` ((effector, alpha [deg]) -> solve at its 30-deg deflection); the
     ``cross_check``; the flight-dynamics ``analyses`` by condition name at MIL-F-8785C
-    ``category``; the stored ``records`` of those cases (the trim's and the cross-check's
+    ``category`` (quasi-steady: no alpha-dot or beta-dot terms) and the ``dynamic``
+    derivatives with the analyses they give; the stored ``records`` of those cases (the trim's and the cross-check's
     apart) by case; its wall time ``elapsed_s``, the number of ``cases`` and how many came
     from the store (``reused``)."""
 
@@ -60,6 +78,7 @@ class StudyResult:
     effectors: dict[tuple[str, float], SolveRecord]
     cross_check: CrossCheckResult
     analyses: dict[str, FlightAnalysis]
+    dynamic: DynamicResult
     category: str
     records: dict[CaseId, dict]
     elapsed_s: float
@@ -94,6 +113,14 @@ def cross_check_fidelity(fidelity: str) -> str | None:
     return others[0] if others else None
 
 
+def dynamic_fidelity(fidelity: str) -> str | None:
+    """The fidelity of the study's dynamic derivatives: its own where it has unsteady
+    solutions, else the cheapest registered one that has; None if none has."""
+    if get_fidelity(fidelity).capabilities.unsteady:
+        return fidelity
+    return next((f.name for f in fidelities() if f.capabilities.unsteady), None)
+
+
 def study_options(fidelity: str, quick: bool, settings: dict) -> dict:
     """The solver options of the study's cases: the given ``settings``, and the study's mesh
     size unless they give counts of their own; checked at once."""
@@ -117,6 +144,23 @@ def _cross_check(data: dict, fidelity: str, quick: bool, store, scheduler, show_
         return CrossCheckResult(other, error=str(exc))
     return CrossCheckResult(other, StabilityDerivatives.from_record(record),
                             record["notes"]["panels"])
+
+
+def _dynamic_records(data: dict, fidelity: str, options: dict, quick: bool, trim: TrimRecord,
+                     store, workers, scheduler, show_progress) -> tuple[str | None, dict, str]:
+    """(fidelity, records by case, error): the dynamic derivative cases
+    (:func:`~.paper.dynamic_cases`) by :func:`dynamic_fidelity`, at the study's options where
+    it is the study's fidelity, else at its own study resolution; no records and the reason
+    where there is no such fidelity or its cases fail (the study goes on without them)."""
+    unsteady = dynamic_fidelity(fidelity)
+    if unsteady is None:
+        return None, {}, "no registered fidelity has unsteady solutions"
+    chosen = options if unsteady == fidelity else _resolution(unsteady, quick)
+    try:
+        return unsteady, run_cases(data, dynamic_cases(unsteady, chosen, trim), store, workers,
+                                   scheduler, show_progress), ""
+    except TaillessError as exc:
+        return unsteady, {}, str(exc)
 
 
 def run_study(aircraft: Aircraft, out: str | Path, fidelity: str = "panel", workers: int = 2,
@@ -150,15 +194,27 @@ def run_study(aircraft: Aircraft, out: str | Path, fidelity: str = "panel", work
         trim = (TrimRecord.from_dict(records[first[0].id]) if first else
                 TrimRecord(False, "the aircraft has no symmetric pitch control", float("nan")))
         cross_check = _cross_check(data, fidelity, quick, store, scheduler, show_progress)
+        unsteady, dynamic_records, dynamic_error = _dynamic_records(
+            data, fidelity, options, quick, trim, store, workers, scheduler, show_progress)
         reused = store.hits
     finally:
         store.close()
-    derivative_sets, analyses = {}, {}
+    derivative_sets, analyses, dynamic_sets, dynamic_analyses = {}, {}, {}, {}
     for name, cond in derivative_conditions(trim).items():
         der = StabilityDerivatives.from_record(records[DerivativeSet(name)])
         mass = aircraft.mass if name == "our trim" else balanced_mass(aircraft, der, cond)
         derivative_sets[name] = der
         analyses[name] = analyse(der, mass, cond, category=category, cg_x=aircraft.mass.cg[0])
+        if dynamic_records:
+            dynamic_sets[name] = StabilityDerivatives.from_record(
+                dynamic_records[DynamicSet(name)])
+            dynamic_analyses[name] = analyse(der.with_unsteady(dynamic_sets[name]), mass, cond,
+                                             category=category, cg_x=aircraft.mass.cg[0])
+    dynamic = DynamicResult(unsteady, dynamic_sets,
+                            {k: StabilityDerivatives.from_record(
+                                dynamic_records[DynamicSweepPoint(k)])
+                             for k in DYNAMIC_SWEEP_K} if dynamic_records else {},
+                            dynamic_analyses, dynamic_error)
     present = [e for e in EFFECTORS if e in aircraft.control_names]
     return StudyResult(
         aircraft, fidelity, options, trim,
@@ -168,6 +224,7 @@ def run_study(aircraft: Aircraft, out: str | Path, fidelity: str = "panel", work
          for a in DERIVATIVE_SWEEP_DEG},
         {(e, a): SolveRecord.from_dict(records[EffectorPoint(e, a)])
          for e in present for a in DERIVATIVE_SWEEP_DEG},
-        cross_check, analyses, category, records, time.perf_counter() - t0,
-        len(cases) + (pitch is not None) + (cross_check.derivatives is not None), reused)
+        cross_check, analyses, dynamic, category, {**records, **dynamic_records},
+        time.perf_counter() - t0, len(cases) + (pitch is not None)
+        + (cross_check.derivatives is not None) + len(dynamic_records), reused)
 

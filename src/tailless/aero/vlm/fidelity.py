@@ -48,11 +48,11 @@ class VortexLattice(Fidelity):
         solver.deflections = deflections
         return solver
 
-    def harmonic_response(self, aircraft: Aircraft, motion, condition: FlightCondition,
-                          options: VortexLatticeOptions) -> dict:
+    def harmonic_responses(self, aircraft: Aircraft, motions, condition: FlightCondition,
+                           options: VortexLatticeOptions) -> list[dict]:
         """The frequency-domain solve of :mod:`.unsteady` (its default wake and spacing)."""
-        from .unsteady import harmonic_response
-        return harmonic_response(aircraft, motion, condition, options=options)
+        from .unsteady import harmonic_responses
+        return harmonic_responses(aircraft, motions, condition, options=options)
 
 
 FIDELITY = VortexLattice()

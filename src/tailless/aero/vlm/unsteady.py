@@ -41,9 +41,17 @@ s = 1 (4 panels a chord).
 The frequency-domain solve linearizes the lattice about its steady state in the motion's
 amplitude: with the wake fixed in the body frame, line r of it carries the trailing-edge
 circulation's harmonic times e^(-i w r dt) - e^(-i w (r - 1) dt), so the body's matrix gains
-those lines' influence, phase-weighted, and one complex solve gives the first harmonics
-(dGamma/dt exactly i w Gamma). On the ICE 101 (368 vortices) it gives four periods of time
-marching's first harmonics within 0.13 % and 0.04 deg, in a fifth to a tenth of the time.
+those lines' influence, phase-weighted, and one complex solve per motion, on one factorization
+for all motions of a frequency, gives the first harmonics (dGamma/dt exactly i w Gamma). The
+far lines are summed in groups (each on one line at its middle, its length at most LUMPING of
+its distance behind the trailing edge and an eighth of a wavelength), and the wake's strength
+tapers to zero over its last wavelength, the mean of the wakes cut anywhere there, whose
+cut-off vortex then cancels to second order: on the AR-1000 wing Theodorsen's lift within
+0.23 % and 0.14 deg at 6 wavelengths (0.73 % and 0.6 deg with the wake cut at 3, untapered).
+On the ICE 101 (368 vortices) it gives four periods of time marching's first harmonics within
+0.12 % and 0.035 deg, on a flying wing with winglets (312) those of rolling, yawing and
+sideslipping within 0.13 %; five motions at 1,190 vortices take 0.9 s (every line summed:
+16 s, 2.3e-5 apart).
 """
 
 from __future__ import annotations
@@ -73,8 +81,10 @@ STEPS_PER_CHORD = 16   # default time step: the flight of 1/16 reference chord (
                        # V dt / c for their impulsive starts)
 SHED = 0.25            # the newest shed vorticity's distance behind the trailing edge, in a
                        # step's flight (older lines a step apart behind it; module docstring)
-WAVELENGTHS = 3.0      # the harmonic wake's length, in wavelengths of the shed vorticity
+WAVELENGTHS = 6.0      # the harmonic wake's length, in wavelengths of the shed vorticity
 LINE_CHUNK = 64        # wake lines per kernel call in the frequency-domain solve
+LUMPING = 0.1          # the frequency-domain wake's lumped lines: a group's length over its
+                       # distance behind the trailing edge (_lumped_lines; error in the docstring)
 BANK_BYTES = 2**32     # the most memory [bytes] the wake lines' stored influence may take
 HISTORY = ("CL", "CD_nearfield", "CX", "CY", "CZ", "Cl", "Cm", "Cn")
 
@@ -102,9 +112,10 @@ class _Wake:
     def __init__(self, te_nodes: list[np.ndarray], step: np.ndarray, d: np.ndarray):
         self.te_nodes, self.step, self.d = te_nodes, step, d
 
-    def legs(self, lines: range) -> tuple:
-        """Horseshoe legs (rows, is_te, at_a, at_b) across the wake lines ``lines``, strips in
-        the lattice's order within each line."""
+    def legs(self, lines) -> tuple:
+        """Horseshoe legs (rows, is_te, at_a, at_b) across the wake lines ``lines`` (line
+        numbers; a fractional one lies between its neighbours), strips in the lattice's order
+        within each line."""
         rows, at_a = [], []
         offset = 0
         for r in lines:
@@ -293,56 +304,105 @@ def _wake_strengths(shed: np.ndarray, n: int) -> np.ndarray | None:
 
 
 def harmonic_response(aircraft: Aircraft, motion: Oscillation, condition: FlightCondition,
-                      dt: float | None = None, options: VortexLatticeOptions | None = None, *,
-                      wake: str = "freestream", wavelengths: float = WAVELENGTHS,
+                      dt: float | None = None, options: VortexLatticeOptions | None = None,
                       **settings) -> dict:
-    """The first harmonics of the coefficients (HISTORY) in a small harmonic ``motion`` about
-    ``condition``, each the complex amplitude c of Re(c e^(i omega t)), from one complex solve:
-    the time-marching lattice (its wake lines ``dt`` of flight apart, as :func:`time_march`)
-    linearized in the motion's amplitude, its wake's shed vorticity carried as the
-    trailing-edge circulation's harmonic e^(-i omega r dt) on line r, over ``wavelengths`` of
-    its wavelength (at least 20 reference chords; on the AR-1000 wing at k = 0.1, 2 / 3 / 6
-    wavelengths give |C_L| 0.8526 / 0.8509 / 0.8493)."""
-    if not isinstance(motion, Oscillation):
-        raise InputError("motion", type(motion).__name__, "a tailless Oscillation")
+    """The first harmonics of the coefficients in one small harmonic ``motion``
+    (:func:`harmonic_responses` of it alone)."""
+    return harmonic_responses(aircraft, (motion,), condition, dt, options, **settings)[0]
+
+
+def harmonic_responses(aircraft: Aircraft, motions, condition: FlightCondition,
+                       dt: float | None = None, options: VortexLatticeOptions | None = None, *,
+                       wake: str = "freestream", wavelengths: float = WAVELENGTHS,
+                       lumping: float = LUMPING, **settings) -> list[dict]:
+    """The first harmonics of the coefficients (HISTORY) in each small harmonic motion of
+    ``motions`` (Oscillations of one frequency) about ``condition``, each the complex
+    amplitude c of Re(c e^(i omega t)), from one factorization: the time-marching lattice (its
+    wake lines ``dt`` of flight apart, as :func:`time_march`) linearized in the motion's
+    amplitude, its wake's shed vorticity carried as the trailing-edge circulation's harmonic
+    e^(-i omega r dt) on line r, over ``wavelengths`` of its wavelength (at least 20
+    reference chords), tapered over the last (on the AR-1000 wing at k = 0.1, 3, 6 and 12
+    wavelengths give |C_L| within 0.001 %), its far lines lumped by ``lumping``
+    (:func:`_lumped_lines`; 0: every line summed)."""
+    motions = tuple(motions)
+    if not motions or not all(isinstance(m, Oscillation) for m in motions):
+        raise InputError("motion", [type(m).__name__ for m in motions],
+                         "tailless Oscillations")
+    w = motions[0].omega
+    if any(not math.isclose(m.omega, w, rel_tol=1e-12) for m in motions):
+        raise InputError("motion", [m.omega for m in motions], "motions of one frequency")
     if not (isinstance(wavelengths, (int, float)) and 0 < wavelengths <= 100):
         raise InputError("wavelengths", wavelengths, "a wake length from 0 to 100 wavelengths")
+    if not (isinstance(lumping, (int, float)) and 0 <= lumping <= 1):
+        raise InputError("lumping", lumping, "a lumped line's length from 0 (none) to 1 of its "
+                         "distance behind the trailing edge")
     body = RingLattice(aircraft, condition, dt, wake, options, **settings)
-    g, ref, dt, w = body.geometry, aircraft.reference, body.dt, motion.omega
+    g, ref, dt = body.geometry, aircraft.reference, body.dt
     length = max(wavelengths * 2 * math.pi * condition.V / w, 20.0 * ref.chord)
-    shed = _harmonic_wake(body, w, int(math.ceil(length / (condition.V * dt))))
+    n_lines = int(math.ceil(length / (condition.V * dt)))
+    taper = 2 * math.pi / (w * dt)     # the wake's last wavelength, in lines
+    shed = _harmonic_wake(body, _lumped_lines(n_lines, w * dt, lumping), w, taper)
     n = g.n
     wake_wash = np.einsum("stk,tk->ts", shed[:, :n], body.normal)
     mean_wind = SteadyFlight(condition, ref)
     mean = scipy.linalg.solve(body.wash, -np.einsum(
         "ij,ij->i", mean_wind.relative_wind(g.control), g.normal))
-    rhs = -np.einsum("ij,ij->i", motion.harmonic_wind(g.control), g.normal)
-    strength = scipy.linalg.solve(body.wash + wake_wash @ body.sums, rhs)
+    rhs = np.stack([-np.einsum("ij,ij->i", m.harmonic_wind(g.control), g.normal)
+                    for m in motions], axis=1)
+    strengths = scipy.linalg.solve(body.wash + wake_wash @ body.sums, rhs)
     mean_mid = np.einsum("kpq,q->pk", body.velocity, mean)
     wind = mean_wind.relative_wind(g.force_points)
-    induced = (np.einsum("kpq,q->pk", body.velocity, strength)
-               + np.einsum("stk,s->tk", shed[:, n:], body.sums @ strength))
-    rate = 1j * w * body.rings(strength)
-    first = body.loads(strength, mean_mid, wind, rate)
-    second = body.loads(mean, induced, motion.harmonic_wind(g.force_points), np.zeros(n))
-    force, moment = first[0] + second[0], first[1] + second[1]
-    real = coefficients(force.real, moment.real, condition, ref, cdi=0.0)
-    imag = coefficients(force.imag, moment.imag, condition, ref, cdi=0.0)
-    return {k: complex(getattr(real, k), getattr(imag, k)) for k in HISTORY}
+    out = []
+    for motion, strength in zip(motions, strengths.T):
+        induced = (np.einsum("kpq,q->pk", body.velocity, strength)
+                   + np.einsum("stk,s->tk", shed[:, n:], body.sums @ strength))
+        first = body.loads(strength, mean_mid, wind, 1j * w * body.rings(strength))
+        second = body.loads(mean, induced, motion.harmonic_wind(g.force_points), np.zeros(n))
+        force, moment = first[0] + second[0], first[1] + second[1]
+        real = coefficients(force.real, moment.real, condition, ref, cdi=0.0)
+        imag = coefficients(force.imag, moment.imag, condition, ref, cdi=0.0)
+        out.append({k: complex(getattr(real, k), getattr(imag, k)) for k in HISTORY})
+    return out
 
 
-def _harmonic_wake(body: RingLattice, omega: float, n_lines: int) -> np.ndarray:
+def _lumped_lines(n_lines: int, phase_step: float, lumping: float) -> list[tuple[int, int]]:
+    """The wake lines 1 .. n_lines in consecutive groups (first, last), each summed as one
+    line at its middle: a group ends once its length (in steps) would pass ``lumping`` times
+    the distance of its first line behind the trailing edge, or an eighth of the shed
+    vorticity's wavelength (``phase_step`` = omega dt, radians a step). Midpoint summation of
+    the lines' smooth influence, second order in the group's length over its distance."""
+    most = max(1, int(math.pi / 4 / phase_step))
+    groups, first = [], 1
+    while first <= n_lines:
+        size = max(1, min(most, int(lumping * (first - 1 + SHED))))
+        last = min(first + size - 1, n_lines)
+        groups.append((first, last))
+        first = last + 1
+    return groups
+
+
+def _harmonic_wake(body: RingLattice, groups: list[tuple[int, int]], omega: float,
+                   taper: float) -> np.ndarray:
     """(S, T, 3) complex: the stretched velocity at the body's targets of the harmonic wake per
     unit trailing-edge circulation of each strip: line r carries e^(-i omega r dt) -
-    e^(-i omega (r - 1) dt) of it, lines 1 .. n_lines, summed LINE_CHUNK lines a kernel call."""
+    e^(-i omega (r - 1) dt) of it, times a weight falling linearly from 1 to 0 over the last
+    ``taper`` lines (the mean of the wakes cut anywhere in that span: a cut wake's end acts as
+    a vortex of the wake's oscillating strength, whose effect the mean cancels to second
+    order); a group of lines (first, last) their sum on one line at the group's middle,
+    LINE_CHUNK groups a kernel call."""
     s_count, dt = body.n_strips, body.dt
+    n_lines = groups[-1][1]
+    r = np.arange(1, n_lines + 1)
+    weight = ((np.exp(-1j * omega * r * dt) - np.exp(-1j * omega * (r - 1) * dt))
+              * np.clip((n_lines + 0.5 - r) / max(taper, 1), 0.0, 1.0))
+    summed = np.concatenate([[0.0], np.cumsum(weight)])
     out = np.zeros((s_count, len(body.targets), 3), dtype=complex)
-    for first in range(1, n_lines + 1, LINE_CHUNK):
-        r = np.arange(first, min(first + LINE_CHUNK, n_lines + 1))
-        unit = kernels.horseshoe_velocity_matrix(body.targets, body.lines.legs(range(r[0],
-                                                                                     r[-1] + 1)),
+    for start in range(0, len(groups), LINE_CHUNK):
+        chunk = np.array(groups[start:start + LINE_CHUNK])
+        unit = kernels.horseshoe_velocity_matrix(body.targets,
+                                                 body.lines.legs(chunk.mean(axis=1)),
                                                  body.lines.d)   # (3, T, lines x strips)
-        phase = np.exp(-1j * omega * r * dt) - np.exp(-1j * omega * (r - 1) * dt)
-        out += np.einsum("ktls,l->stk", unit.reshape(3, len(body.targets), len(r), s_count),
-                         phase)
+        phase = summed[chunk[:, 1]] - summed[chunk[:, 0] - 1]
+        out += np.einsum("ktls,l->stk", unit.reshape(3, len(body.targets), len(chunk),
+                                                     s_count), phase)
     return out
