@@ -4,6 +4,7 @@ against each other, and against our steady lattice at the end of Katz & Plotkin'
 starts."""
 
 import math
+import xml.etree.ElementTree as ET
 
 import numpy as np
 import pytest
@@ -136,7 +137,9 @@ def test_bad_input_is_refused_naming_the_field():
     fc = tl.FlightCondition(speed=SPEED, alpha=0.05, altitude=0.0)
     flight = tl.SteadyFlight(fc, wing.reference)
     for kwargs, field in ((dict(steps=0), "steps"), (dict(steps=2.5), "steps"),
-                          (dict(steps=3, dt=-1.0), "dt"), (dict(steps=3, wake="free"), "wake")):
+                          (dict(steps=3, dt=-1.0), "dt"), (dict(steps=3, wake="free"), "wake"),
+                          (dict(steps=3, every=0), "every"),
+                          (dict(steps=3, folder=__file__), "folder")):
         with pytest.raises(tl.InputError, match=field):
             tl.time_march(wing, flight, fc, **kwargs)
     with pytest.raises(tl.InputError, match="motion"):
@@ -250,3 +253,43 @@ def test_the_far_wake_lumped_and_tapered(ice):
         for name in names:
             assert abs(lumped[index][name] - every[index][name]) < 1e-4 * scale, name
             assert abs(short[index][name] - long[index][name]) < 1e-5 * scale, name
+
+
+def test_a_stopped_run_resumes_from_its_folder(ice, tmp_path):
+    # a run given a folder keeps its state every `every` steps (and at its end): stopped by
+    # Ctrl-C at step 70, it goes on from step 50 and ends bit for bit as the uninterrupted run;
+    # a shorter run is read from the store; another motion or lattice is refused, never
+    # continued. Its snapshots (body and wake rings, their circulation) form a ParaView series
+    fc = tl.FlightCondition(speed=SPEED, alpha=math.radians(4.0), altitude=0.0)
+    motion = tl.Oscillation(fc, ice.reference, "pitch", math.radians(0.5), 0.5)
+    whole = tl.time_march(ice, motion, fc, 130, panels=400)
+
+    def ctrl_c(done, total, label):
+        if done == 70:
+            raise KeyboardInterrupt
+    with pytest.raises(KeyboardInterrupt):
+        tl.time_march(ice, motion, fc, 130, panels=400, folder=tmp_path, progress=ctrl_c)
+    again = tl.time_march(ice, motion, fc, 130, panels=400, folder=tmp_path)
+    assert again.settings["resumed_at"] == 50 and whole.settings["resumed_at"] == 0
+    assert np.array_equal(again["Cm"], whole["Cm"])
+    assert np.array_equal(again.circulation, whole.circulation)
+    short = tl.time_march(ice, motion, fc, 60, panels=400, folder=tmp_path)
+    assert short.settings["resumed_at"] == 60 and np.array_equal(short["CL"], whole["CL"][:60])
+    series = [(float(d.get("timestep")), d.get("file"))
+              for d in ET.parse(tmp_path / "run.pvd").getroot().iter("DataSet")]
+    assert [f for _, f in series] == [f"snapshot_{n:06d}.vtp" for n in (50, 100, 130)]
+    assert series[-1][0] == pytest.approx(whole.time[-1])
+    root = ET.parse(tmp_path / "snapshot_000130.vtp").getroot()
+    arrays = {a.get("Name"): a for a in root.iter("DataArray")}
+    circulation = np.array(arrays["circulation"].text.split(), dtype=float)
+    strips, panels = whole.circulation.shape[1], whole.settings["panels"]
+    assert len(circulation) == panels + 130 * strips
+    # the ring behind the trailing edge has this step's circulation, the last the first's
+    wake = circulation[panels:].reshape(130, strips)
+    assert np.allclose(wake[0], whole.circulation[-1]) and np.allclose(wake[-1],
+                                                                     whole.circulation[0])
+    other = tl.Oscillation(fc, ice.reference, "pitch", math.radians(0.6), 0.5)
+    with pytest.raises(tl.InputError, match="motion"):
+        tl.time_march(ice, other, fc, 130, panels=400, folder=tmp_path)
+    with pytest.raises(tl.InputError, match="folder"):
+        tl.time_march(ice, motion, fc, 130, panels=300, folder=tmp_path)

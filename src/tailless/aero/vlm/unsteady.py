@@ -28,7 +28,9 @@ the steady lattice's loads on the bound vortices with the instantaneous relative
 velocity the body and the wake induce there, plus rho dGamma/dt A n on each panel, Gamma its
 ring's circulation (the jump of the potential across it), dGamma/dt by the second-order
 backward difference (first order at the first step). Compressibility: the steady lattice's
-Prandtl-Glauert stretch (quasi-steady in M).
+Prandtl-Glauert stretch (quasi-steady in M). A run given a folder keeps its state there every
+STORE_EVERY steps, so that a killed run goes on from its last stored step, and writes the body's
+and the wake's rings with their circulations as a ParaView time series (:mod:`..run_folder`).
 
 Measured against the exact 2-D results (``tests/validation/test_unsteady.py``; AR 1000, V dt a
 chordwise panel): Wagner's impulsive start within 1.8 % at s = 1 and 0.5 % from s = 4 (24
@@ -56,9 +58,11 @@ sideslipping within 0.13 %; five motions at 1,190 vortices take 0.9 s (every lin
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 import scipy.linalg
@@ -66,6 +70,7 @@ import scipy.linalg
 from ...conditions import FlightCondition
 from ...errors import InputError
 from ...geometry.aircraft import Aircraft
+from ...geometry.mesh import SurfaceMesh
 from ...geometry.meshing import vortex_lattice
 from .. import kernels
 from ..coefficients import coefficients
@@ -73,6 +78,7 @@ from ..motion import Motion, Oscillation, SteadyFlight, freestream_geometry
 from ..potential.compressibility import beta as pg_beta
 from ..potential.compressibility import stretch
 from ..potential.options import mesh_counts
+from ..run_folder import RunFolder, run_key, step_digest
 from .geometry import LatticeGeometry
 from .options import VortexLatticeOptions
 
@@ -86,6 +92,7 @@ LINE_CHUNK = 64        # wake lines per kernel call in the frequency-domain solv
 LUMPING = 0.1          # the frequency-domain wake's lumped lines: a group's length over its
                        # distance behind the trailing edge (_lumped_lines; error in the docstring)
 BANK_BYTES = 2**32     # the most memory [bytes] the wake lines' stored influence may take
+STORE_EVERY = 50       # steps between a run's stored states and snapshots (time_march's folder)
 HISTORY = ("CL", "CD_nearfield", "CX", "CY", "CZ", "Cl", "Cm", "Cn")
 
 
@@ -154,11 +161,12 @@ class RingLattice:
         self.lattice = lattice = vortex_lattice(aircraft, n_chord, n_span,
                                                 condition.deflections)
         self.geometry = g = LatticeGeometry(lattice, opts.trailing_legs)
-        self.aircraft, self.condition, self.dt = aircraft, condition, dt
+        self.aircraft, self.condition, self.dt, self.options = aircraft, condition, dt, opts
         self.beta = s = pg_beta(condition.M, "vlm")
         along = (freestream_geometry(condition) if wake == "freestream"
                  else np.array([condition.V, 0.0, 0.0]))
         d = along / np.linalg.norm(along)
+        self.wake_step = condition.V * dt * d      # a step's flight along the wake [m]
         d_s = d * np.array([1.0 / s, 1.0, 1.0])
         d_s /= np.linalg.norm(d_s)
         rows, is_te, at_a, at_b = g.legs
@@ -192,6 +200,34 @@ class RingLattice:
             out.append(block.reshape(n_strips, n_chord).cumsum(axis=1).ravel())
             panel += n_strips * n_chord
         return np.concatenate(out)
+
+    def snapshot(self, ring: np.ndarray, shed: np.ndarray, n: int) -> tuple[SurfaceMesh, dict]:
+        """(mesh, cell data) of the body's panels and the wake's rings at step ``n`` (physical
+        coordinates): each panel's ring circulation ``ring`` (P,), and behind each strip the
+        rings between the trailing edge and wake line 1, then between lines r and r + 1, with
+        the circulation ``shed`` (steps + 1, S) at steps n, n - 1, ...; "circulation" [m^2/s],
+        component 0 the body, 1 the wake."""
+        corners = self.lattice.corners.reshape(-1, 3)
+        nodes, panels, circulation = [corners], [np.arange(len(corners)).reshape(-1, 4)], [ring]
+        offset, strip = len(corners), 0
+        behind = np.concatenate([[0.0], np.arange(n) + SHED])   # TE, lines 1 .. n [steps]
+        for surf in self.lattice.surfaces:
+            te = surf.grid[:, -1]                                  # (m + 1, 3)
+            m = len(te) - 1
+            grid = te[None] + behind[:, None, None] * self.wake_step   # (n + 1, m + 1, 3)
+            nodes.append(grid.reshape(-1, 3))
+            j, i = np.meshgrid(np.arange(n), np.arange(m), indexing="ij")
+            first = offset + j * (m + 1) + i
+            panels.append(np.stack([first, first + 1, first + m + 2, first + m + 1],
+                                   axis=-1).reshape(-1, 4))
+            circulation.append(shed[n - np.arange(n), strip:strip + m].ravel())
+            offset += grid.shape[0] * grid.shape[1]
+            strip += m
+        panels = np.concatenate(panels)
+        component = np.r_[np.zeros(self.geometry.n, dtype=int),
+                          np.ones(len(panels) - self.geometry.n, dtype=int)]
+        mesh = SurfaceMesh(np.concatenate(nodes), panels, component, ("body", "wake"))
+        return mesh, {"circulation": np.concatenate(circulation)}
 
     def loads(self, strength, induced, wind, ring_rate) -> tuple[np.ndarray, np.ndarray]:
         """(force [N], moment [N m] about the reference point), geometry axes: the steady
@@ -243,6 +279,7 @@ def time_march(aircraft: Aircraft, motion: Motion, condition: FlightCondition, s
                dt: float | None = None, options: VortexLatticeOptions | None = None, *,
                wake: str = "freestream",
                progress: Callable[[int, int, str], None] | None = None,
+               folder: str | Path | None = None, every: int = STORE_EVERY,
                **settings) -> UnsteadyHistory:
     """March the vortex rings of ``aircraft`` (its lattice at the fidelity 'vlm' options, as
     :func:`tailless.solve` takes them) through ``steps`` steps of ``dt`` [s] (default: the
@@ -250,43 +287,104 @@ def time_march(aircraft: Aircraft, motion: Motion, condition: FlightCondition, s
     :class:`~tailless.aero.motion.Motion`: relative wind at body points at time t), starting
     from rest with no wake: an impulsive start into the motion at t = dt. ``condition``: the
     mean flight condition (speed, density, Mach number; the wind axes of CL and CD).
-    ``progress(done, total, step)`` is called every 10 steps."""
+    ``progress(done, total, step)`` is called every 10 steps. ``folder``: where the run keeps
+    its state and its snapshots every ``every`` steps and at the end (:mod:`..run_folder`):
+    a run given the folder of a killed (or shorter) run of the same aircraft, condition,
+    settings and motion goes on from its last stored step."""
     if not isinstance(motion, Motion):
         raise InputError("motion", type(motion).__name__, "a tailless Motion (SteadyFlight, "
                          "Oscillation)")
-    if isinstance(steps, bool) or not isinstance(steps, int) or not 1 <= steps <= 100_000:
-        raise InputError("steps", steps, "a whole number from 1 to 100,000")
+    for name, value in (("steps", steps), ("every", every)):
+        if isinstance(value, bool) or not isinstance(value, int) or not 1 <= value <= 100_000:
+            raise InputError(name, value, "a whole number from 1 to 100,000")
     body = RingLattice(aircraft, condition, dt, wake, options, **settings)
     g, ref, dt = body.geometry, aircraft.reference, body.dt
     n_strips, sums, normal = body.n_strips, body.sums, body.normal
+    march = _March(body, motion, steps)
+    store = None if folder is None else RunFolder(folder)
+    key = run_key(aircraft=aircraft.to_file_dict(), condition=condition.to_file_dict(),
+                  options=dataclasses.asdict(body.options), settings=body.settings)
+    start = 0 if store is None else march.resume(store.load(key), store.path)
+    if start >= steps:
+        return march.history({**body.settings, "steps": steps, "resumed_at": start})
     lu = scipy.linalg.lu_factor(body.wash - body.first_wash @ sums)
     velocity = body.velocity - np.einsum("kps,sq->kpq", body.first_velocity, sums)
-    shed = np.zeros((steps + 1, n_strips))     # trailing-edge circulation after each step
-    before = (np.zeros(g.n), np.zeros(g.n))   # the rings' circulations one and two steps back
-    times, rows_out = [], {k: [] for k in HISTORY}
     bank = _WakeBank(body.lines, body.targets, steps, n_strips)
-    for n in range(1, steps + 1):
+    for n in range(start + 1, steps + 1):
         t = n * dt
-        wind = motion.relative_wind(g.force_points, t)
-        wind_cp = motion.relative_wind(g.control, t)
-        induced = bank.velocity(_wake_strengths(shed, n), n)
+        wind, wind_cp = march.winds(n)
+        induced = bank.velocity(_wake_strengths(march.shed, n), n)
         wash = np.einsum("ij,ij->i", induced[:g.n], normal)
         rhs = -np.einsum("ij,ij->i", wind_cp, g.normal) - wash
         strength = scipy.linalg.lu_solve(lu, rhs)
-        shed[n] = sums @ strength
+        march.shed[n] = sums @ strength
         v_mid = np.einsum("kpq,q->pk", velocity, strength) + induced[g.n:]
         ring = body.rings(strength)
+        before = march.before
         rate = ((ring - before[0]) if n == 1 else
                 (1.5 * ring - 2.0 * before[0] + 0.5 * before[1])) / dt
-        before = (ring, before[0])
+        march.before = np.stack([ring, before[0]])
         c = coefficients(*body.loads(strength, v_mid, wind, rate), condition, ref, cdi=0.0)
-        times.append(t)
-        for k in HISTORY:
-            rows_out[k].append(getattr(c, k))
+        march.record(n, t, c)
+        if store is not None and (n % every == 0 or n == steps):
+            store.save(key, **march.state(n))
+            store.snapshot(n, t, *body.snapshot(ring, march.shed, n))
         if progress and (n % 10 == 0 or n == steps):
             progress(n, steps, f"t = {t:.4g} s")
-    return UnsteadyHistory(np.array(times), {k: np.array(v) for k, v in rows_out.items()},
-                           shed[1:], {**body.settings, "steps": steps})
+    return march.history({**body.settings, "steps": steps, "resumed_at": start})
+
+
+class _March:
+    """A run's state between steps: the trailing-edge circulation shed after each step
+    ``shed`` (steps + 1, S), the rings' circulations one and two steps back ``before`` (2, P),
+    the coefficients and times so far, and each step's digest of the winds it was given."""
+
+    def __init__(self, body: RingLattice, motion: Motion, steps: int):
+        self.body, self.motion = body, motion
+        self.shed = np.zeros((steps + 1, body.n_strips))
+        self.before = np.zeros((2, body.geometry.n))
+        self.values = np.zeros((len(HISTORY), steps))
+        self.digests = np.zeros((steps, 16), dtype=np.uint8)
+        self.done = 0
+
+    def winds(self, n: int) -> tuple[np.ndarray, np.ndarray]:
+        """The relative wind at step ``n`` at the force points and at the control points."""
+        t, g = n * self.body.dt, self.body.geometry
+        wind, wind_cp = (self.motion.relative_wind(g.force_points, t),
+                         self.motion.relative_wind(g.control, t))
+        self.digests[n - 1] = np.frombuffer(step_digest(wind, wind_cp), dtype=np.uint8)
+        return wind, wind_cp
+
+    def record(self, n: int, t: float, c) -> None:
+        self.values[:, n - 1] = [getattr(c, k) for k in HISTORY]
+        self.done = n
+
+    def state(self, n: int) -> dict:
+        return {"step": np.array(n), "shed": self.shed[:n + 1], "before": self.before,
+                "values": self.values[:, :n], "digests": self.digests[:n]}
+
+    def resume(self, state: dict | None, where) -> int:
+        """Take a stored ``state`` (None: none) after checking that this motion gives the
+        winds it was given; the step to go on from."""
+        if state is None:
+            return 0
+        n = min(int(state["step"]), self.values.shape[1])
+        for k in range(1, n + 1):
+            self.winds(k)
+        if not np.array_equal(self.digests[:n], state["digests"][:n]):
+            raise InputError("motion", type(self.motion).__name__, f"the motion of the run "
+                             f"stored in {where}, or a new folder")
+        self.shed[:n + 1] = state["shed"][:n + 1]
+        self.values[:, :n] = state["values"][:, :n]
+        self.before = state["before"]
+        self.done = n
+        return n
+
+    def history(self, settings: dict) -> UnsteadyHistory:
+        n = self.done
+        return UnsteadyHistory(np.arange(1, n + 1) * self.body.dt,
+                               {k: self.values[i, :n].copy() for i, k in enumerate(HISTORY)},
+                               self.shed[1:n + 1].copy(), settings)
 
 
 def _wake_strengths(shed: np.ndarray, n: int) -> np.ndarray | None:
