@@ -76,6 +76,7 @@ def test_derivatives_and_modes_commands(tmp_path):
     assert result.exit_code == 0, result.output
     dynamic = json.loads(result.output[result.output.index("{"):])
     assert dynamic["stability"]["Cm_alphadot"] < 0 and data["stability"]["Cm_alphadot"] == 0
+    assert "C*_betadot" in data["missing"] and dynamic["missing"] == []
     result = runner.invoke(app, ["modes", "--alpha", "9.4", "--panels", "300", "--json",
                                  "--dynamic", "0.3"])
     assert result.exit_code == 0, result.output

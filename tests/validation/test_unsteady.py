@@ -153,6 +153,11 @@ def test_bad_input_is_refused_naming_the_field():
         tl.first_harmonic(run.time, run["CL"], 1.0)
     with pytest.raises(tl.InputError, match="motion"):
         tl.harmonic_response(wing, flight, fc)
+    slow, fast = (tl.Oscillation(fc, wing.reference, "pitch", 0.01, k) for k in (0.1, 0.2))
+    with pytest.raises(tl.InputError, match="one frequency"):
+        tl.harmonic_responses(wing, [slow, fast], fc)
+    with pytest.raises(tl.InputError, match="lumping"):
+        tl.harmonic_responses(wing, [slow], fc, lumping=2.0)
 
 
 def test_pitch_minus_plunge_gives_the_steady_pitch_damping_and_the_alphadot_terms(ice):

@@ -360,15 +360,13 @@ def _dynamic_section(rep: Report, study: StudyResult) -> None:
               rows)
     rows = []
     for name, with_terms in dynamic.analyses.items():
-        without = {m.name: m for m in study.analyses[name].modes}
-        for m in with_terms.modes:
-            before = without.get(m.name)
-            rows.append([name, m.name, _eigenvalue(before) if before else "-",
-                         _eigenvalue(m), before.damping_ratio if before else "-",
-                         m.damping_ratio])
-    rep.table("modes_dynamic", "Modes without and with the alpha-dot and beta-dot terms",
-              ["condition", "mode", "eigenvalue without 1/s", "eigenvalue with 1/s",
-               "zeta without", "zeta with"], rows)
+        for before, after in _paired(study.analyses[name].modes, with_terms.modes):
+            rows.append([name, before.name, _eigenvalue(before), before.damping_ratio,
+                         after.name, _eigenvalue(after), after.damping_ratio])
+    rep.table("modes_dynamic", "Modes without and with the alpha-dot and beta-dot terms (each "
+              "mode beside the nearest root of the other model)",
+              ["condition", "mode without", "eigenvalue without 1/s", "zeta without",
+               "mode with", "eigenvalue with 1/s", "zeta with"], rows)
     ks = sorted(dynamic.sweep)
     notes = [dynamic.sweep[k].notes["dynamic"] for k in ks]
     fig, ax = plt.subplots(figsize=(8, 4.5))
@@ -385,6 +383,20 @@ def _dynamic_section(rep: Report, study: StudyResult) -> None:
     ax.legend(fontsize=8)
     rep.figure(fig, "fig_pitch_damping", f"Pitch damping against reduced frequency at the "
                f"paper's trim (alpha {PAPER_CONDITIONS[CROSS_CHECK][0]} deg, M 0.3), by {words}")
+
+
+def _paired(without: list, with_terms: list) -> list[tuple]:
+    """The modes of two models of one aircraft in pairs, each of ``without`` (in its order)
+    with the nearest eigenvalue of the same motion (longitudinal, lateral) of ``with_terms``
+    not taken yet (the terms can rename a mode: a short period split into real roots can join
+    again)."""
+    left, pairs = list(with_terms), []
+    for mode in without:
+        nearest = min((m for m in left if m.motion == mode.motion),
+                      key=lambda m: abs(m.eigenvalue - mode.eigenvalue))
+        left.remove(nearest)
+        pairs.append((mode, nearest))
+    return pairs
 
 
 def _eigenvalue(mode) -> str:
