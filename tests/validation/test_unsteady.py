@@ -148,6 +148,8 @@ def test_bad_input_is_refused_naming_the_field():
         tl.Oscillation(fc, wing.reference, "heave", 0.01, 0.5)
     with pytest.raises(tl.InputError, match="reduced_frequency"):
         tl.Oscillation(fc, wing.reference, "pitch", 0.01, 0.0)
+    with pytest.raises(tl.InputError, match="amplitude"):     # its tips faster than the flight
+        tl.time_march(wing, tl.Oscillation(fc, wing.reference, "roll", 1.0, 2.0), fc, 3)
     run = tl.time_march(wing, flight, fc, 4)
     with pytest.raises(tl.InputError, match="two periods"):
         tl.first_harmonic(run.time, run["CL"], 1.0)

@@ -182,5 +182,10 @@ class Oscillation(Motion):
         turned = (mean * math.cos(value) - np.cross(e, mean) * math.sin(value)
                   + e * (e @ mean) * (1.0 - math.cos(value)))
         r = np.asarray(points, dtype=float) - np.asarray(self.reference.point)
-        return (turned - rate * np.cross(e, r)
-                - np.cross(rates_geometry(self.condition), r))
+        swing = rate * np.cross(e, r)
+        fastest = float(np.sqrt((swing**2).sum(axis=1)).max(initial=0.0)) / self.condition.V
+        if fastest >= 1.0:
+            raise InputError("amplitude", self.amplitude, "an oscillation under which every "
+                             "point of the aircraft moves slower than it flies (here up to "
+                             f"{fastest:.3g} times the flight speed)")
+        return turned - swing - np.cross(rates_geometry(self.condition), r)
