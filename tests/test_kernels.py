@@ -110,6 +110,26 @@ def test_segment_biot_savart_closed_form():
     assert np.linalg.norm(s) == pytest.approx(1 / (4 * math.pi * h), rel=1e-12)
 
 
+def test_regularized_segments():
+    # the free wake's segments (van Garrel's core): compiled against the reference, the plain
+    # segment's velocity away from the line, and h / (2 pi (h^2 + 2 rc^2)) beside a long one
+    rng = np.random.default_rng(3)
+    points, a, b = rng.normal(size=(40, 3)), rng.normal(size=(25, 3)), rng.normal(size=(25, 3))
+    gamma = rng.normal(size=25)
+    with kernels.use_backend("numpy"):
+        slow = kernels.core_segments_velocity(points, a, b, gamma, 0.05)
+    fast = kernels.core_segments_velocity(points, a, b, gamma, 0.05)
+    assert np.abs(fast - slow).max() < 1e-12 * np.abs(slow).max()
+    plain = np.einsum("mnk,n->mk", reference.segment_velocity(points, a, b), gamma)
+    assert np.abs(kernels.core_segments_velocity(points, a, b, gamma, 0.0) - plain).max() < \
+        1e-10 * np.abs(plain).max()
+    for h, rc in ((0.7, 0.0), (0.01, 0.05), (0.0, 0.05)):
+        v = kernels.core_segments_velocity(np.array([[h, 0.0, 0.0]]), np.array([[0, -1e3, 0.0]]),
+                                           np.array([[0, 1e3, 0.0]]), np.ones(1), rc)[0]
+        assert np.linalg.norm(v) == pytest.approx(h / (2 * math.pi * (h**2 + 2 * rc**2)),
+                                                  rel=1e-5, abs=1e-12)
+
+
 def test_panel_closed_forms():
     # unit square in z = 0, normal +z
     sq = np.array([[[-0.5, -0.5, 0], [0.5, -0.5, 0], [0.5, 0.5, 0], [-0.5, 0.5, 0]]], float)

@@ -137,8 +137,9 @@ def test_bad_input_is_refused_naming_the_field():
     fc = tl.FlightCondition(speed=SPEED, alpha=0.05, altitude=0.0)
     flight = tl.SteadyFlight(fc, wing.reference)
     for kwargs, field in ((dict(steps=0), "steps"), (dict(steps=2.5), "steps"),
-                          (dict(steps=3, dt=-1.0), "dt"), (dict(steps=3, wake="free"), "wake"),
-                          (dict(steps=3, every=0), "every"),
+                          (dict(steps=3, dt=-1.0), "dt"), (dict(steps=3, wake="curved"), "wake"),
+                          (dict(steps=3, every=0), "every"), (dict(steps=3, core=0.1), "core"),
+                          (dict(steps=3, wake="free", core=-1.0), "core"),
                           (dict(steps=3, folder=__file__), "folder")):
         with pytest.raises(tl.InputError, match=field):
             tl.time_march(wing, flight, fc, **kwargs)
@@ -300,3 +301,61 @@ def test_a_stopped_run_resumes_from_its_folder(ice, tmp_path):
         tl.time_march(ice, other, fc, 130, panels=400, folder=tmp_path)
     with pytest.raises(tl.InputError, match="folder"):
         tl.time_march(ice, motion, fc, 130, panels=300, folder=tmp_path)
+
+
+def test_the_free_wake_moved_by_the_mean_wind_is_the_prescribed_wake(monkeypatch):
+    # the free wake's rings, with their nodes moved by the mean wind alone, lie where the
+    # prescribed wake's lines lie: the run is the prescribed one's (measured 1.2e-14 apart),
+    # which checks the rings' segments, strengths and signs against the horseshoe form
+    from tailless.aero.motion import freestream_geometry
+    from tailless.aero.vlm.free_wake import FreeWake
+    wing = rectangle(4.0, 4, 13, span_spacing=0.0)
+    fc = tl.FlightCondition(speed=SPEED, alpha=math.radians(5.0), altitude=0.0)
+    flight = tl.SteadyFlight(fc, wing.reference)
+    prescribed = tl.time_march(wing, flight, fc, 60)
+    monkeypatch.setattr(FreeWake, "velocity", lambda self, nodes, *rest: (
+        np.broadcast_to(freestream_geometry(fc), nodes.shape), np.zeros_like(nodes)))
+    rigid = tl.time_march(wing, flight, fc, 60, wake="free")
+    assert np.abs(rigid["CL"] - prescribed["CL"]).max() < 1e-12 * abs(prescribed["CL"][-1])
+
+
+def test_the_free_wake_of_an_impulsive_start(tmp_path):
+    # Katz & Plotkin's AR-4 wing (4 x 13 panels, alpha 5 deg, V dt = c / 16) started with a
+    # free wake: after 10 chords its CL is the prescribed wake's (measured 0.9975 and 0.9980 of
+    # the steady lattice's: free and rigid wakes give nearly the same lift, as K&P find), and
+    # its sheet behind the wing's middle, 2.5 to 6 chords back, is turned down from the
+    # freestream by 2.54 deg, 0.88 of the far-wake downwash 2 CL / (pi A) of lifting-line
+    # theory; the tips' nodes roll up above the sheet; the largest induced velocity at a node
+    # 0.20 U (at the starting vortex)
+    wing = rectangle(4.0, 4, 13, span_spacing=0.0)
+    fc = tl.FlightCondition(speed=SPEED, alpha=math.radians(5.0), altitude=0.0)
+    flight = tl.SteadyFlight(fc, wing.reference)
+    free = tl.time_march(wing, flight, fc, 160, wake="free", folder=tmp_path, every=160)
+    prescribed = tl.time_march(wing, flight, fc, 160)
+    assert free["CL"][-1] == pytest.approx(prescribed["CL"][-1], rel=0.003)
+    with np.load(tmp_path / "state.npz") as state:
+        lines = state["wake_0"]                                   # (lines, nodes, 3)
+    mid = lines.shape[1] // 2
+    slope = np.polyfit(lines[40:100, mid, 0], lines[40:100, mid, 2], 1)[0]
+    downwash = 5.0 - math.degrees(math.atan(slope))
+    lifting_line = math.degrees(2 * free["CL"][-1] / (math.pi * 4.0))
+    assert 0.75 < downwash / lifting_line < 1.0
+    assert lines[100, 0, 2] > lines[100, mid, 2] + 0.05     # the tip vortex, 0.05 chord up
+    assert free.wake_speed.max() < 0.3 * SPEED and prescribed.wake_speed.max() == 0.0
+
+
+def test_a_free_wake_at_high_alpha_does_not_blow_up():
+    # a delta wing of aspect ratio 1 (4 x 4 panels a side) at alpha 20 deg, 500 steps (31
+    # chords) of free wake: every coefficient finite and the largest velocity induced at a
+    # wake node below 10 U (measured 1.36 U); 36 s by direct sums
+    delta = tl.Aircraft(name="delta A1", reference=tl.Reference(area=1.0, chord=4 / 3, span=1.0,
+                                                                point=(1.0, 0, 0)),
+                        surfaces=(tl.LiftingSurface(
+                            name="wing", mirrored=True, n_chord=4, n_span=4, chord_spacing=0.0,
+                            span_spacing=0.0,
+                            sections=(tl.Section(leading_edge=(0, 0, 0), chord=2.0),
+                                      tl.Section(leading_edge=(2.0, 0.5, 0), chord=0.0))),))
+    fc = tl.FlightCondition(speed=SPEED, alpha=math.radians(20.0), altitude=0.0)
+    run = tl.time_march(delta, tl.SteadyFlight(fc, delta.reference), fc, 500, wake="free")
+    assert all(np.isfinite(run[k]).all() for k in ("CL", "Cm", "Cl"))
+    assert run.wake_speed.max() < 10 * SPEED

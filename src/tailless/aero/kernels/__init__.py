@@ -53,6 +53,14 @@ def horseshoe_velocity(points, legs, d, gamma) -> np.ndarray:
     return compiled.horseshoe_velocity(_f(points), *_runs(legs), _f(d), _f(gamma), CORE)
 
 
+def core_segments_velocity(points, a, b, gamma, core: float) -> np.ndarray:
+    """(M, 3) velocity at points (M, 3) of vortex segments a -> b (N, 3) with circulations
+    gamma (N,), regularized by the core radius ``core`` [m] (:mod:`.reference`)."""
+    if _BACKEND["name"] == "numpy":
+        return reference.core_segments_velocity(points, a, b, gamma, core)
+    return compiled.core_segments_velocity(_f(points), _f(a), _f(b), _f(gamma), float(core))
+
+
 def horseshoe_normalwash_pairs(points, normals, legs, d, right, left):
     """(M, H) twice: the normalwash at points of the horseshoes ``right`` (H,) plus and minus
     that of their mirror images ``left`` (H,) (:mod:`tailless.aero.potential.symmetry`)."""

@@ -8,6 +8,10 @@ Formulas (unit strengths, point P, all lengths in m):
   equal form v = (r1 x r2) (|r1| + |r2|) / (4 pi |r1| |r2| (|r1| |r2| + r1 . r2)), whose terms do
   not cancel there (the first loses all its digits at a point 1e-8 m off the extension of a
   neighbouring strip's bound vortex, where a deflected lattice's force points lie).
+* Regularized segment (a free wake's; van Garrel, ECN-C--03-079, 2003): v = (r1 x r2) (|r1| +
+  |r2|) / (4 pi (|r1| |r2| (|r1| |r2| + r1 . r2) + (rc |r0|)^2)), rc the core radius [m]: the
+  straight segment's far from it, going smoothly to zero on its line (h / (2 pi (h^2 + 2 rc^2))
+  at a distance h from the middle of a long one).
 * Semi-infinite segment from A along unit d: v = (d x r1) / (4 pi |r1| (|r1| - d . r1)),
   |r1| - d . r1 taken as h^2 / (|r1| + d . r1) downstream (d . r1 > 0), h = |d x r1| the distance
   from the line: the same cancellation avoided.
@@ -50,6 +54,20 @@ def segment_velocity(p, a, b, core=1e-10):
         off_ends = (n1 + n2) / (FOUR_PI * n1 * n2 * (n1 * n2 + dot))
     k = np.where(dot >= 0.0, off_ends, beside)
     return np.where(ok[..., None], cross * k[..., None], 0.0)
+
+
+def core_segments_velocity(p, a, b, gamma, core):
+    """(M, 3) velocity at points p (M, 3) of vortex segments a -> b (N, 3) with circulations
+    gamma (N,), regularized with the core radius ``core`` [m] (module docstring)."""
+    r1 = p[:, None, :] - a[None]
+    r2 = p[:, None, :] - b[None]
+    l0 = np.einsum("nk,nk->n", b - a, b - a)
+    n1, n2 = np.linalg.norm(r1, axis=-1), np.linalg.norm(r2, axis=-1)
+    dot = np.einsum("mnk,mnk->mn", r1, r2)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        k = (n1 + n2) / (FOUR_PI * (n1 * n2 * (n1 * n2 + dot) + core**2 * l0[None]))
+    k = np.where(np.isfinite(k), k, 0.0)
+    return np.einsum("mnk,mn,n->mk", np.cross(r1, r2), k, gamma)
 
 
 def semi_infinite_velocity(p, a, d, core=1e-10):

@@ -1,6 +1,6 @@
 """Unsteady vortex lattice: vortex rings marched in time behind a rigid aircraft in a prescribed
-motion, with a prescribed wake (:func:`time_march`), and the same lattice's small harmonic
-oscillations solved in the frequency domain (:func:`harmonic_response`).
+motion, with a prescribed or a free wake (:func:`time_march`), and the same lattice's small
+harmonic oscillations solved in the frequency domain (:func:`harmonic_responses`).
 
 The lattice is the steady one's (:mod:`.solver`): the same bound vortices, control points,
 normals and chordwise lines. Each panel carries a vortex ring, its front on the panel's bound
@@ -12,7 +12,8 @@ in the last step lies SHED of a step's flight behind the trailing edge (Katz & P
 placement, Low-Speed Aerodynamics sec. 13.12: the trailing-edge rings reach a quarter panel
 past the edge, V dt a panel long). The newest wake ring has the trailing-edge ring's
 circulation of the same step (the Kutta condition, implicit); older ones keep what they had
-when shed.
+when shed. A free wake (``"free"``, :mod:`.free_wake`) starts as the freestream one and moves
+with the local flow.
 
 Written as horseshoes (each ring the difference of two horseshoes with the same legs), the
 panels carry their bound vortices' strengths g (a strip's rings' differences, the steady
@@ -79,10 +80,11 @@ from ..potential.compressibility import beta as pg_beta
 from ..potential.compressibility import stretch
 from ..potential.options import mesh_counts
 from ..run_folder import RunFolder, run_key, step_digest
+from .free_wake import FreeWake
 from .geometry import LatticeGeometry
 from .options import VortexLatticeOptions
 
-WAKES = ("freestream", "x")
+WAKES = ("freestream", "x", "free")     # "free": .free_wake, laid along the freestream
 STEPS_PER_CHORD = 16   # default time step: the flight of 1/16 reference chord (Katz & Plotkin's
                        # V dt / c for their impulsive starts)
 SHED = 0.25            # the newest shed vorticity's distance behind the trailing edge, in a
@@ -100,12 +102,15 @@ HISTORY = ("CL", "CD_nearfield", "CX", "CY", "CZ", "Cl", "Cm", "Cn")
 class UnsteadyHistory:
     """What a run gives at each step: ``time`` (T,) [s] and ``coefficients`` {name: (T,)} (body
     and, about the mean condition's flow angles, wind axes: CL, CD_nearfield (the loads' drag)),
-    ``circulation`` (T, S) [m^2/s] of the trailing-edge strips, and the run's settings."""
+    ``circulation`` (T, S) [m^2/s] of the trailing-edge strips, the run's settings, and
+    ``wake_speed`` (T,) [m/s], the largest velocity the body and the wake induce at a free
+    wake's node (zero for a prescribed wake)."""
 
     time: np.ndarray
     coefficients: dict
     circulation: np.ndarray
     settings: dict = field(default_factory=dict)
+    wake_speed: np.ndarray = field(default_factory=lambda: np.zeros(0))
 
     def __getitem__(self, name: str) -> np.ndarray:
         return self.coefficients[name]
@@ -163,8 +168,8 @@ class RingLattice:
         self.geometry = g = LatticeGeometry(lattice, opts.trailing_legs)
         self.aircraft, self.condition, self.dt, self.options = aircraft, condition, dt, opts
         self.beta = s = pg_beta(condition.M, "vlm")
-        along = (freestream_geometry(condition) if wake == "freestream"
-                 else np.array([condition.V, 0.0, 0.0]))
+        along = (np.array([condition.V, 0.0, 0.0]) if wake == "x"
+                 else freestream_geometry(condition))
         d = along / np.linalg.norm(along)
         self.wake_step = condition.V * dt * d      # a step's flight along the wake [m]
         d_s = d * np.array([1.0 / s, 1.0, 1.0])
@@ -182,6 +187,7 @@ class RingLattice:
         self.sums = np.zeros((n_strips, g.n))
         self.sums[strip_of, np.arange(g.n)] = 1.0
         first = self.lines.legs(range(1, 2))
+        self.legs, self.first_legs, self.first_offset = legs, first, SHED
         self.wash = kernels.horseshoe_normalwash(control, normal, legs, d_s)
         self.first_wash = kernels.horseshoe_normalwash(control, normal, first, d_s)
         self.velocity = kernels.horseshoe_velocity_matrix(mid, legs, d_s)
@@ -201,20 +207,23 @@ class RingLattice:
             panel += n_strips * n_chord
         return np.concatenate(out)
 
-    def snapshot(self, ring: np.ndarray, shed: np.ndarray, n: int) -> tuple[SurfaceMesh, dict]:
+    def snapshot(self, ring: np.ndarray, shed: np.ndarray, n: int,
+                 lines: list[np.ndarray] | None = None) -> tuple[SurfaceMesh, dict]:
         """(mesh, cell data) of the body's panels and the wake's rings at step ``n`` (physical
         coordinates): each panel's ring circulation ``ring`` (P,), and behind each strip the
         rings between the trailing edge and wake line 1, then between lines r and r + 1, with
         the circulation ``shed`` (steps + 1, S) at steps n, n - 1, ...; "circulation" [m^2/s],
-        component 0 the body, 1 the wake."""
+        component 0 the body, 1 the wake. ``lines``: per surface the trailing edge and lines
+        1 .. n (n + 1, m + 1, 3) of a free wake (default: the prescribed wake's)."""
         corners = self.lattice.corners.reshape(-1, 3)
         nodes, panels, circulation = [corners], [np.arange(len(corners)).reshape(-1, 4)], [ring]
         offset, strip = len(corners), 0
         behind = np.concatenate([[0.0], np.arange(n) + SHED])   # TE, lines 1 .. n [steps]
-        for surf in self.lattice.surfaces:
+        for k, surf in enumerate(self.lattice.surfaces):
             te = surf.grid[:, -1]                                  # (m + 1, 3)
             m = len(te) - 1
-            grid = te[None] + behind[:, None, None] * self.wake_step   # (n + 1, m + 1, 3)
+            grid = (te[None] + behind[:, None, None] * self.wake_step if lines is None
+                    else lines[k])                                 # (n + 1, m + 1, 3)
             nodes.append(grid.reshape(-1, 3))
             j, i = np.meshgrid(np.arange(n), np.arange(m), indexing="ij")
             first = offset + j * (m + 1) + i
@@ -280,7 +289,7 @@ def time_march(aircraft: Aircraft, motion: Motion, condition: FlightCondition, s
                wake: str = "freestream",
                progress: Callable[[int, int, str], None] | None = None,
                folder: str | Path | None = None, every: int = STORE_EVERY,
-               **settings) -> UnsteadyHistory:
+               core: float | None = None, **settings) -> UnsteadyHistory:
     """March the vortex rings of ``aircraft`` (its lattice at the fidelity 'vlm' options, as
     :func:`tailless.solve` takes them) through ``steps`` steps of ``dt`` [s] (default: the
     flight of 1/16 reference chord at ``condition``'s speed) in ``motion`` (a
@@ -290,30 +299,38 @@ def time_march(aircraft: Aircraft, motion: Motion, condition: FlightCondition, s
     ``progress(done, total, step)`` is called every 10 steps. ``folder``: where the run keeps
     its state and its snapshots every ``every`` steps and at the end (:mod:`..run_folder`):
     a run given the folder of a killed (or shorter) run of the same aircraft, condition,
-    settings and motion goes on from its last stored step."""
+    settings and motion goes on from its last stored step. ``wake``: "freestream" or "x"
+    (prescribed, rigid along that direction), or "free" (:mod:`.free_wake`, its segments'
+    core radius ``core`` [m])."""
     if not isinstance(motion, Motion):
         raise InputError("motion", type(motion).__name__, "a tailless Motion (SteadyFlight, "
                          "Oscillation)")
     for name, value in (("steps", steps), ("every", every)):
         if isinstance(value, bool) or not isinstance(value, int) or not 1 <= value <= 100_000:
             raise InputError(name, value, "a whole number from 1 to 100,000")
+    if core is not None and (wake != "free" or not (isinstance(core, (int, float))
+                                                    and math.isfinite(core) and core > 0)):
+        raise InputError("core", core, "a core radius > 0 [m] of a free wake (wake='free')")
     body = RingLattice(aircraft, condition, dt, wake, options, **settings)
     g, ref, dt = body.geometry, aircraft.reference, body.dt
     n_strips, sums, normal = body.n_strips, body.sums, body.normal
-    march = _March(body, motion, steps)
+    free = FreeWake(body, core) if wake == "free" else None
+    march = _March(body, motion, steps, free)
     store = None if folder is None else RunFolder(folder)
     key = run_key(aircraft=aircraft.to_file_dict(), condition=condition.to_file_dict(),
-                  options=dataclasses.asdict(body.options), settings=body.settings)
+                  options=dataclasses.asdict(body.options), settings=body.settings,
+                  core=None if free is None else free.core)
     start = 0 if store is None else march.resume(store.load(key), store.path)
     if start >= steps:
         return march.history({**body.settings, "steps": steps, "resumed_at": start})
     lu = scipy.linalg.lu_factor(body.wash - body.first_wash @ sums)
     velocity = body.velocity - np.einsum("kps,sq->kpq", body.first_velocity, sums)
-    bank = _WakeBank(body.lines, body.targets, steps, n_strips)
+    bank = None if free else _WakeBank(body.lines, body.targets, steps, n_strips)
     for n in range(start + 1, steps + 1):
         t = n * dt
         wind, wind_cp = march.winds(n)
-        induced = bank.velocity(_wake_strengths(march.shed, n), n)
+        induced = (free.induced(body.targets, march.shed, n) if free else
+                   bank.velocity(_wake_strengths(march.shed, n), n))
         wash = np.einsum("ij,ij->i", induced[:g.n], normal)
         rhs = -np.einsum("ij,ij->i", wind_cp, g.normal) - wash
         strength = scipy.linalg.lu_solve(lu, rhs)
@@ -326,9 +343,14 @@ def time_march(aircraft: Aircraft, motion: Motion, condition: FlightCondition, s
         march.before = np.stack([ring, before[0]])
         c = coefficients(*body.loads(strength, v_mid, wind, rate), condition, ref, cdi=0.0)
         march.record(n, t, c)
+        lines = None
+        if free is not None:
+            lines = free.snapshot_lines()
+            march.peak[n - 1] = free.convect(strength, march.shed, n,
+                                             lambda points: motion.relative_wind(points, t))
         if store is not None and (n % every == 0 or n == steps):
             store.save(key, **march.state(n))
-            store.snapshot(n, t, *body.snapshot(ring, march.shed, n))
+            store.snapshot(n, t, *body.snapshot(ring, march.shed, n, lines))
         if progress and (n % 10 == 0 or n == steps):
             progress(n, steps, f"t = {t:.4g} s")
     return march.history({**body.settings, "steps": steps, "resumed_at": start})
@@ -339,8 +361,9 @@ class _March:
     ``shed`` (steps + 1, S), the rings' circulations one and two steps back ``before`` (2, P),
     the coefficients and times so far, and each step's digest of the winds it was given."""
 
-    def __init__(self, body: RingLattice, motion: Motion, steps: int):
-        self.body, self.motion = body, motion
+    def __init__(self, body: RingLattice, motion: Motion, steps: int, free: FreeWake | None):
+        self.body, self.motion, self.free = body, motion, free
+        self.peak = np.zeros(steps)
         self.shed = np.zeros((steps + 1, body.n_strips))
         self.before = np.zeros((2, body.geometry.n))
         self.values = np.zeros((len(HISTORY), steps))
@@ -360,8 +383,12 @@ class _March:
         self.done = n
 
     def state(self, n: int) -> dict:
-        return {"step": np.array(n), "shed": self.shed[:n + 1], "before": self.before,
-                "values": self.values[:, :n], "digests": self.digests[:n]}
+        out = {"step": np.array(n), "shed": self.shed[:n + 1], "before": self.before,
+               "values": self.values[:, :n], "digests": self.digests[:n],
+               "peak": self.peak[:n]}
+        if self.free is not None:
+            out.update({f"wake_{k}": lines for k, lines in enumerate(self.free.lines)})
+        return out
 
     def resume(self, state: dict | None, where) -> int:
         """Take a stored ``state`` (None: none) after checking that this motion gives the
@@ -376,7 +403,10 @@ class _March:
                              f"stored in {where}, or a new folder")
         self.shed[:n + 1] = state["shed"][:n + 1]
         self.values[:, :n] = state["values"][:, :n]
+        self.peak[:n] = state["peak"][:n]
         self.before = state["before"]
+        if self.free is not None:
+            self.free.lines = [state[f"wake_{k}"] for k in range(len(self.free.lines))]
         self.done = n
         return n
 
@@ -384,7 +414,7 @@ class _March:
         n = self.done
         return UnsteadyHistory(np.arange(1, n + 1) * self.body.dt,
                                {k: self.values[i, :n].copy() for i, k in enumerate(HISTORY)},
-                               self.shed[1:n + 1].copy(), settings)
+                               self.shed[1:n + 1].copy(), settings, self.peak[:n].copy())
 
 
 def _wake_strengths(shed: np.ndarray, n: int) -> np.ndarray | None:
@@ -431,6 +461,9 @@ def harmonic_responses(aircraft: Aircraft, motions, condition: FlightCondition,
         raise InputError("motion", [m.omega for m in motions], "motions of one frequency")
     if not (isinstance(wavelengths, (int, float)) and 0 < wavelengths <= 100):
         raise InputError("wavelengths", wavelengths, "a wake length from 0 to 100 wavelengths")
+    if wake == "free":
+        raise InputError("wake", wake, "'freestream' or 'x': the frequency-domain solve "
+                         "linearizes about a wake fixed to the body")
     if not (isinstance(lumping, (int, float)) and 0 <= lumping <= 1):
         raise InputError("lumping", lumping, "a lumped line's length from 0 (none) to 1 of its "
                          "distance behind the trailing edge")
