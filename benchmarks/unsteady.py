@@ -9,6 +9,9 @@
    largest difference (issue 17, point 6: <= 1 s, >= 20x faster, within 1 %).
 3. All five oscillations (pitch, roll, yaw, plunge, sideslip) by the frequency solve, and the
    whole ``tl.derivatives(..., dynamic=0.3)`` set (static, rotary, Mach and 8 controls too).
+4. The free wake: the ICE 101 pitching (as 1.) for 200 steps at 368 vortices, its sums direct
+   and by the treecode (their CL and Cm apart), and at 4,914 vortices by the treecode (issue
+   17, point 6: 200 steps at about 5,000 elements with the free wake in <= 120 s).
 
 Issue 17's anchors (their measurements on this machine; none of those codes is installed here
 to run beside ours): VortexJE about 10 s a step at 5,000 panels with its free wake, DUST 1.7 s
@@ -20,6 +23,8 @@ from __future__ import annotations
 
 import math
 import time
+
+import numpy as np
 
 import tailless as tl
 
@@ -124,10 +129,32 @@ def whole_sets():
     print(f"tl.derivatives, with dynamic=k (alpha-dot, beta-dot)  {dynamic:6.2f} s")
 
 
+def free_wake():
+    ac = tl.ice101()
+    fc = tl.FlightCondition(mach=0.3, alpha=math.radians(3.76), altitude=0.0)
+    motion = tl.Oscillation(fc, ac.reference, "pitch", math.radians(1.0), 0.1)
+    print("\nICE 101 pitch k 0.1, free wake, 200 steps   vortices  time s  CL[-1]     Cm[-1]")
+    runs = {}
+    for label, panels, theta in (("direct sums", 400, None), ("treecode", 400, 0.25),
+                                 ("treecode", 5000, 0.25)):
+        t0 = time.perf_counter()
+        run = tl.time_march(ac, motion, fc, 200, panels=panels, wake="free", theta=theta)
+        seconds = time.perf_counter() - t0
+        runs[(panels, theta)] = run
+        print(f"  {label:12s}                          {run.settings['panels']:8d} "
+              f"{seconds:7.1f}  {run['CL'][-1]:.5f}  {run['Cm'][-1]:+.6f}")
+    direct, tree = runs[(400, None)], runs[(400, 0.25)]
+    cl = np.abs(tree["CL"] - direct["CL"]).max() / abs(direct["CL"][-1])
+    cm = np.abs(tree["Cm"] - direct["Cm"]).max() / np.abs(direct["Cm"]).max()
+    print(f"  treecode against direct sums (368): CL {cl:.2e}, Cm {cm:.2e} (largest over the "
+          "run, of the final CL and of the largest Cm)")
+
+
 def main():
     per_step()
     frequency_against_time_marching()
     whole_sets()
+    free_wake()
 
 
 if __name__ == "__main__":

@@ -130,6 +130,39 @@ def test_regularized_segments():
                                                   rel=1e-5, abs=1e-12)
 
 
+def test_treecode_against_direct_sums():
+    # the free wake's fast summation (aero/kernels/treecode.py) on a wavy, cambered sheet of
+    # 200 x 47 vortex rings (18,952 segments) seen from 9,600 points just off it: measured
+    # 4.5e-4, 1.5e-3 and 9.1e-3 of the largest velocity at theta 0.2, 0.3 and 0.5 (second order
+    # in theta), and 8.6e-4 at the default 0.25 (5.6e-5 at 0.1); summed directly below
+    # TREE_FROM
+    lines, nodes = 200, 48
+    x = np.repeat(np.arange(lines)[:, None] * 0.05, nodes, axis=1)
+    y = np.repeat(np.linspace(-5, 5, nodes)[None], lines, axis=0)
+    grid = np.stack([x, y, 0.1 * np.sin(x) + 0.004 * y**2], axis=-1)
+    rings = np.sin(np.linspace(0, np.pi, nodes - 1))[None] * (
+        1 + 0.2 * np.sin(np.arange(lines - 1)[:, None] * 0.1))
+    padded = np.zeros((lines + 1, nodes - 1))
+    padded[1:lines] = rings
+    side = np.zeros((lines - 1, nodes + 1))
+    side[:, 1:-1] = rings
+    a = np.concatenate([grid[:, :-1].reshape(-1, 3), grid[:-1].reshape(-1, 3)])
+    b = np.concatenate([grid[:, 1:].reshape(-1, 3), grid[1:].reshape(-1, 3)])
+    gamma = np.concatenate([(padded[1:] - padded[:-1]).ravel(),
+                            (side[:, :-1] - side[:, 1:]).ravel()])
+    points = grid.reshape(-1, 3) + 0.01
+    direct = kernels.core_segments_velocity(points, a, b, gamma, 0.0125)
+    scale = np.linalg.norm(direct, axis=1).max()
+    for theta, bound in ((0.2, 6e-4), (0.25, 1.2e-3), (0.5, 1.2e-2)):
+        fast = kernels.core_segments_velocity(points, a, b, gamma, 0.0125, theta)
+        assert np.linalg.norm(fast - direct, axis=1).max() < bound * scale, theta
+    few = slice(0, kernels.TREE_FROM)
+    assert np.array_equal(kernels.core_segments_velocity(points, a[few], b[few], gamma[few],
+                                                         0.0125, 0.25),
+                          kernels.core_segments_velocity(points, a[few], b[few], gamma[few],
+                                                         0.0125))
+
+
 def test_panel_closed_forms():
     # unit square in z = 0, normal +z
     sq = np.array([[[-0.5, -0.5, 0], [0.5, -0.5, 0], [0.5, 0.5, 0], [-0.5, 0.5, 0]]], float)

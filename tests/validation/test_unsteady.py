@@ -140,6 +140,7 @@ def test_bad_input_is_refused_naming_the_field():
                           (dict(steps=3, dt=-1.0), "dt"), (dict(steps=3, wake="curved"), "wake"),
                           (dict(steps=3, every=0), "every"), (dict(steps=3, core=0.1), "core"),
                           (dict(steps=3, wake="free", core=-1.0), "core"),
+                          (dict(steps=3, wake="free", theta=1.5), "theta"),
                           (dict(steps=3, folder=__file__), "folder")):
         with pytest.raises(tl.InputError, match=field):
             tl.time_march(wing, flight, fc, **kwargs)
@@ -305,8 +306,9 @@ def test_a_stopped_run_resumes_from_its_folder(ice, tmp_path):
 
 def test_the_free_wake_moved_by_the_mean_wind_is_the_prescribed_wake(monkeypatch):
     # the free wake's rings, with their nodes moved by the mean wind alone, lie where the
-    # prescribed wake's lines lie: the run is the prescribed one's (measured 1.2e-14 apart),
-    # which checks the rings' segments, strengths and signs against the horseshoe form
+    # prescribed wake's lines lie: by direct sums the run is the prescribed one's (measured
+    # 1.2e-14 apart), which checks the rings' segments, strengths and signs against the
+    # horseshoe form; by the treecode (its default opening ratios) within 0.19 % of the CL
     from tailless.aero.motion import freestream_geometry
     from tailless.aero.vlm.free_wake import FreeWake
     wing = rectangle(4.0, 4, 13, span_spacing=0.0)
@@ -315,8 +317,10 @@ def test_the_free_wake_moved_by_the_mean_wind_is_the_prescribed_wake(monkeypatch
     prescribed = tl.time_march(wing, flight, fc, 60)
     monkeypatch.setattr(FreeWake, "velocity", lambda self, nodes, *rest: (
         np.broadcast_to(freestream_geometry(fc), nodes.shape), np.zeros_like(nodes)))
-    rigid = tl.time_march(wing, flight, fc, 60, wake="free")
+    rigid = tl.time_march(wing, flight, fc, 60, wake="free", theta=None)
     assert np.abs(rigid["CL"] - prescribed["CL"]).max() < 1e-12 * abs(prescribed["CL"][-1])
+    tree = tl.time_march(wing, flight, fc, 60, wake="free")
+    assert np.abs(tree["CL"] - prescribed["CL"]).max() < 3e-3 * abs(prescribed["CL"][-1])
 
 
 def test_the_free_wake_of_an_impulsive_start(tmp_path):
@@ -326,13 +330,16 @@ def test_the_free_wake_of_an_impulsive_start(tmp_path):
     # its sheet behind the wing's middle, 2.5 to 6 chords back, is turned down from the
     # freestream by 2.54 deg, 0.88 of the far-wake downwash 2 CL / (pi A) of lifting-line
     # theory; the tips' nodes roll up above the sheet; the largest induced velocity at a node
-    # 0.20 U (at the starting vortex)
+    # 0.20 U (at the starting vortex). The treecode's sums against direct ones: CL within
+    # 2.7e-4 of its final value at every step (3.4 s against 12.7 s)
     wing = rectangle(4.0, 4, 13, span_spacing=0.0)
     fc = tl.FlightCondition(speed=SPEED, alpha=math.radians(5.0), altitude=0.0)
     flight = tl.SteadyFlight(fc, wing.reference)
     free = tl.time_march(wing, flight, fc, 160, wake="free", folder=tmp_path, every=160)
     prescribed = tl.time_march(wing, flight, fc, 160)
     assert free["CL"][-1] == pytest.approx(prescribed["CL"][-1], rel=0.003)
+    direct = tl.time_march(wing, flight, fc, 160, wake="free", theta=None)
+    assert np.abs(free["CL"] - direct["CL"]).max() < 1e-3 * direct["CL"][-1]
     with np.load(tmp_path / "state.npz") as state:
         lines = state["wake_0"]                                   # (lines, nodes, 3)
     mid = lines.shape[1] // 2
@@ -347,7 +354,7 @@ def test_the_free_wake_of_an_impulsive_start(tmp_path):
 def test_a_free_wake_at_high_alpha_does_not_blow_up():
     # a delta wing of aspect ratio 1 (4 x 4 panels a side) at alpha 20 deg, 500 steps (31
     # chords) of free wake: every coefficient finite and the largest velocity induced at a
-    # wake node below 10 U (measured 1.36 U); 36 s by direct sums
+    # wake node below 10 U (measured 1.36 U by direct sums); 10 s by the treecode (36 s direct)
     delta = tl.Aircraft(name="delta A1", reference=tl.Reference(area=1.0, chord=4 / 3, span=1.0,
                                                                 point=(1.0, 0, 0)),
                         surfaces=(tl.LiftingSurface(

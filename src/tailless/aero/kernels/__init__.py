@@ -11,12 +11,13 @@ from contextlib import contextmanager
 
 import numpy as np
 
-from . import compiled, reference
+from . import compiled, reference, treecode
 
 _BACKEND = {"name": "numba"}
 CORE = 1e-10     # m: vortex-line core below which a point gets no velocity
 FAR_FIELD = 6.0  # panel diameters beyond which a panel acts as a point source/doublet
 STRAIGHT = 1e-12  # a line's node is a bend where its segments' sine exceeds this
+TREE_FROM = 2000  # segments from which the treecode sums faster than the direct loop
 
 
 @contextmanager
@@ -53,12 +54,20 @@ def horseshoe_velocity(points, legs, d, gamma) -> np.ndarray:
     return compiled.horseshoe_velocity(_f(points), *_runs(legs), _f(d), _f(gamma), CORE)
 
 
-def core_segments_velocity(points, a, b, gamma, core: float) -> np.ndarray:
+def core_segments_velocity(points, a, b, gamma, core, theta: float | None = None
+                           ) -> np.ndarray:
     """(M, 3) velocity at points (M, 3) of vortex segments a -> b (N, 3) with circulations
-    gamma (N,), regularized by the core radius ``core`` [m] (:mod:`.reference`)."""
+    gamma (N,), regularized by the core radius ``core`` [m] (one, or one a segment:
+    :mod:`.reference`). ``theta``: sum by the treecode (:mod:`.treecode`), cells opened nearer
+    than their radius / theta, where there are more than TREE_FROM segments; None: directly."""
+    core = np.broadcast_to(np.asarray(core, dtype=float), (len(gamma),))
     if _BACKEND["name"] == "numpy":
         return reference.core_segments_velocity(points, a, b, gamma, core)
-    return compiled.core_segments_velocity(_f(points), _f(a), _f(b), _f(gamma), float(core))
+    a, b, gamma, core = _f(a), _f(b), _f(gamma), _f(core)
+    if theta is None or len(gamma) <= TREE_FROM:
+        return compiled.core_segments_velocity(_f(points), a, b, gamma, core)
+    return treecode.velocity(_f(points), a, b, gamma, core, treecode.build(a, b, gamma),
+                             float(theta))
 
 
 def horseshoe_normalwash_pairs(points, normals, legs, d, right, left):

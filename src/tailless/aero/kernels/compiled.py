@@ -153,10 +153,9 @@ def horseshoe_velocity_pairs(points, rows, is_te, after, order, at_a, at_b, d, c
 @njit(parallel=True, **_OPTS)
 def core_segments_velocity(points, a, b, gamma, core):
     """(M, 3): velocity at points of regularized vortex segments a -> b (N, 3) with
-    circulations gamma (N,), core radius ``core`` [m]."""
+    circulations gamma (N,), core radii ``core`` (N,) [m]."""
     m, n = points.shape[0], a.shape[0]
     out = np.zeros((m, 3))
-    c2 = core * core
     for i in prange(m):
         px, py, pz = points[i, 0], points[i, 1], points[i, 2]
         su = sv = sw = 0.0
@@ -167,7 +166,7 @@ def core_segments_velocity(points, a, b, gamma, core):
             n2 = math.sqrt(r2x * r2x + r2y * r2y + r2z * r2z)
             r0x, r0y, r0z = r1x - r2x, r1y - r2y, r1z - r2z
             den = (n1 * n2 * (n1 * n2 + r1x * r2x + r1y * r2y + r1z * r2z)
-                   + c2 * (r0x * r0x + r0y * r0y + r0z * r0z))
+                   + core[j] * core[j] * (r0x * r0x + r0y * r0y + r0z * r0z))
             if den <= 0.0:
                 continue
             k = gamma[j] * (n1 + n2) / (FOUR_PI * den)

@@ -58,14 +58,14 @@ def segment_velocity(p, a, b, core=1e-10):
 
 def core_segments_velocity(p, a, b, gamma, core):
     """(M, 3) velocity at points p (M, 3) of vortex segments a -> b (N, 3) with circulations
-    gamma (N,), regularized with the core radius ``core`` [m] (module docstring)."""
+    gamma (N,), regularized with the core radii ``core`` (N,) [m] (module docstring)."""
     r1 = p[:, None, :] - a[None]
     r2 = p[:, None, :] - b[None]
     l0 = np.einsum("nk,nk->n", b - a, b - a)
     n1, n2 = np.linalg.norm(r1, axis=-1), np.linalg.norm(r2, axis=-1)
     dot = np.einsum("mnk,mnk->mn", r1, r2)
     with np.errstate(invalid="ignore", divide="ignore"):
-        k = (n1 + n2) / (FOUR_PI * (n1 * n2 * (n1 * n2 + dot) + core**2 * l0[None]))
+        k = (n1 + n2) / (FOUR_PI * (n1 * n2 * (n1 * n2 + dot) + (core**2 * l0)[None]))
     k = np.where(np.isfinite(k), k, 0.0)
     return np.einsum("mnk,mn,n->mk", np.cross(r1, r2), k, gamma)
 

@@ -13,7 +13,8 @@ prescribed wake's (``tests/validation/test_unsteady.py``, to round-off).
 
 The wake's segments are regularized (van Garrel's core, :func:`~..kernels.core_segments_velocity`,
 core radius ``core`` [m]), so that nodes passing close to each other do not throw each other
-out. The sums are direct, O(nodes x segments) a step: a fast summation is not built yet.
+out. The sums over the body's and the wake's segments go by the treecode (:mod:`..kernels.
+treecode`, opening ratio ``theta``; None: direct sums, O(nodes x segments) a step).
 Coordinates: nodes physical, the kernels in the lattice's Prandtl-Glauert-stretched frame, their
 x velocities divided by beta.
 """
@@ -26,14 +27,21 @@ from .. import kernels
 from ..potential.compressibility import stretch
 
 CORE = 0.25   # default core radius, in a step's flight: a quarter of the lines' first spacing
+THETA = 0.25  # the treecode's opening ratio (cell radius over distance) at the wake's nodes:
+              # on a 19,000-segment wavy sheet 8.6e-4 of the largest velocity, 13 times faster
+              # than direct sums
+THETA_BODY = 0.1   # and at the body's points, whose loads it sets (5.6e-5 there, 4 times
+                   # faster; at 0.25 an AR-4 start's CL strays 0.3 % from direct sums, at 0.1
+                   # 0.03 %)
 
 
 class FreeWake:
     """The free wake of ``body`` (a :class:`~.unsteady.RingLattice`), ``core`` [m] its
     segments' core radius (default CORE steps' flight)."""
 
-    def __init__(self, body, core: float | None = None):
-        self.body = body
+    def __init__(self, body, core: float | None = None, theta: float | None = THETA):
+        self.body, self.theta = body, theta
+        self.theta_body = None if theta is None else THETA_BODY * theta / THETA
         self.core = CORE * float(np.linalg.norm(body.wake_step)) if core is None else core
         self.te = [surf.grid[:, -1].copy() for surf in body.lattice.surfaces]   # physical
         self.first = [te + body.first_offset * body.wake_step for te in self.te]
@@ -66,15 +74,16 @@ class FreeWake:
                 np.concatenate(strengths))
 
     def induced(self, points_s: np.ndarray, shed: np.ndarray, n: int, core: float = 0.0,
-                kutta: bool = False) -> np.ndarray:
+                kutta: bool = False, theta: float | None = None) -> np.ndarray:
         """(M, 3) stretched velocity the wake's rings at step ``n`` (``kutta``: with the Kutta
-        rings' backs) induce at stretched points, regularized by ``core`` [m]. At the body's
-        points unregularized (0), as the body's matrix has line 1, where the first ring's front
-        and the Kutta ring's back meet."""
+        rings' backs) induce at stretched points, regularized by ``core`` [m] (at the body's
+        points unregularized, 0, as the body's matrix has line 1, where the first ring's front
+        and the Kutta ring's back meet), summed by the treecode with opening ratio ``theta``
+        (None: directly)."""
         a, b, gamma = self.segments(shed, n, kutta)
         if not len(gamma) or not gamma.any():
             return np.zeros((len(points_s), 3))
-        return kernels.core_segments_velocity(points_s, a, b, gamma, core)
+        return kernels.core_segments_velocity(points_s, a, b, gamma, core, theta)
 
     def convect(self, strength: np.ndarray, shed: np.ndarray, n: int, wind) -> float:
         """Move every line by its nodes' velocity (:meth:`velocity`) times dt, then lay a new
@@ -101,21 +110,38 @@ class FreeWake:
         circulation: those legs cancel behind line 1, and the trailing edge carries no vortex,
         as it must) and by the wake's rings with the Kutta rings' backs, regularized: each
         segment of line 1 (the Kutta ring's back and the first ring's front) on one kernel."""
-        body = self.body
-        at = stretch(nodes, body.beta)
-        first = self.first_spans()
-        induced = (kernels.horseshoe_velocity(at, body.legs, body.lines.d, strength)
-                   - kernels.horseshoe_velocity(at, body.first_legs, body.lines.d, shed[n])
-                   + kernels.core_segments_velocity(at, *first, shed[n], 0.0)
-                   + self.induced(at, shed, n, self.core, kutta=True))
-        induced[:, 0] /= body.beta
+        at = stretch(nodes, self.body.beta)
+        body, sides = self.body_segments(strength)
+        wake = self.segments(shed, n, kutta=True)
+        a, b, gamma = (np.concatenate([body[k], sides[k], wake[k]]) for k in range(3))
+        core = np.r_[np.zeros(len(body[2])), np.full(len(sides[2]) + len(wake[2]), self.core)]
+        induced = kernels.core_segments_velocity(at, a, b, gamma, core, self.theta)
+        induced[:, 0] /= self.body.beta
         return wind(nodes) + induced, induced
 
-    def first_spans(self) -> tuple[np.ndarray, np.ndarray]:
-        """(a, b) stretched: line 1's segments, one a strip in the lattice's order."""
-        beta = self.body.beta
-        return (stretch(np.concatenate([f[:-1] for f in self.first]), beta),
-                stretch(np.concatenate([f[1:] for f in self.first]), beta))
+    def body_segments(self, strength: np.ndarray) -> tuple[tuple, tuple]:
+        """((a, b, gamma), (a, b, gamma)) stretched: the body's horseshoes with bound strengths
+        ``strength`` (P,) as finite segments, and the Kutta rings' sides. The first: the
+        bound vortices and the legs along the lattice's chordwise lines to the trailing edge
+        (each segment the strengths of the horseshoes whose legs pass it: out aft from a bound
+        vortex's end, in from aft to its start); the second: the legs on from each
+        trailing-edge node to line 1, where line 1's horseshoes, whose legs would cancel them
+        from there on, begin (the rest of the Kutta rings, their backs on line 1, are with the
+        wake's segments)."""
+        rows, is_te, at_a, at_b = self.body.legs
+        passing = np.zeros(len(rows))
+        np.add.at(passing, at_b, strength)
+        np.add.at(passing, at_a, -strength)
+        ends = np.flatnonzero(is_te)
+        starts = np.r_[0, ends[:-1] + 1]
+        carried = np.cumsum(passing)
+        carried -= np.repeat(np.r_[0.0, carried[ends[:-1]]], ends - starts + 1)   # per line
+        inner = np.flatnonzero(~is_te)
+        body = (np.concatenate([rows[at_a], rows[inner]]),
+                np.concatenate([rows[at_b], rows[inner + 1]]),
+                np.concatenate([strength, carried[inner]]))
+        first = stretch(np.concatenate(self.first), self.body.beta)    # the nodes of line 1
+        return body, (rows[ends], first, carried[ends])
 
     def snapshot_lines(self) -> list[np.ndarray]:
         """The physical wake lines per surface, the trailing edge first (for the snapshots)."""

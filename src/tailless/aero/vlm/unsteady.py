@@ -80,7 +80,7 @@ from ..potential.compressibility import beta as pg_beta
 from ..potential.compressibility import stretch
 from ..potential.options import mesh_counts
 from ..run_folder import RunFolder, run_key, step_digest
-from .free_wake import FreeWake
+from .free_wake import THETA, FreeWake
 from .geometry import LatticeGeometry
 from .options import VortexLatticeOptions
 
@@ -289,7 +289,8 @@ def time_march(aircraft: Aircraft, motion: Motion, condition: FlightCondition, s
                wake: str = "freestream",
                progress: Callable[[int, int, str], None] | None = None,
                folder: str | Path | None = None, every: int = STORE_EVERY,
-               core: float | None = None, **settings) -> UnsteadyHistory:
+               core: float | None = None, theta: float | None = THETA,
+               **settings) -> UnsteadyHistory:
     """March the vortex rings of ``aircraft`` (its lattice at the fidelity 'vlm' options, as
     :func:`tailless.solve` takes them) through ``steps`` steps of ``dt`` [s] (default: the
     flight of 1/16 reference chord at ``condition``'s speed) in ``motion`` (a
@@ -301,7 +302,8 @@ def time_march(aircraft: Aircraft, motion: Motion, condition: FlightCondition, s
     a run given the folder of a killed (or shorter) run of the same aircraft, condition,
     settings and motion goes on from its last stored step. ``wake``: "freestream" or "x"
     (prescribed, rigid along that direction), or "free" (:mod:`.free_wake`, its segments'
-    core radius ``core`` [m])."""
+    core radius ``core`` [m], its sums by the treecode with opening ratio ``theta``, None:
+    direct sums)."""
     if not isinstance(motion, Motion):
         raise InputError("motion", type(motion).__name__, "a tailless Motion (SteadyFlight, "
                          "Oscillation)")
@@ -311,15 +313,18 @@ def time_march(aircraft: Aircraft, motion: Motion, condition: FlightCondition, s
     if core is not None and (wake != "free" or not (isinstance(core, (int, float))
                                                     and math.isfinite(core) and core > 0)):
         raise InputError("core", core, "a core radius > 0 [m] of a free wake (wake='free')")
+    if theta is not None and not (isinstance(theta, (int, float)) and 0 < theta < 1):
+        raise InputError("theta", theta, "an opening ratio from 0 to 1, or None (direct sums)")
     body = RingLattice(aircraft, condition, dt, wake, options, **settings)
     g, ref, dt = body.geometry, aircraft.reference, body.dt
     n_strips, sums, normal = body.n_strips, body.sums, body.normal
-    free = FreeWake(body, core) if wake == "free" else None
+    free = FreeWake(body, core, theta) if wake == "free" else None
     march = _March(body, motion, steps, free)
     store = None if folder is None else RunFolder(folder)
     key = run_key(aircraft=aircraft.to_file_dict(), condition=condition.to_file_dict(),
                   options=dataclasses.asdict(body.options), settings=body.settings,
-                  core=None if free is None else free.core)
+                  core=None if free is None else free.core,
+                  theta=None if free is None else free.theta)
     start = 0 if store is None else march.resume(store.load(key), store.path)
     if start >= steps:
         return march.history({**body.settings, "steps": steps, "resumed_at": start})
@@ -329,7 +334,7 @@ def time_march(aircraft: Aircraft, motion: Motion, condition: FlightCondition, s
     for n in range(start + 1, steps + 1):
         t = n * dt
         wind, wind_cp = march.winds(n)
-        induced = (free.induced(body.targets, march.shed, n) if free else
+        induced = (free.induced(body.targets, march.shed, n, theta=free.theta_body) if free else
                    bank.velocity(_wake_strengths(march.shed, n), n))
         wash = np.einsum("ij,ij->i", induced[:g.n], normal)
         rhs = -np.einsum("ij,ij->i", wind_cp, g.normal) - wash
