@@ -186,3 +186,27 @@ def test_fidelities_and_solver_options_come_from_the_registry():
                                  "--fidelity", "panel", "--dcd0", "0.01", "--json"])
     assert result.exit_code == 0, result.output
     assert json.loads(result.output)["feasible"]
+
+
+def test_march_command(tmp_path):
+    # tailless march: the rings marched in a forced pitch (k 1: 50.3 steps a period), the
+    # coefficients at every step as CSV, the first harmonics over the last period, the run's
+    # folder (its state and ParaView series), and a rerun read from it; another fidelity's
+    # option refused by name
+    args = ["march", "--motion", "pitch", "--amplitude", "0.5", "--k", "1", "--steps", "110",
+            "--panels", "200", "--alpha", "4", "--out", str(tmp_path / "run"),
+            "--csv", str(tmp_path / "run.csv"), "--json"]
+    result = runner.invoke(app, args)
+    assert result.exit_code == 0, result.output
+    report = json.loads(result.output[result.output.index("{"):])
+    assert report["settings"]["resumed_at"] == 0 and report["settings"]["panels"] == 228
+    harmonic = report["first harmonic"]["Cm"]
+    assert harmonic["amplitude"] > 0 and harmonic["change"] < 0.05
+    lines = (tmp_path / "run.csv").read_text().splitlines()
+    assert lines[0].startswith("time_s,CL,") and len(lines) == 111
+    assert (tmp_path / "run" / "run.pvd").exists()
+    rerun = runner.invoke(app, args).output
+    again = json.loads(rerun[rerun.index("{"):])
+    assert again["settings"]["resumed_at"] == 110 and again["last"] == report["last"]
+    result = runner.invoke(app, ["march", "--steps", "5", "--wake", "x"])
+    assert result.exit_code == 2 and "wake: options of another fidelity" in result.output

@@ -5,6 +5,7 @@ Angles on the command line are degrees; everything is converted to SI/radians at
 
 from __future__ import annotations
 
+import cmath
 import inspect
 import json
 import math
@@ -21,9 +22,12 @@ from rich.console import Console
 from rich.markup import escape
 from rich.table import Table
 
-from .aero.registry import fidelities
+from .aero.motion import Oscillation, SteadyFlight
+from .aero.registry import fidelities, get_fidelity
 from .aero.solve import solve as solve_case
+from .aero.vlm.unsteady import HISTORY, WAKES, time_march
 from .derivatives.compute import derivatives as compute_derivatives
+from .derivatives.harmonics import first_harmonic
 from .dynamics.analysis import analyse
 from .dynamics.handling import check_category
 from .dynamics.trim import symmetric_pitch_controls
@@ -505,6 +509,92 @@ def modes(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vlm",
         print(f"MIL-F-8785C, Class IV, category {category}:")
         for v in found.handling:
             print(v)
+    _run(body)
+
+
+MOTIONS = ("start",) + Oscillation.KINDS
+
+
+@app.command()
+@solver_options
+def march(aircraft: AircraftOption = "ice101", mach: MachOption = None,
+          speed: SpeedOption = None, alpha: AlphaOption = 0.0, beta: BetaOption = 0.0,
+          altitude: AltitudeOption = None, density: DensityOption = None,
+          temperature: TemperatureOption = None, deflect: DeflectOption = [],
+          motion: Annotated[Literal[MOTIONS], typer.Option(
+              help="start: an impulsive start into steady flight; or a harmonic oscillation "
+                   "from t = 0: pitch, roll, yaw (about the body axes through the moment "
+                   "reference point), plunge, sideslip (normal to the flight path).")] = "start",
+          amplitude: Annotated[float, typer.Option(
+              help="The oscillation's amplitude: [deg] for pitch, roll, yaw; [% of the "
+                   "reference chord] for plunge, sideslip.")] = 1.0,
+          k: Annotated[float, typer.Option(
+              help="The oscillation's reduced frequency w c / 2V.")] = 0.1,
+          steps: Annotated[int, typer.Option(help="Time steps.")] = 200,
+          dt: Annotated[Optional[float], typer.Option(
+              help="Time step [s] (default: the flight of 1/16 reference chord).")] = None,
+          wake_model: Annotated[Literal[WAKES], typer.Option(
+              help="The rings' wake: freestream or x, prescribed, rigid along that "
+                   "direction; free, moving with the local flow.")] = "freestream",
+          out: Annotated[Optional[Path], typer.Option(
+              help="Folder of the run: its state and ParaView snapshots (run.pvd) every 50 "
+                   "steps; a rerun with the same folder resumes.")] = None,
+          csv_out: Annotated[Optional[Path], typer.Option(
+              "--csv", help="Write the coefficients at every step as CSV.")] = None,
+          as_json: JsonOption = False, **settings):
+    """March the vortex lattice's rings in time (an impulsive start or a forced oscillation)
+    and print the last step's coefficients and, for an oscillation of two periods or more,
+    their first harmonics over the last period."""
+    def body():
+        lattice = {f.name for f in get_fidelity("vlm").Options.fields()}
+        foreign = sorted(k for k in _given(settings) if k not in lattice)
+        if foreign:
+            raise typer.BadParameter(f"got {', '.join(foreign)}: options of another fidelity; "
+                                     "the rings are the vortex lattice's (tailless fidelities "
+                                     "lists its options)", param_hint="march")
+        ac = load(aircraft)
+        cond = condition_from_options(mach, speed, alpha, beta, 0.0, 0.0, 0.0, altitude,
+                                      density, temperature, parse_deflections(deflect))
+        if motion == "start":
+            moving = SteadyFlight(cond, ac.reference)
+        else:
+            size = (deg(amplitude) if motion in Oscillation.ROTATIONS
+                    else amplitude / 100.0 * ac.reference.chord)
+            moving = Oscillation(cond, ac.reference, motion, size, k)
+        with _progress_bar("march") as progress:
+            run = time_march(ac, moving, cond, steps, dt, wake=wake_model, progress=progress,
+                             folder=out, **_given(settings))
+        if csv_out is not None:
+            write_csv(csv_out, ("time_s",) + HISTORY,
+                      zip(run.time, *(run[name] for name in HISTORY)))
+        report = {"aircraft": ac.name, "condition": cond.to_file_dict(), "motion": motion,
+                  "settings": run.settings,
+                  "last": {name: float(run[name][-1]) for name in HISTORY}}
+        period = None if motion == "start" else 2 * math.pi / moving.omega
+        if period is not None and run.time[-1] >= 2 * period:
+            report["first harmonic"] = {}
+            for name in HISTORY:
+                c, change = first_harmonic(run.time, run[name], moving.omega)
+                report["first harmonic"][name] = {"amplitude": abs(c), "phase_deg":
+                                                  math.degrees(cmath.phase(c)),
+                                                  "change": change}
+        if as_json:
+            print(json.dumps(report, indent=2, default=float))
+            return
+        table = Table(title=f"{ac.name}: vortex rings, {run.settings['panels']} vortices, "
+                            f"{motion}, {steps} steps of {run.settings['dt']:.4g} s, "
+                            f"{wake_model} wake")
+        harmonics = report.get("first harmonic")
+        for name in ("coefficient", "last step") + (
+                ("1st harmonic", "phase deg", "change") if harmonics else ()):
+            table.add_column(name, justify="right")
+        for name in HISTORY:
+            row = [name, f"{report['last'][name]:+.6f}"]
+            if harmonics:
+                h = harmonics[name]
+                row += [f"{h['amplitude']:.6f}", f"{h['phase_deg']:+.2f}", f"{h['change']:.1e}"]
+            table.add_row(*row)
+        console.print(table)
     _run(body)
 
 
