@@ -105,8 +105,9 @@ def frequency_against_time_marching():
         gap = abs(frequency[name] - marched[name]) / abs(marched[name])
         worst = max(worst, gap)
         print(f"{name:18s} {frequency[name]:15.5f} {marched[name]:14.5f} {100 * gap:9.3f} %")
-    print(f"time s             {frequency_s:15.2f} {march_s:14.2f}   ratio {march_s / frequency_s:.0f}"
-          f"x  (pitch + plunge; time marching 3 periods of {per} steps each)")
+    ratio = march_s / frequency_s
+    print(f"time s             {frequency_s:15.2f} {march_s:14.2f}   ratio {ratio:.0f}x  "
+          f"(pitch + plunge; time marching 3 periods of {per} steps each)")
     print(f"largest difference {100 * worst:.3f} %")
 
 

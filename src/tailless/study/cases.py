@@ -41,7 +41,8 @@ class Case:
     """One unit of work: ``kind`` (solve | derivatives | trim), the ``condition`` in file form
     (degrees), the ``fidelity``, its solver ``options``, and the ``request`` of the kind beyond
     them (a solve's ``keep_surface``, the ``controls`` of a derivative set and its ``dynamic``
-    reduced frequency, a trim's ``pitch`` gains); ``id`` says what it is in its study and is not part of its key."""
+    reduced frequency, a trim's ``pitch`` gains); ``id`` says what it is in its study and is
+    not part of its key."""
 
     id: CaseId
     kind: str

@@ -7,13 +7,13 @@ paper's trim (alpha 1.63 deg), climb (9.97 deg) and sideslip (3.76 deg, beta 5 d
 and at our own trim; flow derivatives (no controls) at the paper's trim by the other fidelity,
 as a cross-check; the dynamic (alpha-dot, beta-dot) derivatives by forced oscillation at those
 four conditions (k = DYNAMIC_K) and along reduced frequency at the paper's trim, by the study's
-fidelity where it has unsteady solutions, else by the cheapest one that has; derivatives without controls along alpha (0 to 28 deg, 4-deg steps);
-30-deg deflections of the right AMT, DLEF and SSD along that alpha range (their effect is the
-difference to the sweep's clean solve at the same alpha); and the trim of the
-aircraft's mass at the paper's speed (symmetric elevons). The paper gives no flight-path angle
-and no mass, so every linear model is linearized in level flight (gamma = 0) about the
-condition's alpha, with the aircraft's mass and inertias scaled so that weight equals lift there
-(our own trim keeps the real mass).
+fidelity where it has unsteady solutions, else by the cheapest one that has; derivatives
+without controls along alpha (0 to 28 deg, 4-deg steps); 30-deg deflections of the right
+AMT, DLEF and SSD along that alpha range (their effect is the difference to the sweep's clean
+solve at the same alpha); and the trim of the aircraft's mass at the paper's speed (symmetric
+elevons). The paper gives no flight-path angle and no mass, so every linear model is
+linearized in level flight (gamma = 0) about the condition's alpha, with the aircraft's mass
+and inertias scaled so that weight equals lift there (our own trim keeps the real mass).
 """
 
 from __future__ import annotations

@@ -11,10 +11,11 @@ shed r steps before; the oldest ring's back is the starting vortex. With the nod
 mean wind alone, the rings lie where the prescribed wake's lines lie and the run is the
 prescribed wake's (``tests/validation/test_unsteady.py``, to round-off).
 
-The wake's segments are regularized (van Garrel's core, :func:`~..kernels.core_segments_velocity`,
-core radius ``core`` [m]), so that nodes passing close to each other do not throw each other
-out. The sums over the body's and the wake's segments go by the treecode (:mod:`..kernels.
-treecode`, opening ratio ``theta``; None: direct sums, O(nodes x segments) a step).
+The wake's segments are regularized (van Garrel's core,
+:func:`~..kernels.core_segments_velocity`, core radius ``core`` [m]), so that nodes passing
+close to each other do not throw each other out. The sums over the body's and the wake's
+segments go by the treecode (:mod:`..kernels.treecode`, opening ratio ``theta``; None: direct
+sums, O(nodes x segments) a step).
 Coordinates: nodes physical, the kernels in the lattice's Prandtl-Glauert-stretched frame, their
 x velocities divided by beta.
 """
@@ -37,7 +38,8 @@ THETA_BODY = 0.1   # and at the body's points, whose loads it sets (5.6e-5 there
 
 class FreeWake:
     """The free wake of ``body`` (a :class:`~.unsteady.RingLattice`), ``core`` [m] its
-    segments' core radius (default CORE steps' flight)."""
+    segments' core radius (default CORE steps' flight), ``theta`` the treecode's opening ratio
+    at its nodes (THETA_BODY / THETA of it at the body's points; None: direct sums)."""
 
     def __init__(self, body, core: float | None = None, theta: float | None = THETA):
         self.body, self.theta = body, theta
