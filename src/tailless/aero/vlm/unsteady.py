@@ -351,7 +351,7 @@ def time_march(aircraft: Aircraft, motion: Motion, condition: FlightCondition, s
         lines = None
         if free is not None:
             lines = free.snapshot_lines()
-            march.peak[n - 1] = free.convect(strength, march.shed, n,
+            march.wake_speed[n - 1] = free.convect(strength, march.shed, n,
                                              lambda points: motion.relative_wind(points, t))
         if store is not None and (n % every == 0 or n == steps):
             store.save(key, **march.state(n))
@@ -364,11 +364,12 @@ def time_march(aircraft: Aircraft, motion: Motion, condition: FlightCondition, s
 class _March:
     """A run's state between steps: the trailing-edge circulation shed after each step
     ``shed`` (steps + 1, S), the rings' circulations one and two steps back ``before`` (2, P),
-    the coefficients and times so far, and each step's digest of the winds it was given."""
+    the coefficients and times so far, each step's digest of the winds it was given, and a
+    free wake's lines (held by ``free``) and largest induced speed a step ``wake_speed``."""
 
     def __init__(self, body: RingLattice, motion: Motion, steps: int, free: FreeWake | None):
         self.body, self.motion, self.free = body, motion, free
-        self.peak = np.zeros(steps)
+        self.wake_speed = np.zeros(steps)
         self.shed = np.zeros((steps + 1, body.n_strips))
         self.before = np.zeros((2, body.geometry.n))
         self.values = np.zeros((len(HISTORY), steps))
@@ -390,7 +391,7 @@ class _March:
     def state(self, n: int) -> dict:
         out = {"step": np.array(n), "shed": self.shed[:n + 1], "before": self.before,
                "values": self.values[:, :n], "digests": self.digests[:n],
-               "peak": self.peak[:n]}
+               "wake_speed": self.wake_speed[:n]}
         if self.free is not None:
             out.update({f"wake_{k}": lines for k, lines in enumerate(self.free.lines)})
         return out
@@ -408,7 +409,7 @@ class _March:
                              f"stored in {where}, or a new folder")
         self.shed[:n + 1] = state["shed"][:n + 1]
         self.values[:, :n] = state["values"][:, :n]
-        self.peak[:n] = state["peak"][:n]
+        self.wake_speed[:n] = state["wake_speed"][:n]
         self.before = state["before"]
         if self.free is not None:
             self.free.lines = [state[f"wake_{k}"] for k in range(len(self.free.lines))]
@@ -419,7 +420,7 @@ class _March:
         n = self.done
         return UnsteadyHistory(np.arange(1, n + 1) * self.body.dt,
                                {k: self.values[i, :n].copy() for i, k in enumerate(HISTORY)},
-                               self.shed[1:n + 1].copy(), settings, self.peak[:n].copy())
+                               self.shed[1:n + 1].copy(), settings, self.wake_speed[:n].copy())
 
 
 def _wake_strengths(shed: np.ndarray, n: int) -> np.ndarray | None:
