@@ -9,7 +9,10 @@
    largest difference (issue 17, point 6: <= 1 s, >= 20x faster, within 1 %).
 3. All five oscillations (pitch, roll, yaw, plunge, sideslip) by the frequency solve, and the
    whole ``tl.derivatives(..., dynamic=0.3)`` set (static, rotary, Mach and 8 controls too).
-4. The free wake: the ICE 101 pitching (as 1.) for 200 steps at 368 vortices, its sums direct
+4. The panel method's frequency solve of pitch and plunge (its longitudinal dynamic
+   derivatives) on the ICE 101 at about 3,000 and 5,000 panels (issue 17, point 6: <= 10 s at
+   5,000 panels; the panel method has no time marching to set beside it yet).
+5. The free wake: the ICE 101 pitching (as 1.) for 200 steps at 368 vortices, its sums direct
    and by the treecode (their CL and Cm apart), and at 4,914 vortices by the treecode (issue
    17, point 6: 200 steps at about 5,000 elements with the free wake in <= 120 s).
 
@@ -151,10 +154,30 @@ def free_wake():
           "run, of the final CL and of the largest Cm)")
 
 
+def panel_frequency():
+    """The panel method's frequency solve (aero/panel/harmonic.py): pitch and plunge of the
+    ICE 101 at k 0.1 on its steady solver (assembly and LU included), at two mesh sizes."""
+    ac = tl.ice101()
+    fc = tl.FlightCondition(mach=0.3, alpha=math.radians(3.76), altitude=0.0)
+    panel = tl.get_fidelity("panel")
+    print("\nICE 101 panel method, pitch + plunge at k 0.1    panels  time s  Cm_alphadot")
+    for panels in (3000, 5000):
+        options = panel.setup(ac, None, panels=panels)
+        unit = tl.Oscillation(fc, ac.reference, "pitch", 1.0, 0.1)
+        motions = [unit, tl.Oscillation(fc, ac.reference, "plunge", fc.V / unit.omega, 0.1)]
+        t0 = time.perf_counter()
+        _, plunge = panel.harmonic_responses(ac, motions, fc, options)
+        seconds = time.perf_counter() - t0
+        count = panel.build_solver(ac, fc, options).n_panels
+        print(f"  frequency domain, one solver and its LU          {count:6d} {seconds:7.2f}"
+              f"  {-plunge['Cm'].imag / 0.1:+.4f}")
+
+
 def main():
     per_step()
     frequency_against_time_marching()
     whole_sets()
+    panel_frequency()
     free_wake()
 
 

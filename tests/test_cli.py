@@ -69,8 +69,8 @@ def test_derivatives_and_modes_commands(tmp_path):
     assert result.exit_code == 0, result.output
     for word in ("short period", "Dutch roll", "spiral", "Cn_beta", "MIL-F-8785C"):
         assert word in result.output
-    # --dynamic k: the alpha-dot terms by forced oscillation (the lattice's frequency solve),
-    # which the modes then use; refused for a fidelity without unsteady solutions
+    # --dynamic k: the alpha-dot terms by forced oscillation (the frequency-domain solve),
+    # which the modes then use; a reduced frequency of 0 refused
     result = runner.invoke(app, ["derivatives", "--alpha", "4", "--panels", "300", "--json",
                                  "--dynamic", "0.3"])
     assert result.exit_code == 0, result.output
@@ -81,7 +81,10 @@ def test_derivatives_and_modes_commands(tmp_path):
                                  "--dynamic", "0.3"])
     assert result.exit_code == 0, result.output
     result = runner.invoke(app, ["derivatives", "--fidelity", "panel", "--panels", "300",
-                                 "--dynamic", "0.3"])
+                                 "--dynamic", "0.3", "--json"])      # the panel method's solve
+    assert result.exit_code == 0, result.output
+    assert json.loads(result.output[result.output.index("{"):])["missing"] == []
+    result = runner.invoke(app, ["derivatives", "--panels", "300", "--dynamic", "0"])
     assert result.exit_code == 2 and "dynamic" in result.output
     # a bad category is refused before anything is computed (the study's after a minute)
     for command in (["modes", "--panels", "300"], ["study", "--out", str(tmp_path / "s")]):

@@ -3,6 +3,7 @@ solve, against the exact 2-D results of Wagner and Theodorsen on a wing of aspec
 against each other, and against our steady lattice at the end of Katz & Plotkin's impulsive
 starts."""
 
+import dataclasses
 import math
 import xml.etree.ElementTree as ET
 
@@ -186,8 +187,13 @@ def test_pitch_minus_plunge_gives_the_steady_pitch_damping_and_the_alphadot_term
     a_steady = tl.linearize(steady, mass, fc).longitudinal.A
     a_dynamic = tl.linearize(dynamic, mass, fc).longitudinal.A
     assert np.abs(a_dynamic - a_steady).max() > 0.01 * np.abs(a_steady).max()
-    with pytest.raises(tl.InputError, match="dynamic"):
-        tl.derivatives(ice, fc, "panel", panels=300, controls=(), dynamic=0.1)
+    lattice = tl.get_fidelity("vlm")
+
+    class SteadyOnly(type(lattice)):
+        name = "steady only"
+        capabilities = dataclasses.replace(lattice.capabilities, unsteady=False)
+    with pytest.raises(tl.InputError, match="dynamic.*'vlm', 'panel' have"):
+        tl.derivatives(ice, fc, SteadyOnly(), panels=300, controls=(), dynamic=0.1)
     with pytest.raises(tl.InputError, match="dynamic"):
         tl.derivatives(ice, fc, "vlm", panels=300, controls=(), dynamic=-1.0)
 
@@ -382,3 +388,60 @@ def test_a_free_wake_in_a_small_oscillation_gives_the_prescribed_wakes_harmonics
     for name in ("CL", "Cm"):
         prescribed, free = (tl.first_harmonic(r.time, r[name], motion.omega)[0] for r in runs)
         assert abs(free - prescribed) < 0.002 * abs(prescribed), name
+
+
+def thin_rectangle(n_chord: int) -> tl.Aircraft:
+    """The AR-1000 wing of the Theodorsen tests with a NACA 0002 section, for the panel
+    method (``n_chord`` panels a side of the chord, cosine spaced)."""
+    section = tl.Airfoil.naca4("0002")
+    wing = tl.LiftingSurface(
+        name="wing", mirrored=True, n_chord=n_chord, n_span=12, span_spacing=1.0,
+        sections=(tl.Section(leading_edge=(0, 0, 0), chord=1.0, airfoil=section),
+                  tl.Section(leading_edge=(0, 500.0, 0), chord=1.0, airfoil=section)))
+    return tl.Aircraft(name="AR 1000, 2 %", surfaces=(wing,),
+                       reference=tl.Reference(area=1000.0, chord=1.0, span=1000.0,
+                                              point=(0.25, 0.0, 0.0)))
+
+
+def test_theodorsen_by_the_panel_methods_frequency_domain_solve():
+    # Theodorsen (as above) by the panel method's frequency-domain solve on a 2 % thick
+    # section, C_L's first harmonic over 2 pi times the motion's angle divided by the same
+    # mesh's steady lift slope over 2 pi (the section's thickness lifts both: 1.0062 and 1.0075
+    # at 24 and 48 panels a side): both converge at first order in the chordwise count, so 24
+    # and 48 are extrapolated (2 H48 - H24); measured within 0.78 % and 0.17 deg (k = 1 pitch
+    # +0.78 %, +0.01 deg; 24 panels alone up to 6.7 % and 2.4 deg). 8 s
+    panel = tl.get_fidelity("panel")
+    fc = tl.FlightCondition(speed=SPEED, alpha=0.0, altitude=0.0)
+    found = {}
+    for n_chord in (24, 48):
+        wing = thin_rectangle(n_chord)
+        options = panel.setup(wing, None, wake="x")
+        slope = tl.solve(wing, fc.replace(alpha=math.radians(1.0)), "panel", wake="x",
+                         n_chord=options.n_chord, n_span=options.n_span).CL / (
+            2 * math.pi * math.radians(1.0))
+        for kind, k, _, _ in THEODORSEN:
+            motion = tl.Oscillation(fc, wing.reference, kind, 1.0, k)
+            c = panel.harmonic_responses(wing, [motion], fc, options)[0]["CL"]
+            angle = -1j if kind == "pitch" else -motion.omega / SPEED
+            found[(n_chord, kind, k)] = c / (2 * math.pi * angle * slope)
+    for kind, k, modulus, phase_deg in THEODORSEN:
+        h = 2 * found[(48, kind, k)] - found[(24, kind, k)]
+        assert abs(h) == pytest.approx(modulus, rel=0.01), (kind, k)
+        assert math.degrees(np.angle(h)) == pytest.approx(phase_deg, abs=1.0), (kind, k)
+
+
+def test_the_panel_methods_five_oscillations_at_low_frequency_give_its_steady_derivatives(ice):
+    # the panel method's frequency-domain solve (ICE 101, 800 panels, alpha 3.76 deg, M 0.3)
+    # at k = 0.005: pitch, roll and yaw less their alpha-dot and beta-dot parts give the
+    # steady solver's exact rate derivatives, plunge and sideslip its alpha and beta ones,
+    # measured within 9e-4 (Cm_q -0.45777 / -0.45817; the small Cm_alpha -0.01026 / -0.01073)
+    fc = tl.FlightCondition(mach=0.3, alpha=math.radians(3.76), altitude=0.0)
+    steady = tl.derivatives(ice, fc, "panel", panels=800, controls=()).body
+    notes = tl.derivatives(ice, fc, "panel", panels=800, controls=(),
+                           dynamic=0.005).notes["dynamic"]
+    for variable, names in (("p", ("CY", "Cl", "Cn")), ("r", ("CY", "Cl", "Cn")),
+                            ("q", ("CZ", "Cm")), ("beta", ("CY", "Cl", "Cn")),
+                            ("alpha", ("CZ", "Cm"))):
+        for name in names:
+            assert notes[variable][name] == pytest.approx(steady[f"{name}_{variable}"],
+                                                          rel=2e-3, abs=1e-3), (name, variable)

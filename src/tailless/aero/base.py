@@ -199,7 +199,8 @@ class Fidelity(ABC):
         small harmonic motion of ``motions`` (:class:`~tailless.aero.motion.Oscillation` s of
         one frequency) about ``condition``, with prepared ``options``
         (``capabilities.unsteady``; refused otherwise)."""
-        raise InputError("fidelity", self.name, "a fidelity with unsteady solutions (vlm)")
+        raise InputError("fidelity", self.name, "a fidelity with unsteady solutions "
+                         "(capabilities.unsteady: vlm, panel)")
 
     def __str__(self) -> str:
         return f"{self.name}: {self.title} ({', '.join(self.capabilities.words())})"

@@ -53,6 +53,20 @@ class Coefficients:
         return out
 
 
+HARMONIC = ("CL", "CD_nearfield", "CX", "CY", "CZ", "Cl", "Cm", "Cn")   # what a run reports
+
+
+def harmonic_coefficients(force_g, moment_g, condition: FlightCondition,
+                          reference: Reference) -> dict[str, complex]:
+    """{name: complex amplitude} of the coefficients HARMONIC of a harmonic force [N] and
+    moment about the reference point [N m] given as complex amplitudes in geometry axes (the
+    coefficients are linear in them: real and imaginary parts apart, about the mean
+    condition's axes)."""
+    real = coefficients(force_g.real, moment_g.real, condition, reference, cdi=0.0)
+    imag = coefficients(force_g.imag, moment_g.imag, condition, reference, cdi=0.0)
+    return {k: complex(getattr(real, k), getattr(imag, k)) for k in HARMONIC}
+
+
 def wind_axes(cx, cy, cz, alpha, beta):
     """(CL, CD, CYw) from body-axis force coefficients."""
     ca, sa, cb, sb = math.cos(alpha), math.sin(alpha), math.cos(beta), math.sin(beta)

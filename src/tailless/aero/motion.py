@@ -101,6 +101,19 @@ class SteadyFlight(Motion):
         return freestream_geometry(condition) - turning
 
 
+def one_frequency(motions) -> tuple[tuple, float]:
+    """(motions, omega [rad/s]): ``motions`` as a tuple, checked to be Oscillations of one
+    frequency (what one frequency-domain solve takes)."""
+    motions = tuple(motions)
+    if not motions or not all(isinstance(m, Oscillation) for m in motions):
+        raise InputError("motion", [type(m).__name__ for m in motions],
+                         "tailless Oscillations")
+    omega = motions[0].omega
+    if any(not math.isclose(m.omega, omega, rel_tol=1e-12) for m in motions):
+        raise InputError("motion", [m.omega for m in motions], "motions of one frequency")
+    return motions, omega
+
+
 class Oscillation(Motion):
     """A small harmonic motion of the aircraft flying at ``condition``, from t = 0, at the
     reduced frequency k = w c / (2 V) on the reference chord c (Theodorsen's k on the

@@ -40,7 +40,7 @@ import numpy as np
 from ..aero.base import FLOW_VARIABLES, Fidelity, SolverOptions
 from ..aero.diagnostics import SolverWarning
 from ..aero.motion import Oscillation
-from ..aero.registry import get_fidelity, in_fidelity_threads
+from ..aero.registry import fidelities, get_fidelity, in_fidelity_threads
 from ..aero.result import AeroResult
 from ..conditions import FlightCondition
 from ..errors import InputError
@@ -193,8 +193,9 @@ def check_dynamic(fid: Fidelity, k) -> None:
     """Refuse a ``dynamic`` reduced frequency that is not from 0 to 10, or a fidelity without
     unsteady solutions."""
     if not fid.capabilities.unsteady:
+        having = ", ".join(f"'{f.name}'" for f in fidelities() if f.capabilities.unsteady)
         raise InputError("dynamic", k, f"None: fidelity '{fid.name}' has no unsteady "
-                         "solutions (the vortex lattice, 'vlm', has)")
+                         f"solutions ({having} have)")
     if isinstance(k, bool) or not isinstance(k, (int, float)) or not 0 < k <= 10:
         raise InputError("dynamic", k, "a reduced frequency k = w c / 2V from 0 to 10")
 

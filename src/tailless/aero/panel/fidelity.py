@@ -35,7 +35,7 @@ class PanelMethod(Fidelity):
     elements = "panels"
     Options = PanelOptions
     capabilities = Capabilities(batch=True, exact_sensitivities=True,
-                                shared_factorization=True)
+                                shared_factorization=True, unsteady=True)
     study_resolution = {"default": {"panels": 3000}, "quick": {"panels": 800}}
 
     def prepare(self, aircraft: Aircraft, options: PanelOptions) -> PanelOptions:
@@ -71,6 +71,14 @@ class PanelMethod(Fidelity):
         solver = PanelSolver(aircraft, mesh, condition.M, options, profile, direction, like)
         solver.deflections = deflections
         return solver
+
+
+    def harmonic_responses(self, aircraft: Aircraft, motions, condition: FlightCondition,
+                           options: PanelOptions) -> list[dict]:
+        """The frequency-domain solve of :mod:`.harmonic` on the condition's steady solver."""
+        from .harmonic import harmonic_responses
+        return harmonic_responses(aircraft, motions, condition,
+                                  self.build_solver(aircraft, condition, options))
 
 
 def default_wake(aircraft: Aircraft, wake: str | None) -> str:

@@ -74,8 +74,8 @@ from ...geometry.aircraft import Aircraft
 from ...geometry.mesh import SurfaceMesh
 from ...geometry.meshing import vortex_lattice
 from .. import kernels
-from ..coefficients import coefficients
-from ..motion import Motion, Oscillation, SteadyFlight, freestream_geometry
+from ..coefficients import HARMONIC, coefficients, harmonic_coefficients
+from ..motion import Motion, Oscillation, SteadyFlight, freestream_geometry, one_frequency
 from ..potential.compressibility import beta as pg_beta
 from ..potential.compressibility import stretch
 from ..potential.options import mesh_counts
@@ -95,7 +95,7 @@ LUMPING = 0.1          # the frequency-domain wake's lumped lines: a group's len
                        # distance behind the trailing edge (_lumped_lines; error in the docstring)
 BANK_BYTES = 2**32     # the most memory [bytes] the wake lines' stored influence may take
 STORE_EVERY = 50       # steps between a run's stored states and snapshots (time_march's folder)
-HISTORY = ("CL", "CD_nearfield", "CX", "CY", "CZ", "Cl", "Cm", "Cn")
+HISTORY = HARMONIC     # the coefficients a run reports at each step
 
 
 @dataclass(frozen=True)
@@ -458,13 +458,7 @@ def harmonic_responses(aircraft: Aircraft, motions, condition: FlightCondition,
     reference chords), tapered over the last (on the AR-1000 wing at k = 0.1, 3, 6 and 12
     wavelengths give |C_L| within 0.001 %), its far lines lumped by ``lumping``
     (:func:`_lumped_lines`; 0: every line summed)."""
-    motions = tuple(motions)
-    if not motions or not all(isinstance(m, Oscillation) for m in motions):
-        raise InputError("motion", [type(m).__name__ for m in motions],
-                         "tailless Oscillations")
-    w = motions[0].omega
-    if any(not math.isclose(m.omega, w, rel_tol=1e-12) for m in motions):
-        raise InputError("motion", [m.omega for m in motions], "motions of one frequency")
+    motions, w = one_frequency(motions)
     if not (isinstance(wavelengths, (int, float)) and 0 < wavelengths <= 100):
         raise InputError("wavelengths", wavelengths, "a wake length from 0 to 100 wavelengths")
     if wake == "free":
@@ -495,10 +489,8 @@ def harmonic_responses(aircraft: Aircraft, motions, condition: FlightCondition,
                    + np.einsum("stk,s->tk", shed[:, n:], body.sums @ strength))
         first = body.loads(strength, mean_mid, wind, 1j * w * body.rings(strength))
         second = body.loads(mean, induced, motion.harmonic_wind(g.force_points), np.zeros(n))
-        force, moment = first[0] + second[0], first[1] + second[1]
-        real = coefficients(force.real, moment.real, condition, ref, cdi=0.0)
-        imag = coefficients(force.imag, moment.imag, condition, ref, cdi=0.0)
-        out.append({k: complex(getattr(real, k), getattr(imag, k)) for k in HISTORY})
+        out.append(harmonic_coefficients(first[0] + second[0], first[1] + second[1],
+                                         condition, ref))
     return out
 
 
