@@ -11,7 +11,7 @@
    whole ``tl.derivatives(..., dynamic=0.3)`` set (static, rotary, Mach and 8 controls too).
 4. The panel method's frequency solve of pitch and plunge (its longitudinal dynamic
    derivatives) on the ICE 101 at about 3,000 and 5,000 panels (issue 17, point 6: <= 10 s at
-   5,000 panels; the panel method has no time marching to set beside it yet).
+   5,000 panels), and beside its time marching at three steps.
 5. The free wake: the ICE 101 pitching (as 1.) for 200 steps at 368 vortices, its sums direct
    and by the treecode (their CL and Cm apart), and at 4,914 vortices by the treecode (issue
    17, point 6: 200 steps at about 5,000 elements with the free wake in <= 120 s).
@@ -171,6 +171,23 @@ def panel_frequency():
         count = panel.build_solver(ac, fc, options).n_panels
         print(f"  frequency domain, one solver and its LU          {count:6d} {seconds:7.2f}"
               f"  {-plunge['Cm'].imag / 0.1:+.4f}")
+    print("\nICE 101 panel method (800 panels), pitch 0.5 deg at k 0.5, alpha 4 deg: Cm's first "
+          "harmonic")
+    fc = tl.FlightCondition(speed=10.0, alpha=math.radians(4.0), altitude=0.0)
+    motion = tl.Oscillation(fc, ac.reference, "pitch", math.radians(0.5), 0.5)
+    t0 = time.perf_counter()
+    harmonic = panel.harmonic_responses(ac, [motion], fc, panel.setup(ac, None, panels=800))[0]
+    seconds = time.perf_counter() - t0
+    print(f"  frequency domain                         {seconds:7.2f} s  {harmonic['Cm']:.6f}")
+    for per_chord in (16, 32, 64):
+        per = int(round(2 * math.pi / motion.omega * per_chord * fc.V / ac.reference.chord))
+        t0 = time.perf_counter()
+        run = tl.panel_time_march(ac, motion, fc, 3 * per, dt=2 * math.pi / motion.omega / per,
+                                  panels=800)
+        marched = tl.first_harmonic(run.time, run["Cm"], motion.omega)[0]
+        gap = abs(harmonic["Cm"] - marched) / abs(marched)
+        print(f"  time marching, {per_chord:2d} steps a chord ({3 * per} steps) "
+              f"{time.perf_counter() - t0:7.2f} s  {marched:.6f}  ({100 * gap:.2f} % apart)")
 
 
 def main():

@@ -22,8 +22,9 @@ from .aero.registry import fidelities, get_fidelity, register_fidelity
 from .aero.result import AeroResult
 from .aero.solve import solve
 from .aero.vlm.options import VortexLatticeOptions
-from .aero.vlm.unsteady import (UnsteadyHistory, harmonic_response, harmonic_responses,
-                                 time_march)
+from .aero.history import UnsteadyHistory
+from .aero.panel.unsteady import time_march as panel_time_march
+from .aero.vlm.unsteady import harmonic_response, harmonic_responses, time_march
 from .conditions import FlightCondition, isa
 from .derivatives.compute import derivatives, step_study
 from .derivatives.harmonics import first_harmonic
@@ -58,7 +59,7 @@ __all__ = [
     "handling_qualities", "linearize", "modes", "sideslip_trim", "static_stability",
     "step_study", "trim",
     "Motion", "Oscillation", "SteadyFlight", "UnsteadyHistory", "first_harmonic",
-    "harmonic_response", "harmonic_responses", "time_march",
+    "harmonic_response", "harmonic_responses", "time_march", "panel_time_march",
     "Aircraft", "Airfoil", "ConstrainedPolynomial", "ControlSurface", "EdgeSet",
     "FileFormatError", "InputError", "Lattice", "LatticeSurface", "LiftingSurface",
     "MassProperties", "MeshError", "Reference", "SchemaError", "Section", "SurfaceMesh",

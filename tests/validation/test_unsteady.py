@@ -147,6 +147,11 @@ def test_bad_input_is_refused_naming_the_field():
             tl.time_march(wing, flight, fc, **kwargs)
     with pytest.raises(tl.InputError, match="motion"):
         tl.time_march(wing, "pitch", fc, 3)
+    for kwargs, field in ((dict(motion="pitch", steps=3), "motion"),
+                          (dict(motion=flight, steps=0), "steps"),
+                          (dict(motion=flight, steps=3, dt=0.0), "dt")):
+        with pytest.raises(tl.InputError, match=field):
+            tl.panel_time_march(wing, condition=fc, **kwargs)
     with pytest.raises(tl.InputError, match="kind"):
         tl.Oscillation(fc, wing.reference, "heave", 0.01, 0.5)
     with pytest.raises(tl.InputError, match="reduced_frequency"):
@@ -445,3 +450,35 @@ def test_the_panel_methods_five_oscillations_at_low_frequency_give_its_steady_de
         for name in names:
             assert notes[variable][name] == pytest.approx(steady[f"{name}_{variable}"],
                                                           rel=2e-3, abs=1e-3), (name, variable)
+
+
+def test_the_panel_methods_impulsive_start_ends_at_its_steady_solve(ice):
+    # the panel method marched from rest (ICE 101, 800 panels, alpha 4 deg, V dt = c / 16):
+    # the start's added-mass impulse, then after 10 chords the steady solver's CL but for the
+    # starting vortex 10 chords behind (measured 0.13157 against 0.13166)
+    fc = tl.FlightCondition(speed=SPEED, alpha=math.radians(4.0), altitude=0.0)
+    run = tl.panel_time_march(ice, tl.SteadyFlight(fc, ice.reference), fc, 160, panels=800)
+    steady = tl.solve(ice, fc, "panel", panels=800)
+    assert run["CL"][-1] == pytest.approx(steady.CL, rel=0.002)
+    assert run["CL"][0] > 5 * steady.CL and run["CL"][16] < run["CL"][-1]
+    assert run.circulation.shape == (160, run.settings["wake_panels"])
+
+
+def test_the_panel_methods_time_marching_converges_to_its_frequency_solve(ice):
+    # the ICE 101 (400 panels) pitching 0.5 deg at k = 0.5, alpha 4 deg: the first harmonics of
+    # CL and Cm over the third period of time marching approach the frequency-domain solve's as
+    # the step shrinks, measured (800 panels) 1.0 / 0.40 / 0.14 % for CL and 2.5 / 1.0 / 0.36 %
+    # for Cm at 16, 32 and 64 steps a chord; the frequency solve 0.26 s against 5.4 s at 32
+    fc = tl.FlightCondition(speed=SPEED, alpha=math.radians(4.0), altitude=0.0)
+    motion = tl.Oscillation(fc, ice.reference, "pitch", math.radians(0.5), 0.5)
+    panel = tl.get_fidelity("panel")
+    harmonic = panel.harmonic_responses(ice, [motion], fc, panel.setup(ice, None,
+                                                                        panels=400))[0]
+    per_period = int(round(2 * math.pi / motion.omega * 64 * SPEED / ice.reference.chord))
+    dt = 2 * math.pi / motion.omega / per_period
+    run = tl.panel_time_march(ice, motion, fc, 3 * per_period, dt=dt, panels=400)
+    for name in ("CL", "Cm"):
+        marched, change = tl.first_harmonic(run.time, run[name], motion.omega)
+        assert abs(harmonic[name] - marched) < 0.005 * abs(marched), name
+        assert abs(math.degrees(np.angle(harmonic[name] / marched))) < 0.2, name
+        assert change < 0.005

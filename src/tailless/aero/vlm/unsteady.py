@@ -62,7 +62,6 @@ from __future__ import annotations
 import dataclasses
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -75,6 +74,7 @@ from ...geometry.mesh import SurfaceMesh
 from ...geometry.meshing import vortex_lattice
 from .. import kernels
 from ..coefficients import HARMONIC, coefficients, harmonic_coefficients
+from ..history import UnsteadyHistory
 from ..motion import Motion, Oscillation, SteadyFlight, freestream_geometry, one_frequency
 from ..potential.compressibility import beta as pg_beta
 from ..potential.compressibility import stretch
@@ -96,24 +96,6 @@ LUMPING = 0.1          # the frequency-domain wake's lumped lines: a group's len
 BANK_BYTES = 2**32     # the most memory [bytes] the wake lines' stored influence may take
 STORE_EVERY = 50       # steps between a run's stored states and snapshots (time_march's folder)
 HISTORY = HARMONIC     # the coefficients a run reports at each step
-
-
-@dataclass(frozen=True)
-class UnsteadyHistory:
-    """What a run gives at each step: ``time`` (T,) [s] and ``coefficients`` {name: (T,)} (body
-    and, about the mean condition's flow angles, wind axes: CL, CD_nearfield (the loads' drag)),
-    ``circulation`` (T, S) [m^2/s] of the trailing-edge strips, the run's settings, and
-    ``wake_speed`` (T,) [m/s], the largest velocity the body and the wake induce at a free
-    wake's node (zero for a prescribed wake)."""
-
-    time: np.ndarray
-    coefficients: dict
-    circulation: np.ndarray
-    settings: dict = field(default_factory=dict)
-    wake_speed: np.ndarray = field(default_factory=lambda: np.zeros(0))
-
-    def __getitem__(self, name: str) -> np.ndarray:
-        return self.coefficients[name]
 
 
 class _Wake:
