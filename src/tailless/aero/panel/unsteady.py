@@ -18,7 +18,6 @@ quasi-steady (Goethert's rule at the mean Mach number). The frequency-domain sol
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
 
 import numpy as np
@@ -28,14 +27,13 @@ from ...errors import InputError
 from ...geometry.aircraft import Aircraft
 from .. import kernels
 from ..coefficients import HARMONIC, coefficients
-from ..history import UnsteadyHistory
+from ..history import UnsteadyHistory, check_run, time_step
 from ..motion import Motion
 from ..potential.compressibility import stretch
 from .body import PanelBody
 from .options import PanelOptions
 from .wake import Wake, prescribed_wake
 
-STEPS_PER_CHORD = 16      # default time step: the flight of 1/16 reference chord
 SHED = 0.5                # row 0's length, in a step's flight (rows r >= 1 a step long behind
                           # it): the vorticity shed in a step then lies at its mean place
 BANK_BYTES = 2**32        # the most memory [bytes] the rows' kept influence may take
@@ -53,18 +51,12 @@ def time_march(aircraft: Aircraft, motion: Motion, condition: FlightCondition, s
     ``progress(done, total, step)`` is called every 10 steps. The history's ``circulation``
     holds the wake's jumps (T, W) [m^2/s]."""
     from ..registry import get_fidelity
-    if not isinstance(motion, Motion):
-        raise InputError("motion", type(motion).__name__, "a tailless Motion (SteadyFlight, "
-                         "Oscillation)")
-    if isinstance(steps, bool) or not isinstance(steps, int) or not 1 <= steps <= 100_000:
-        raise InputError("steps", steps, "a whole number from 1 to 100,000")
+    check_run(motion, steps)
     if aircraft.z_symmetry:
         raise InputError("z_symmetry", aircraft.z_symmetry, "0: the panel method's time "
                          "marching has no image plane yet")
+    dt = time_step(aircraft, condition, dt)
     ref = aircraft.reference
-    dt = ref.chord / (STEPS_PER_CHORD * condition.V) if dt is None else dt
-    if not (isinstance(dt, (int, float)) and math.isfinite(dt) and dt > 0):
-        raise InputError("dt", dt, "a time step > 0 [s]")
     panel = get_fidelity("panel")
     solver = panel.build_solver(aircraft, condition, panel.setup(aircraft, options, **settings))
     mesh, b = solver.mesh, solver.beta

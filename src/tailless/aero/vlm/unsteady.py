@@ -74,7 +74,7 @@ from ...geometry.mesh import SurfaceMesh
 from ...geometry.meshing import vortex_lattice
 from .. import kernels
 from ..coefficients import HARMONIC, coefficients, harmonic_coefficients
-from ..history import UnsteadyHistory
+from ..history import UnsteadyHistory, check_run, time_step
 from ..motion import Motion, Oscillation, SteadyFlight, freestream_geometry, one_frequency
 from ..potential.compressibility import beta as pg_beta
 from ..potential.compressibility import stretch
@@ -85,8 +85,6 @@ from .geometry import LatticeGeometry
 from .options import VortexLatticeOptions
 
 WAKES = ("freestream", "x", "free")     # "free": .free_wake, laid along the freestream
-STEPS_PER_CHORD = 16   # default time step: the flight of 1/16 reference chord (Katz & Plotkin's
-                       # V dt / c for their impulsive starts)
 SHED = 0.25            # the newest shed vorticity's distance behind the trailing edge, in a
                        # step's flight (older lines a step apart behind it; module docstring)
 WAVELENGTHS = 6.0      # the harmonic wake's length, in wavelengths of the shed vorticity
@@ -138,10 +136,7 @@ class RingLattice:
         if aircraft.z_symmetry:
             raise InputError("z_symmetry", aircraft.z_symmetry, "0: the unsteady lattice has "
                              "no image plane yet")
-        ref = aircraft.reference
-        dt = ref.chord / (STEPS_PER_CHORD * condition.V) if dt is None else dt
-        if not (isinstance(dt, (int, float)) and math.isfinite(dt) and dt > 0):
-            raise InputError("dt", dt, "a time step > 0 [s]")
+        dt = time_step(aircraft, condition, dt)
         from ..registry import get_fidelity
         opts = get_fidelity("vlm").options(options, **settings)
         n_chord, n_span = mesh_counts(aircraft, opts, per_strip=1)
@@ -286,12 +281,9 @@ def time_march(aircraft: Aircraft, motion: Motion, condition: FlightCondition, s
     (prescribed, rigid along that direction), or "free" (:mod:`.free_wake`, its segments'
     core radius ``core`` [m], its sums by the treecode with opening ratio ``theta``, None:
     direct sums)."""
-    if not isinstance(motion, Motion):
-        raise InputError("motion", type(motion).__name__, "a tailless Motion (SteadyFlight, "
-                         "Oscillation)")
-    for name, value in (("steps", steps), ("every", every)):
-        if isinstance(value, bool) or not isinstance(value, int) or not 1 <= value <= 100_000:
-            raise InputError(name, value, "a whole number from 1 to 100,000")
+    check_run(motion, steps)
+    if isinstance(every, bool) or not isinstance(every, int) or not 1 <= every <= 100_000:
+        raise InputError("every", every, "a whole number from 1 to 100,000")
     if core is not None and (wake != "free" or not (isinstance(core, (int, float))
                                                     and math.isfinite(core) and core > 0)):
         raise InputError("core", core, "a core radius > 0 [m] of a free wake (wake='free')")
