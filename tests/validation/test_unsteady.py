@@ -275,6 +275,19 @@ def test_the_far_wake_lumped_and_tapered(ice):
             assert abs(short[index][name] - long[index][name]) < 1e-5 * scale, name
 
 
+def stopped_and_resumed(march, folder, steps: int, stop: int, *args, **kwargs) -> tuple:
+    """(the whole run, the run stopped by Ctrl-C at step ``stop`` and then run again) of
+    ``march(*args, steps, ...)`` with the run's ``folder``."""
+    whole = march(*args, steps, **kwargs)
+
+    def ctrl_c(done, total, label):
+        if done == stop:
+            raise KeyboardInterrupt
+    with pytest.raises(KeyboardInterrupt):
+        march(*args, steps, folder=folder, progress=ctrl_c, **kwargs)
+    return whole, march(*args, steps, folder=folder, **kwargs)
+
+
 def test_a_stopped_run_resumes_from_its_folder(ice, tmp_path):
     # a run given a folder keeps its state every `every` steps (and at its end): stopped by
     # Ctrl-C at step 70, it goes on from step 50 and ends bit for bit as the uninterrupted run;
@@ -282,14 +295,8 @@ def test_a_stopped_run_resumes_from_its_folder(ice, tmp_path):
     # continued. Its snapshots (body and wake rings, their circulation) form a ParaView series
     fc = tl.FlightCondition(speed=SPEED, alpha=math.radians(4.0), altitude=0.0)
     motion = tl.Oscillation(fc, ice.reference, "pitch", math.radians(0.5), 0.5)
-    whole = tl.time_march(ice, motion, fc, 130, panels=400)
-
-    def ctrl_c(done, total, label):
-        if done == 70:
-            raise KeyboardInterrupt
-    with pytest.raises(KeyboardInterrupt):
-        tl.time_march(ice, motion, fc, 130, panels=400, folder=tmp_path, progress=ctrl_c)
-    again = tl.time_march(ice, motion, fc, 130, panels=400, folder=tmp_path)
+    whole, again = stopped_and_resumed(tl.time_march, tmp_path, 130, 70, ice, motion, fc,
+                                       panels=400)
     assert again.settings["resumed_at"] == 50 and whole.settings["resumed_at"] == 0
     assert np.array_equal(again["Cm"], whole["Cm"])
     assert np.array_equal(again.circulation, whole.circulation)
@@ -482,3 +489,23 @@ def test_the_panel_methods_time_marching_converges_to_its_frequency_solve(ice):
         assert abs(harmonic[name] - marched) < 0.005 * abs(marched), name
         assert abs(math.degrees(np.angle(harmonic[name] / marched))) < 0.2, name
         assert change < 0.005
+
+
+def test_a_stopped_panel_run_resumes_from_its_folder(ice, tmp_path):
+    # the panel method's run keeps its state and snapshots as the lattice's: stopped at step
+    # 70, it goes on from step 50 and ends bit for bit as the uninterrupted run; its snapshot
+    # holds the surface (Cp, doublet) and the wake's rows 0 .. n - 1, row 0 with this step's
+    # jump
+    fc = tl.FlightCondition(speed=SPEED, alpha=math.radians(4.0), altitude=0.0)
+    motion = tl.Oscillation(fc, ice.reference, "pitch", math.radians(0.5), 0.5)
+    whole, again = stopped_and_resumed(tl.panel_time_march, tmp_path, 120, 70, ice, motion, fc,
+                                       panels=400)
+    assert again.settings["resumed_at"] == 50 and np.array_equal(again["Cm"], whole["Cm"])
+    root = ET.parse(tmp_path / "snapshot_000120.vtp").getroot()
+    arrays = {a.get("Name"): a for a in root.iter("DataArray")}
+    doublet = np.array(arrays["doublet"].text.split(), dtype=float)
+    panels, rows = whole.settings["panels"], whole.circulation.shape[1]
+    assert len(doublet) == panels + 120 * rows
+    assert np.allclose(doublet[panels:panels + rows], whole.circulation[-1])
+    with pytest.raises(tl.InputError, match="folder"):
+        tl.panel_time_march(ice, motion, fc, 120, panels=800, folder=tmp_path)

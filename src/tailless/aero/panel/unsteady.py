@@ -7,18 +7,22 @@ behind it, carries this step's jump mu_upper - mu_lower (the Kutta condition, fo
 body's matrix, which is assembled with that short row and factorized once a run); row r the
 jump of r steps before (Katz & Plotkin, Low-Speed Aerodynamics, 2nd ed., sec. 13.12, their wake
 carried downstream a panel a step), so that the vorticity shed in a step, at the rows' edges,
-lies where its middle was shed. Each row's influence at the collocation points is computed once, when first
-needed, and kept while the rows fit in BANK_BYTES. Pressures by the unsteady Bernoulli
-equation in the body frame, Cp = (|W|^2 - |q|^2) / V^2 - 2 (d phi / dt) / V^2 (phi = mu /
-beta the perturbation potential on the surface, d/dt by the second-order backward difference,
-first order at the first step), the surface velocity q as the steady solver's; compressibility
-quasi-steady (Goethert's rule at the mean Mach number). The frequency-domain solve
+lies where its middle was shed. Each row's influence at the collocation points is computed
+once, when first needed, and kept while the rows fit in BANK_BYTES. A run given a folder keeps
+its state and ParaView snapshots there, to resume (:mod:`..run_folder`). Pressures by the
+unsteady Bernoulli equation in the body frame, Cp = (|W|^2 - |q|^2) / V^2 - 2 (d phi / dt) /
+V^2 (phi = mu / beta the perturbation potential on the surface, d/dt by the second-order
+backward difference, first order at the first step), the surface velocity q as the steady
+solver's; compressibility quasi-steady (Goethert's rule at the mean Mach number). The
+frequency-domain solve
 (:mod:`.harmonic`) gives its first harmonics at small amplitude in one solve.
 """
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable
+from pathlib import Path
 
 import numpy as np
 
@@ -26,14 +30,17 @@ from ...conditions import FlightCondition
 from ...errors import InputError
 from ...geometry.aircraft import Aircraft
 from .. import kernels
-from ..coefficients import HARMONIC, coefficients
-from ..history import UnsteadyHistory, check_run, time_step
+from ..coefficients import coefficients
+from ..history import RunState, UnsteadyHistory, check_run, time_step
 from ..motion import Motion
 from ..potential.compressibility import stretch
+from ..run_folder import RunFolder, run_key
+from ...geometry.mesh import SurfaceMesh
 from .body import PanelBody
 from .options import PanelOptions
 from .wake import Wake, prescribed_wake
 
+STORE_EVERY = 50          # steps between a run's stored states and snapshots (its folder)
 SHED = 0.5                # row 0's length, in a step's flight (rows r >= 1 a step long behind
                           # it): the vorticity shed in a step then lies at its mean place
 BANK_BYTES = 2**32        # the most memory [bytes] the rows' kept influence may take
@@ -42,63 +49,90 @@ BANK_BYTES = 2**32        # the most memory [bytes] the rows' kept influence may
 def time_march(aircraft: Aircraft, motion: Motion, condition: FlightCondition, steps: int,
                dt: float | None = None, options: PanelOptions | None = None, *,
                progress: Callable[[int, int, str], None] | None = None,
+               folder: str | Path | None = None, every: int = STORE_EVERY,
                **settings) -> UnsteadyHistory:
     """March the panel method of ``aircraft`` (its mesh at the fidelity 'panel' options, as
     :func:`tailless.solve` takes them) through ``steps`` steps of ``dt`` [s] (default: the
     flight of 1/16 reference chord) in ``motion`` (a :class:`~tailless.aero.motion.Motion`)
     from rest: an impulsive start into the motion at t = dt; ``condition`` the mean flight
     condition (speed, density, Mach number, the wake's direction and the wind axes of CL).
-    ``progress(done, total, step)`` is called every 10 steps. The history's ``circulation``
-    holds the wake's jumps (T, W) [m^2/s]."""
+    ``progress(done, total, step)`` is called every 10 steps. ``folder``: where the run keeps
+    its state and its snapshots (the surface with Cp and mu, the wake's rows with their
+    strengths) every ``every`` steps and at the end, a killed or shorter run of the same
+    settings and motion going on from its last stored step (:mod:`..run_folder`). The
+    history's ``circulation`` holds the wake's jumps (T, W) [m^2/s]."""
     from ..registry import get_fidelity
     check_run(motion, steps)
+    if isinstance(every, bool) or not isinstance(every, int) or not 1 <= every <= 100_000:
+        raise InputError("every", every, "a whole number from 1 to 100,000")
     if aircraft.z_symmetry:
         raise InputError("z_symmetry", aircraft.z_symmetry, "0: the panel method's time "
                          "marching has no image plane yet")
     dt = time_step(aircraft, condition, dt)
     ref = aircraft.reference
     panel = get_fidelity("panel")
-    solver = panel.build_solver(aircraft, condition, panel.setup(aircraft, options, **settings))
+    prepared = panel.setup(aircraft, options, **settings)
+    solver = panel.build_solver(aircraft, condition, prepared)
     mesh, b = solver.mesh, solver.beta
     step = condition.V * dt
+    lateral = np.array([1.0, b, b])
+    run = _Run(motion, steps, mesh, dt, len(solver.wake))
+    store = None if folder is None else RunFolder(folder)
+    key = run_key(aircraft=aircraft.to_file_dict(), condition=condition.to_file_dict(),
+                  options=dataclasses.asdict(prepared), dt=dt, method="panel")
+    start = 0 if store is None else run.resume(store.load(key), store.path)
+    settings_out = {"panels": mesh.n_panels, "wake_panels": len(solver.wake), "dt": dt,
+                    "mach": condition.M, "steps": steps, "resumed_at": start}
+    if start >= steps:
+        return run.history(settings_out, b)
     body = PanelBody(aircraft, mesh, condition.M, prescribed_wake(mesh, SHED * step,
                                                                   solver.wake.direction))
     rows = _Rows(mesh, solver.wake.direction, step, body.centroids_s, b, steps)
-    lateral = np.array([1.0, b, b])
-    jumps = np.zeros((steps + 1, len(rows.wake)))
-    before = np.zeros((2, mesh.n_panels))
-    values = np.zeros((len(HARMONIC), steps))
     up, low = rows.wake.upper, rows.wake.lower
-    for n in range(1, steps + 1):
+    for n in range(start + 1, steps + 1):
         t = n * dt
-        wind_s = motion.relative_wind(mesh.centroids, t) * lateral
+        wind_s = run.winds(n)[0] * lateral
         sigma = -np.einsum("ij,ij->i", wind_s, body.normals_s)
-        rhs = -body.source.matvec(sigma) - rows.potential(jumps, n)
+        rhs = -body.source.matvec(sigma) - rows.potential(run.shed, n)
         mu = body.system.solve(rhs[None], direct=True)[0][0]
-        jumps[n] = mu[up] - mu[low]
+        run.shed[n] = mu[up] - mu[low]
+        before = run.before
         rate = ((mu - before[0]) if n == 1 else
                 (1.5 * mu - 2.0 * before[0] + 0.5 * before[1])) / dt
-        before = np.stack([mu, before[0]])
+        run.before = np.stack([mu, before[0]])
         cp, _ = solver._surface_flow(mu, wind_s, condition)
         cp = cp - 2.0 * (rate / b) / condition.V**2
         force = -(condition.dynamic_pressure * cp)[:, None] * mesh.vector_areas
         moment = np.cross(mesh.centroids - np.asarray(ref.point), force)
-        c = coefficients(force.sum(0), moment.sum(0), condition, ref, cdi=0.0)
-        values[:, n - 1] = [getattr(c, k) for k in HARMONIC]
+        run.record(n, coefficients(force.sum(0), moment.sum(0), condition, ref, cdi=0.0))
+        if store is not None and (n % every == 0 or n == steps):
+            store.save(key, **run.state(n))
+            store.snapshot(n, t, *rows.snapshot(mesh, cp, mu / b, run.shed, n))
         if progress and (n % 10 == 0 or n == steps):
             progress(n, steps, f"t = {t:.4g} s")
-    settings_out = {"panels": mesh.n_panels, "wake_panels": len(rows.wake), "dt": dt,
-                    "mach": condition.M, "steps": steps}
-    return UnsteadyHistory(np.arange(1, steps + 1) * dt,
-                           {k: values[i] for i, k in enumerate(HARMONIC)}, jumps[1:] / b,
-                           settings_out)
+    return run.history(settings_out, b)
+
+
+class _Run(RunState):
+    """The panel method's run state (:class:`~..history.RunState`): the wake's jumps as the
+    shed strengths, mu one and two steps back."""
+
+    def __init__(self, motion, steps: int, mesh, dt: float, edges: int):
+        super().__init__(motion, steps, edges, mesh.n_panels, dt)
+        self.mesh = mesh
+
+    def winds(self, n: int) -> tuple[np.ndarray]:
+        """The relative wind at step ``n`` at the panels' centroids."""
+        wind = self.motion.relative_wind(self.mesh.centroids, n * self.dt)
+        self.digest(n, wind)
+        return (wind,)
 
 
 class _Rows:
-    """The wake's rows behind row 0, row r from r - 1 + SHED to r + SHED steps' flight
-    ``step`` [m] behind the trailing edge along ``direction``, and their doublet potential at the stretched
-    collocation points per unit strength, computed when first needed and kept while it fits
-    in BANK_BYTES."""
+    """The wake's rows: row 0 from the trailing edge to SHED steps' flight ``step`` [m] behind
+    it along ``direction``, row r from r - 1 + SHED to r + SHED; and their doublet potential at
+    the stretched collocation points per unit strength, computed when first needed and kept
+    while it fits in BANK_BYTES."""
 
     def __init__(self, mesh, direction, step: float, centroids_s, beta: float, steps: int):
         self.wake = Wake.behind(mesh, direction)
@@ -118,6 +152,19 @@ class _Rows:
         if self.kept is not None:
             self.kept[r] = out
         return out
+
+    def snapshot(self, mesh, cp, mu, jumps: np.ndarray, n: int) -> tuple:
+        """(mesh, cell data) of the surface (its Cp and physical doublet ``mu``) and the wake
+        rows 0 .. n - 1 at step ``n`` (row r with the jump of step n - r, over beta: the
+        strengths of ``jumps``, stretched), component 0 the body, 1 the wake."""
+        corners = np.concatenate([mesh.corners, self.wake.corners(slice(0, n))])
+        panels = np.arange(4 * len(corners)).reshape(-1, 4)
+        panels[:mesh.n_panels][mesh.is_triangle, 3] = -1
+        wake = jumps[n - np.arange(n)].ravel() / self.beta
+        out = SurfaceMesh(corners.reshape(-1, 3), panels,
+                          np.r_[np.zeros(mesh.n_panels, dtype=int), np.ones(len(wake), dtype=int)],
+                          ("body", "wake"))
+        return out, {"doublet": np.r_[mu, wake], "Cp": np.r_[cp, np.zeros(len(wake))]}
 
     def potential(self, jumps: np.ndarray, n: int) -> np.ndarray:
         """(N,) the potential of rows 1 .. n - 1 at step n, row r with the jump of step n - r

@@ -74,12 +74,12 @@ from ...geometry.mesh import SurfaceMesh
 from ...geometry.meshing import vortex_lattice
 from .. import kernels
 from ..coefficients import HARMONIC, coefficients, harmonic_coefficients
-from ..history import UnsteadyHistory, check_run, time_step
+from ..history import RunState, UnsteadyHistory, check_run, time_step
 from ..motion import Motion, Oscillation, SteadyFlight, freestream_geometry, one_frequency
 from ..potential.compressibility import beta as pg_beta
 from ..potential.compressibility import stretch
 from ..potential.options import mesh_counts
-from ..run_folder import RunFolder, run_key, step_digest
+from ..run_folder import RunFolder, run_key
 from .free_wake import THETA, FreeWake
 from .geometry import LatticeGeometry
 from .options import VortexLatticeOptions
@@ -321,7 +321,7 @@ def time_march(aircraft: Aircraft, motion: Motion, condition: FlightCondition, s
                 (1.5 * ring - 2.0 * before[0] + 0.5 * before[1])) / dt
         march.before = np.stack([ring, before[0]])
         c = coefficients(*body.loads(strength, v_mid, wind, rate), condition, ref, cdi=0.0)
-        march.record(n, t, c)
+        march.record(n, c)
         lines = None
         if free is not None:
             lines = free.snapshot_lines()
@@ -335,66 +335,30 @@ def time_march(aircraft: Aircraft, motion: Motion, condition: FlightCondition, s
     return march.history({**body.settings, "steps": steps, "resumed_at": start})
 
 
-class _March:
-    """A run's state between steps: the trailing-edge circulation shed after each step
-    ``shed`` (steps + 1, S), the rings' circulations one and two steps back ``before`` (2, P),
-    the coefficients and times so far, each step's digest of the winds it was given, and a
-    free wake's lines (held by ``free``) and largest induced speed a step ``wake_speed``."""
+class _March(RunState):
+    """The lattice's run state (:class:`~..history.RunState`), with a free wake's lines
+    (held by ``free``)."""
 
     def __init__(self, body: RingLattice, motion: Motion, steps: int, free: FreeWake | None):
-        self.body, self.motion, self.free = body, motion, free
-        self.wake_speed = np.zeros(steps)
-        self.shed = np.zeros((steps + 1, body.n_strips))
-        self.before = np.zeros((2, body.geometry.n))
-        self.values = np.zeros((len(HISTORY), steps))
-        self.digests = np.zeros((steps, 16), dtype=np.uint8)
-        self.done = 0
+        super().__init__(motion, steps, body.n_strips, body.geometry.n, body.dt)
+        self.body, self.free = body, free
 
     def winds(self, n: int) -> tuple[np.ndarray, np.ndarray]:
         """The relative wind at step ``n`` at the force points and at the control points."""
-        t, g = n * self.body.dt, self.body.geometry
+        t, g = n * self.dt, self.body.geometry
         wind, wind_cp = (self.motion.relative_wind(g.force_points, t),
                          self.motion.relative_wind(g.control, t))
-        self.digests[n - 1] = np.frombuffer(step_digest(wind, wind_cp), dtype=np.uint8)
+        self.digest(n, wind, wind_cp)
         return wind, wind_cp
 
-    def record(self, n: int, t: float, c) -> None:
-        self.values[:, n - 1] = [getattr(c, k) for k in HISTORY]
-        self.done = n
+    def extra(self) -> dict:
+        if self.free is None:
+            return {}
+        return {f"wake_{k}": lines for k, lines in enumerate(self.free.lines)}
 
-    def state(self, n: int) -> dict:
-        out = {"step": np.array(n), "shed": self.shed[:n + 1], "before": self.before,
-               "values": self.values[:, :n], "digests": self.digests[:n],
-               "wake_speed": self.wake_speed[:n]}
-        if self.free is not None:
-            out.update({f"wake_{k}": lines for k, lines in enumerate(self.free.lines)})
-        return out
-
-    def resume(self, state: dict | None, where) -> int:
-        """Take a stored ``state`` (None: none) after checking that this motion gives the
-        winds it was given; the step to go on from."""
-        if state is None:
-            return 0
-        n = min(int(state["step"]), self.values.shape[1])
-        for k in range(1, n + 1):
-            self.winds(k)
-        if not np.array_equal(self.digests[:n], state["digests"][:n]):
-            raise InputError("motion", type(self.motion).__name__, f"the motion of the run "
-                             f"stored in {where}, or a new folder")
-        self.shed[:n + 1] = state["shed"][:n + 1]
-        self.values[:, :n] = state["values"][:, :n]
-        self.wake_speed[:n] = state["wake_speed"][:n]
-        self.before = state["before"]
+    def take(self, state: dict) -> None:
         if self.free is not None:
             self.free.lines = [state[f"wake_{k}"] for k in range(len(self.free.lines))]
-        self.done = n
-        return n
-
-    def history(self, settings: dict) -> UnsteadyHistory:
-        n = self.done
-        return UnsteadyHistory(np.arange(1, n + 1) * self.body.dt,
-                               {k: self.values[i, :n].copy() for i, k in enumerate(HISTORY)},
-                               self.shed[1:n + 1].copy(), settings, self.wake_speed[:n].copy())
 
 
 def _wake_strengths(shed: np.ndarray, n: int) -> np.ndarray | None:
