@@ -10,9 +10,11 @@ harmonic wake folded into the columns of the panels above and below each trailin
 behind the edge the wake carries the edge's jump mu_upper - mu_lower shed x / V earlier,
 times e^(-i omega x / V). Its panels are laid in rows of growing length (FIRST of the
 reference chord behind the edge, each row at most LUMPING of its distance from the edge and an
-eighth of the wavelength 2 pi V / omega, out to WAVELENGTHS of it and at least 20 chords), a row
-the mean of e^(-i omega x / V) over it, tapered to zero over the last wavelength as the
-lattice's (:mod:`..vlm.unsteady`). C + C_w differs from the steady system C + C_kutta only in
+eighth of the wavelength 2 pi V / omega, out to WAVELENGTHS of it and at least 20 chords): the
+first row carries the edge's jump itself, so that no vortex is left on the trailing edge (a
+first row at its mean strength, c / 32 long, left one there: Theodorsen's lift 13 % off at 48
+panels a chord), every other row the mean of e^(-i omega x / V) over it, tapered to zero over
+the last wavelength as the lattice's (:mod:`..vlm.unsteady`). C + C_w differs from the steady system C + C_kutta only in
 those columns, a change of rank W (the trailing-edge panels), so the steady factorization
 serves it through the Woodbury identity: 2 W real solves and one W x W complex one.
 
@@ -48,7 +50,8 @@ WAVELENGTHS = 6.0      # the harmonic wake's length, in wavelengths (at least 20
 def harmonic_rows(chord: float, speed: float, omega: float, wavelengths: float = WAVELENGTHS
                   ) -> tuple[np.ndarray, np.ndarray]:
     """(edges (G + 1,) [m] of the wake's rows behind the trailing edge, their strengths (G,)
-    complex per unit jump at the edge): module docstring."""
+    complex per unit jump at the edge; ``chord`` [m], ``speed`` [m/s], ``omega`` [rad/s]):
+    module docstring."""
     wavelength = 2 * math.pi * speed / omega
     length = max(wavelengths * wavelength, 20.0 * chord)
     edges = [0.0]
