@@ -150,6 +150,24 @@ def horseshoe_velocity_pairs(points, rows, is_te, after, order, at_a, at_b, d, c
     return even, odd
 
 
+@njit(inline="always", **_OPTS)
+def core_segment(p, a, b, j, gamma, core):
+    """Velocity at point p (3,) of regularized vortex segment j, a[j] -> b[j], circulation
+    gamma[j], core radius core[j] [m] (:mod:`.reference`); zero on its line."""
+    r1x, r1y, r1z = p[0] - a[j, 0], p[1] - a[j, 1], p[2] - a[j, 2]
+    r2x, r2y, r2z = p[0] - b[j, 0], p[1] - b[j, 1], p[2] - b[j, 2]
+    n1 = math.sqrt(r1x * r1x + r1y * r1y + r1z * r1z)
+    n2 = math.sqrt(r2x * r2x + r2y * r2y + r2z * r2z)
+    r0x, r0y, r0z = r1x - r2x, r1y - r2y, r1z - r2z
+    den = (n1 * n2 * (n1 * n2 + r1x * r2x + r1y * r2y + r1z * r2z)
+           + core[j] * core[j] * (r0x * r0x + r0y * r0y + r0z * r0z))
+    if den <= 0.0:
+        return 0.0, 0.0, 0.0
+    k = gamma[j] * (n1 + n2) / (FOUR_PI * den)
+    return (r1y * r2z - r1z * r2y) * k, (r1z * r2x - r1x * r2z) * k, \
+        (r1x * r2y - r1y * r2x) * k
+
+
 @njit(parallel=True, **_OPTS)
 def core_segments_velocity(points, a, b, gamma, core):
     """(M, 3): velocity at points of regularized vortex segments a -> b (N, 3) with
@@ -157,22 +175,12 @@ def core_segments_velocity(points, a, b, gamma, core):
     m, n = points.shape[0], a.shape[0]
     out = np.zeros((m, 3))
     for i in prange(m):
-        px, py, pz = points[i, 0], points[i, 1], points[i, 2]
         su = sv = sw = 0.0
         for j in range(n):
-            r1x, r1y, r1z = px - a[j, 0], py - a[j, 1], pz - a[j, 2]
-            r2x, r2y, r2z = px - b[j, 0], py - b[j, 1], pz - b[j, 2]
-            n1 = math.sqrt(r1x * r1x + r1y * r1y + r1z * r1z)
-            n2 = math.sqrt(r2x * r2x + r2y * r2y + r2z * r2z)
-            r0x, r0y, r0z = r1x - r2x, r1y - r2y, r1z - r2z
-            den = (n1 * n2 * (n1 * n2 + r1x * r2x + r1y * r2y + r1z * r2z)
-                   + core[j] * core[j] * (r0x * r0x + r0y * r0y + r0z * r0z))
-            if den <= 0.0:
-                continue
-            k = gamma[j] * (n1 + n2) / (FOUR_PI * den)
-            su += (r1y * r2z - r1z * r2y) * k
-            sv += (r1z * r2x - r1x * r2z) * k
-            sw += (r1x * r2y - r1y * r2x) * k
+            u, v, w = core_segment(points[i], a, b, j, gamma, core)
+            su += u
+            sv += v
+            sw += w
         out[i, 0], out[i, 1], out[i, 2] = su, sv, sw
     return out
 

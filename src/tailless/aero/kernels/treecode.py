@@ -22,6 +22,8 @@ import math
 import numpy as np
 from numba import njit, prange
 
+from .compiled import core_segment
+
 FOUR_PI = 4.0 * math.pi
 LEAF = 16        # most segments in a leaf cell
 _OPTS = dict(cache=True, fastmath=False, nogil=True)
@@ -127,20 +129,10 @@ def velocity(points, a, b, gamma, core, tree, theta):
                 sw += k3 * (mo[0] * ry - mo[1] * rx - mo[5]) + k5 * (dx * ry - dy * rx)
             elif left[cell] < 0:
                 for j in range(first[cell], last[cell]):
-                    s = order[j]
-                    r1x, r1y, r1z = p[0] - a[s, 0], p[1] - a[s, 1], p[2] - a[s, 2]
-                    r2x, r2y, r2z = p[0] - b[s, 0], p[1] - b[s, 1], p[2] - b[s, 2]
-                    n1 = math.sqrt(r1x * r1x + r1y * r1y + r1z * r1z)
-                    n2 = math.sqrt(r2x * r2x + r2y * r2y + r2z * r2z)
-                    r0x, r0y, r0z = r1x - r2x, r1y - r2y, r1z - r2z
-                    den = (n1 * n2 * (n1 * n2 + r1x * r2x + r1y * r2y + r1z * r2z)
-                           + core[s] * core[s] * (r0x * r0x + r0y * r0y + r0z * r0z))
-                    if den <= 0.0:
-                        continue
-                    k = gamma[s] * (n1 + n2) / (FOUR_PI * den)
-                    su += (r1y * r2z - r1z * r2y) * k
-                    sv += (r1z * r2x - r1x * r2z) * k
-                    sw += (r1x * r2y - r1y * r2x) * k
+                    u, v, w = core_segment(p, a, b, order[j], gamma, core)
+                    su += u
+                    sv += v
+                    sw += w
             else:
                 top += 1
                 stack[top] = left[cell]
