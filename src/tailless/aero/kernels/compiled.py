@@ -151,11 +151,11 @@ def horseshoe_velocity_pairs(points, rows, is_te, after, order, at_a, at_b, d, c
 
 
 @njit(inline="always", **_OPTS)
-def core_segment(p, a, b, j, gamma, core):
-    """Velocity at point p (3,) of regularized vortex segment j, a[j] -> b[j], circulation
-    gamma[j], core radius core[j] [m] (:mod:`.reference`); zero on its line."""
-    r1x, r1y, r1z = p[0] - a[j, 0], p[1] - a[j, 1], p[2] - a[j, 2]
-    r2x, r2y, r2z = p[0] - b[j, 0], p[1] - b[j, 1], p[2] - b[j, 2]
+def core_segment(px, py, pz, a, b, j, gamma, core):
+    """Velocity at the point (px, py, pz) of regularized vortex segment j, a[j] -> b[j],
+    circulation gamma[j], core radius core[j] [m] (:mod:`.reference`); zero on its line."""
+    r1x, r1y, r1z = px - a[j, 0], py - a[j, 1], pz - a[j, 2]
+    r2x, r2y, r2z = px - b[j, 0], py - b[j, 1], pz - b[j, 2]
     n1 = math.sqrt(r1x * r1x + r1y * r1y + r1z * r1z)
     n2 = math.sqrt(r2x * r2x + r2y * r2y + r2z * r2z)
     r0x, r0y, r0z = r1x - r2x, r1y - r2y, r1z - r2z
@@ -175,9 +175,10 @@ def core_segments_velocity(points, a, b, gamma, core):
     m, n = points.shape[0], a.shape[0]
     out = np.zeros((m, 3))
     for i in prange(m):
+        px, py, pz = points[i, 0], points[i, 1], points[i, 2]
         su = sv = sw = 0.0
         for j in range(n):
-            u, v, w = core_segment(points[i], a, b, j, gamma, core)
+            u, v, w = core_segment(px, py, pz, a, b, j, gamma, core)
             su += u
             sv += v
             sw += w

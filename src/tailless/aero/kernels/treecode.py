@@ -129,7 +129,7 @@ def velocity(points, a, b, gamma, core, tree, theta):
                 sw += k3 * (mo[0] * ry - mo[1] * rx - mo[5]) + k5 * (dx * ry - dy * rx)
             elif left[cell] < 0:
                 for j in range(first[cell], last[cell]):
-                    u, v, w = core_segment(p, a, b, order[j], gamma, core)
+                    u, v, w = core_segment(p[0], p[1], p[2], a, b, order[j], gamma, core)
                     su += u
                     sv += v
                     sw += w
