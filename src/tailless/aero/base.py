@@ -194,11 +194,12 @@ class Fidelity(ABC):
         (``capabilities.shared_factorization``; otherwise ignored)."""
 
     def harmonic_responses(self, aircraft: Aircraft, motions, condition: FlightCondition,
-                           options: SolverOptions) -> list[dict]:
+                           options: SolverOptions, solver: Solver | None = None) -> list[dict]:
         """The first harmonics {coefficient: complex amplitude} of the coefficients in each
         small harmonic motion of ``motions`` (:class:`~tailless.aero.motion.Oscillation` s of
         one frequency) about ``condition``, with prepared ``options``
-        (``capabilities.unsteady``; refused otherwise)."""
+        (``capabilities.unsteady``; refused otherwise); ``solver``: this fidelity's steady
+        solver already built for ``condition``, which it may reuse."""
         raise InputError("fidelity", self.name, "a fidelity with unsteady solutions "
                          "(capabilities.unsteady: vlm, panel)")
 

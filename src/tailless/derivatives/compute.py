@@ -175,7 +175,8 @@ def derivatives(aircraft: Aircraft, condition: FlightCondition, fidelity: str | 
     if dynamic is not None:
         tick("dynamic derivatives")
         table["alphadot"], table["betadot"], dynamic_notes = dynamic_derivatives(
-            lambda motions: fid.harmonic_responses(aircraft, motions, condition, prepared),
+            lambda motions: fid.harmonic_responses(aircraft, motions, condition, prepared,
+                                                   solver),
             aircraft, condition, dynamic)
     for var in table:
         table[var] = {k: table[var][k] for k in COEFFICIENTS}

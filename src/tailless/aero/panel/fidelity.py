@@ -74,11 +74,14 @@ class PanelMethod(Fidelity):
 
 
     def harmonic_responses(self, aircraft: Aircraft, motions, condition: FlightCondition,
-                           options: PanelOptions) -> list[dict]:
-        """The frequency-domain solve of :mod:`.harmonic` on the condition's steady solver."""
+                           options: PanelOptions, solver: PanelSolver | None = None
+                           ) -> list[dict]:
+        """The frequency-domain solve of :mod:`.harmonic` on the condition's steady solver
+        (``solver``, or one built)."""
         from .harmonic import harmonic_responses
-        return harmonic_responses(aircraft, motions, condition,
-                                  self.build_solver(aircraft, condition, options))
+        if solver is None:
+            solver = self.build_solver(aircraft, condition, options)
+        return harmonic_responses(aircraft, motions, condition, solver)
 
 
 def default_wake(aircraft: Aircraft, wake: str | None) -> str:

@@ -49,8 +49,9 @@ class VortexLattice(Fidelity):
         return solver
 
     def harmonic_responses(self, aircraft: Aircraft, motions, condition: FlightCondition,
-                           options: VortexLatticeOptions) -> list[dict]:
-        """The frequency-domain solve of :mod:`.unsteady` (its default wake and spacing)."""
+                           options: VortexLatticeOptions, solver=None) -> list[dict]:
+        """The frequency-domain solve of :mod:`.unsteady` (its default wake and spacing; its
+        ring lattice is its own, so a steady ``solver`` is not used)."""
         from .unsteady import harmonic_responses
         return harmonic_responses(aircraft, motions, condition, options=options)
 
