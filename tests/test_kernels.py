@@ -37,6 +37,20 @@ def test_panel_influence_agrees(mesh):
     assert rel(d0, d1) < 1e-12 and rel(s0, s1) < 1e-12
 
 
+def test_doublet_potential_agrees(mesh):
+    # the free wake's doublet sums (quadrilaterals): compiled against the reference, and the
+    # doublet part of panel_influence summed with the same strengths
+    quads = mesh.corners[~mesh.is_triangle]
+    rng = np.random.default_rng(4)
+    pts = np.vstack([quads.mean(1) + 0.01 * rng.normal(size=(len(quads), 3)),
+                     rng.uniform([-5, -8, -3], [20, 8, 3], size=(100, 3))])
+    strength = rng.normal(size=len(quads))
+    slow, fast = both(kernels.doublet_potential, pts, quads, strength)
+    assert rel(slow, fast) < 1e-12
+    dub, _ = kernels.panel_influence(pts, quads, np.zeros(len(quads), dtype=bool))
+    assert rel(dub @ strength, fast) < 1e-12
+
+
 def test_horseshoe_kernels_agree(ice):
     # the ICE 101's lattice, bent by a 20-deg elevon (its legs follow the deflected rows)
     lattice = tl.vortex_lattice(ice, 6, 8, {"elevon_right": math.radians(20.0)})
@@ -128,6 +142,26 @@ def test_regularized_segments():
                                            np.array([[0, 1e3, 0.0]]), np.ones(1), rc)[0]
         assert np.linalg.norm(v) == pytest.approx(h / (2 * math.pi * (h**2 + 2 * rc**2)),
                                                   rel=1e-5, abs=1e-12)
+
+
+def test_regularized_point_sources():
+    # the panel method's free wake takes its source panels as point sources: compiled against
+    # the reference; q r / (4 pi |r|^3) without a core (Gauss: outflow q through a sphere);
+    # q rc / (4 pi (2 rc^2)^(3/2)) at the core radius rc
+    rng = np.random.default_rng(5)
+    points, centres, q = rng.normal(size=(30, 3)), rng.normal(size=(20, 3)), rng.normal(size=20)
+    with kernels.use_backend("numpy"):
+        slow = kernels.core_sources_velocity(points, centres, q, 0.1)
+    fast = kernels.core_sources_velocity(points, centres, q, 0.1)
+    assert np.abs(fast - slow).max() < 1e-12 * np.abs(slow).max()
+    far = kernels.core_sources_velocity(np.array([[0.0, 0.0, 3.0]]), np.zeros((1, 3)),
+                                        np.array([2.0]), 0.0)[0]
+    assert far == pytest.approx([0.0, 0.0, 2.0 / (4 * math.pi * 9.0)], rel=1e-12, abs=1e-15)
+    flux = 4 * math.pi * 3.0**2 * far[2]
+    assert flux == pytest.approx(2.0, rel=1e-12)
+    at_core = kernels.core_sources_velocity(np.array([[0.1, 0.0, 0.0]]), np.zeros((1, 3)),
+                                            np.ones(1), 0.1)[0, 0]
+    assert at_core == pytest.approx(0.1 / (4 * math.pi * 0.02**1.5), rel=1e-12)
 
 
 def test_treecode_against_direct_sums():

@@ -70,6 +70,16 @@ def core_segments_velocity(points, a, b, gamma, core, theta: float | None = None
                              float(theta))
 
 
+def core_sources_velocity(points, centres, outflow, core) -> np.ndarray:
+    """(M, 3) velocity at points (M, 3) of point sources at ``centres`` (N, 3) with outflows
+    (N,) [m^3/s], regularized by the core radius ``core`` [m] (one, or one a source:
+    :mod:`.reference`)."""
+    core = np.broadcast_to(np.asarray(core, dtype=float), (len(outflow),))
+    if _BACKEND["name"] == "numpy":
+        return reference.core_sources_velocity(points, centres, outflow, core)
+    return compiled.core_sources_velocity(_f(points), _f(centres), _f(outflow), _f(core))
+
+
 def horseshoe_normalwash_pairs(points, normals, legs, d, right, left):
     """(M, H) twice: the normalwash at points of the horseshoes ``right`` (H,) plus and minus
     that of their mirror images ``left`` (H,) (:mod:`tailless.aero.potential.symmetry`)."""
@@ -181,6 +191,17 @@ def panel_influence(points, corners, is_triangle, branch=None) -> tuple[np.ndarr
                                     proj, length, outward,
                                     *_branch(points, corners, is_triangle, branch, centroid,
                                              diam))
+
+
+def doublet_potential(points, corners, strength) -> np.ndarray:
+    """(M,) the potential at points (M, 3) of quadrilateral doublet panels (corners (N, 4, 3))
+    of strengths (N,): :func:`panel_influence`'s doublet part summed, without the sources."""
+    plain = np.zeros(len(corners), dtype=bool)
+    if _BACKEND["name"] == "numpy":
+        return reference.influence(_f(points), _f(corners), plain, FAR_FIELD)[0] @ strength
+    centroid, normal, area, diam = reference.panel_geometry(_f(corners), plain)
+    return compiled.doublet_potential(_f(points), _f(corners), _f(strength), _f(centroid),
+                                      _f(normal), _f(area), _f(FAR_FIELD * diam))
 
 
 def panel_influence_pairs(points, own, corners, is_triangle, right, left, branch=None):

@@ -187,6 +187,26 @@ def core_segments_velocity(points, a, b, gamma, core):
 
 
 @njit(parallel=True, **_OPTS)
+def core_sources_velocity(points, c, q, core):
+    """(M, 3): velocity at points of regularized point sources at c (N, 3) with outflows q
+    (N,), core radii ``core`` (N,) [m] (:mod:`.reference`)."""
+    m, n = points.shape[0], c.shape[0]
+    out = np.zeros((m, 3))
+    for i in prange(m):
+        px, py, pz = points[i, 0], points[i, 1], points[i, 2]
+        su = sv = sw = 0.0
+        for j in range(n):
+            rx, ry, rz = px - c[j, 0], py - c[j, 1], pz - c[j, 2]
+            r2 = rx * rx + ry * ry + rz * rz + core[j] * core[j]
+            k = q[j] / (FOUR_PI * r2 * math.sqrt(r2))
+            su += rx * k
+            sv += ry * k
+            sw += rz * k
+        out[i, 0], out[i, 1], out[i, 2] = su, sv, sw
+    return out
+
+
+@njit(parallel=True, **_OPTS)
 def horseshoe_velocity(points, rows, is_te, after, order, at_a, at_b, d, gamma, core):
     """(M, 3): velocity at points of horseshoes with circulations gamma (N,)."""
     m, n = points.shape[0], at_a.shape[0]
@@ -286,6 +306,33 @@ def panel_influence(points, corners, is_triangle, centroid, normal, area, proj, 
                                                      centroid, normal, area, proj, edge_length,
                                                      outward, far_field, rc, nc, rq, nq)
     return dub, src
+
+
+@njit(parallel=True, **_OPTS)
+def doublet_potential(points, corners, strength, centroid, normal, area, reach):
+    """(M,): the potential at points of quadrilateral doublet panels (N, 4, 3) of strengths
+    (N,), each a point doublet beyond its ``reach`` (N,) [m] (see reference.influence)."""
+    m, n = points.shape[0], corners.shape[0]
+    out = np.zeros(m)
+    for i in prange(m):
+        px, py, pz = points[i, 0], points[i, 1], points[i, 2]
+        rc, nc = np.empty((4, 3)), np.empty(4)
+        total = 0.0
+        for j in range(n):
+            rx, ry, rz = px - centroid[j, 0], py - centroid[j, 1], pz - centroid[j, 2]
+            d2 = rx * rx + ry * ry + rz * rz
+            if d2 > reach[j] * reach[j]:
+                z = rx * normal[j, 0] + ry * normal[j, 1] + rz * normal[j, 2]
+                total += strength[j] * area[j] * z / (FOUR_PI * d2 * math.sqrt(d2))
+                continue
+            for e in range(4):
+                ax, ay, az = corners[j, e, 0] - px, corners[j, e, 1] - py, corners[j, e, 2] - pz
+                rc[e, 0], rc[e, 1], rc[e, 2] = ax, ay, az
+                nc[e] = math.sqrt(ax * ax + ay * ay + az * az)
+            omega = _tri_solid_angle(rc, nc, 0, 1, 2) + _tri_solid_angle(rc, nc, 0, 2, 3)
+            total += strength[j] * omega / FOUR_PI
+        out[i] = total
+    return out
 
 
 @njit(parallel=True, **_OPTS)

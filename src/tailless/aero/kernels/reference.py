@@ -25,6 +25,8 @@ Formulas (unit strengths, point P, all lengths in m):
   (Hess & Smith 1967; Newman, J. Ship Res. 30, 1986), d_k the in-plane distance of P's projection
   to edge k (positive inside), z the height of P over the plane, Omega_p the signed solid angle of
   the projected panel.
+* Regularized point source of outflow q: v = q r / (4 pi (|r|^2 + rc^2)^(3/2)), r = P - C
+  (a source panel's far field, of outflow sigma A, smoothed within rc of its centre).
 * Far field (|P - centroid| > far x diameter): point source -A / (4 pi R), point doublet
   A n . (P - c) / (4 pi R^3).
 Points closer than ``core`` to a vortex line get no velocity from it.
@@ -68,6 +70,14 @@ def core_segments_velocity(p, a, b, gamma, core):
         k = (n1 + n2) / (FOUR_PI * (n1 * n2 * (n1 * n2 + dot) + (core**2 * l0)[None]))
     k = np.where(np.isfinite(k), k, 0.0)
     return np.einsum("mnk,mn,n->mk", np.cross(r1, r2), k, gamma)
+
+
+def core_sources_velocity(p, c, q, core):
+    """(M, 3) velocity at points p (M, 3) of point sources at c (N, 3) with outflows q (N,)
+    [m^3/s], regularized with the core radii ``core`` (N,) [m] (module docstring)."""
+    r = p[:, None, :] - c[None]
+    k = q[None] / (FOUR_PI * (np.einsum("mnk,mnk->mn", r, r) + (core**2)[None]) ** 1.5)
+    return np.einsum("mnk,mn->mk", r, k)
 
 
 def semi_infinite_velocity(p, a, d, core=1e-10):
