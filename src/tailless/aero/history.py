@@ -29,6 +29,17 @@ def check_run(motion, steps) -> None:
         raise InputError("steps", steps, "a whole number from 1 to 100,000")
 
 
+def check_free_wake(free: bool, core, theta) -> None:
+    """Refuse a ``core`` radius that is not > 0 [m] or given without a ``free`` wake, and an
+    opening ratio ``theta`` outside (0, 1) (None: direct sums)."""
+    if core is not None and (not free or isinstance(core, bool) or not (
+            isinstance(core, (int, float)) and math.isfinite(core) and core > 0)):
+        raise InputError("core", core, "a core radius > 0 [m] of a free wake (wake='free')")
+    if theta is not None and (isinstance(theta, bool) or not (
+            isinstance(theta, (int, float)) and 0 < theta < 1)):
+        raise InputError("theta", theta, "an opening ratio from 0 to 1, or None (direct sums)")
+
+
 def time_step(aircraft: Aircraft, condition: FlightCondition, dt) -> float:
     """``dt`` [s] checked (> 0), or by default the flight of 1/STEPS_PER_CHORD reference chord
     at ``condition``'s speed."""

@@ -74,7 +74,7 @@ from ...geometry.mesh import SurfaceMesh
 from ...geometry.meshing import vortex_lattice
 from .. import kernels
 from ..coefficients import HARMONIC, coefficients, harmonic_coefficients
-from ..history import RunState, UnsteadyHistory, check_run, time_step
+from ..history import RunState, UnsteadyHistory, check_free_wake, check_run, time_step
 from ..motion import Motion, Oscillation, SteadyFlight, freestream_geometry, one_frequency
 from ..potential.compressibility import beta as pg_beta
 from ..potential.compressibility import stretch
@@ -284,11 +284,7 @@ def time_march(aircraft: Aircraft, motion: Motion, condition: FlightCondition, s
     check_run(motion, steps)
     if isinstance(every, bool) or not isinstance(every, int) or not 1 <= every <= 100_000:
         raise InputError("every", every, "a whole number from 1 to 100,000")
-    if core is not None and (wake != "free" or not (isinstance(core, (int, float))
-                                                    and math.isfinite(core) and core > 0)):
-        raise InputError("core", core, "a core radius > 0 [m] of a free wake (wake='free')")
-    if theta is not None and not (isinstance(theta, (int, float)) and 0 < theta < 1):
-        raise InputError("theta", theta, "an opening ratio from 0 to 1, or None (direct sums)")
+    check_free_wake(wake == "free", core, theta)
     body = RingLattice(aircraft, condition, dt, wake, options, **settings)
     g, ref, dt = body.geometry, aircraft.reference, body.dt
     n_strips, sums, normal = body.n_strips, body.sums, body.normal
