@@ -1,4 +1,5 @@
-"""Benchmark: the unsteady vortex lattice (aero/vlm/unsteady.py).
+"""Benchmark: the unsteady vortex lattice (aero/vlm/unsteady.py) and panel method
+(aero/panel/unsteady.py).
 
 1. Time marching, seconds per step: the ICE 101 in harmonic pitch (1 deg, k = 0.1, M 0.3) at
    two lattice sizes, and the AR-1000 wing of Wagner's test (24 x 24 vortices).
@@ -15,6 +16,8 @@
 5. The free wake: the ICE 101 pitching (as 1.) for 200 steps at 368 vortices, its sums direct
    and by the treecode (their CL and Cm apart), and at 4,914 vortices by the treecode (issue
    17, point 6: 200 steps at about 5,000 elements with the free wake in <= 120 s).
+6. The panel method's free wake: the ICE 101 as 5. at about 5,000 panels, its prescribed and
+   free wakes (the same point 6 target), and an AR-4 start by the treecode and direct sums.
 
 Issue 17's anchors (their measurements on this machine; none of those codes is installed here
 to run beside ours): VortexJE about 10 s a step at 5,000 panels with its free wake, DUST 1.7 s
@@ -190,12 +193,46 @@ def panel_frequency():
               f"{time.perf_counter() - t0:7.2f} s  {marched:.6f}  ({100 * gap:.2f} % apart)")
 
 
+def panel_free_wake():
+    """The panel method's free wake (aero/panel/free_wake.py): the ICE 101 pitching (as 5.)
+    for 200 steps at about 5,000 panels beside its prescribed wake, and Katz & Plotkin's AR-4
+    start (NACA 0012, 626 panels, 160 steps) by the treecode against direct sums."""
+    ac = tl.ice101()
+    fc = tl.FlightCondition(mach=0.3, alpha=math.radians(3.76), altitude=0.0)
+    motion = tl.Oscillation(fc, ac.reference, "pitch", math.radians(1.0), 0.1)
+    print("\nICE 101 panel method, pitch k 0.1, 200 steps   panels  time s  CL[-1]     Cm[-1]")
+    for wake in ("prescribed", "free"):
+        t0 = time.perf_counter()
+        run = tl.panel_time_march(ac, motion, fc, 200, panels=5000, wake=wake)
+        print(f"  {wake:10s} wake                          {run.settings['panels']:6d} "
+              f"{time.perf_counter() - t0:7.1f}  {run['CL'][-1]:.5f}  {run['Cm'][-1]:+.6f}")
+    wing = tl.LiftingSurface(
+        name="wing", mirrored=True, n_chord=4, n_span=13, chord_spacing=0.0, span_spacing=0.0,
+        sections=tuple(tl.Section(leading_edge=(0, y, 0), chord=1.0,
+                                  airfoil=tl.Airfoil.naca4("0012")) for y in (0.0, 2.0)))
+    ac = tl.Aircraft(name="AR 4", surfaces=(wing,), reference=tl.Reference(
+        area=4.0, chord=1.0, span=4.0, point=(0.25, 0.0, 0.0)))
+    fc = tl.FlightCondition(speed=10.0, alpha=math.radians(5.0), altitude=0.0)
+    flight = tl.SteadyFlight(fc, ac.reference)
+    runs = {}
+    for theta in (None, 0.25):
+        t0 = time.perf_counter()
+        runs[theta] = tl.panel_time_march(ac, flight, fc, 160, panels=600, wake="free",
+                                          theta=theta)
+        print(f"  AR 4 start, {'direct sums' if theta is None else 'treecode':11s}     "
+              f"{runs[theta].settings['panels']:6d} {time.perf_counter() - t0:7.1f}  "
+              f"{runs[theta]['CL'][-1]:.5f}")
+    gap = np.abs(runs[0.25]["CL"] - runs[None]["CL"]).max() / runs[None]["CL"][-1]
+    print(f"  treecode against direct sums: CL within {gap:.1e} of the final CL at every step")
+
+
 def main():
     per_step()
     frequency_against_time_marching()
     whole_sets()
     panel_frequency()
     free_wake()
+    panel_free_wake()
 
 
 if __name__ == "__main__":

@@ -213,3 +213,19 @@ def test_march_command(tmp_path):
     assert again["settings"]["resumed_at"] == 110 and again["last"] == report["last"]
     result = runner.invoke(app, ["march", "--steps", "5", "--wake", "x"])
     assert result.exit_code == 2 and "wake: options of another fidelity" in result.output
+
+
+def test_march_command_of_the_panel_method():
+    # tailless march --fidelity panel: the panel method's impulsive start with its free wake
+    # (the steady solve's CL after the start's added-mass impulse is checked in
+    # tests/validation); a lattice-only wake refused by name
+    args = ["march", "--fidelity", "panel", "--wake-model", "free", "--steps", "12",
+            "--panels", "300", "--alpha", "4", "--json"]
+    result = runner.invoke(app, args)
+    assert result.exit_code == 0, result.output
+    report = json.loads(result.output[result.output.index("{"):])
+    assert report["settings"]["wake"] == "free" and report["settings"]["panels"] > 250
+    assert 0 < report["last"]["CL"] < 1
+    result = runner.invoke(app, ["march", "--fidelity", "panel", "--wake-model", "x",
+                                 "--steps", "5"])
+    assert result.exit_code == 2 and "'x' for --fidelity panel" in result.output

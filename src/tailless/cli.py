@@ -25,6 +25,8 @@ from rich.table import Table
 from .aero.motion import Oscillation, SteadyFlight
 from .aero.registry import fidelities, get_fidelity
 from .aero.solve import solve as solve_case
+from .aero.panel.unsteady import WAKES as PANEL_WAKES
+from .aero.panel.unsteady import time_march as panel_time_march
 from .aero.vlm.unsteady import HISTORY, WAKES, time_march
 from .derivatives.compute import derivatives as compute_derivatives
 from .derivatives.harmonics import first_harmonic
@@ -513,6 +515,8 @@ def modes(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vlm",
 
 
 MOTIONS = ("start",) + Oscillation.KINDS
+MARCHING = ("vlm", "panel")                      # the fidelities that march in time
+MARCH_WAKES = tuple(dict.fromkeys(WAKES + PANEL_WAKES))
 
 
 @app.command()
@@ -533,25 +537,35 @@ def march(aircraft: AircraftOption = "ice101", mach: MachOption = None,
           steps: Annotated[int, typer.Option(help="Time steps.")] = 200,
           dt: Annotated[Optional[float], typer.Option(
               help="Time step [s] (default: the flight of 1/16 reference chord).")] = None,
-          wake_model: Annotated[Literal[WAKES], typer.Option(
-              help="The rings' wake: freestream or x, prescribed, rigid along that "
-                   "direction; free, moving with the local flow.")] = "freestream",
+          fidelity: Annotated[Literal[MARCHING], typer.Option(
+              help="What marches: the vortex lattice's rings (vlm) or the panel method's "
+                   "doublet panels (panel).")] = "vlm",
+          wake_model: Annotated[Optional[Literal[MARCH_WAKES]], typer.Option(
+              help="The wake: freestream or x (vlm; prescribed, rigid along that direction), "
+                   "prescribed (panel; along the freestream), or free (both; moving with the "
+                   "local flow). Default: the fidelity's prescribed wake.")] = None,
           out: Annotated[Optional[Path], typer.Option(
               help="Folder of the run: its state and ParaView snapshots (run.pvd) every 50 "
                    "steps; a rerun with the same folder resumes.")] = None,
           csv_out: Annotated[Optional[Path], typer.Option(
               "--csv", help="Write the coefficients at every step as CSV.")] = None,
           as_json: JsonOption = False, **settings):
-    """March the vortex lattice's rings in time (an impulsive start or a forced oscillation)
-    and print the last step's coefficients and, for an oscillation of two periods or more,
-    their first harmonics over the last period."""
+    """March the vortex lattice's rings or the panel method in time (an impulsive start or a
+    forced oscillation) and print the last step's coefficients and, for an oscillation of two
+    periods or more, their first harmonics over the last period."""
     def body():
-        lattice = {f.name for f in get_fidelity("vlm").Options.fields()}
-        foreign = sorted(k for k in _given(settings) if k not in lattice)
+        own = {f.name for f in get_fidelity(fidelity).Options.fields()}
+        foreign = sorted(k for k in _given(settings) if k not in own)
         if foreign:
             raise typer.BadParameter(f"got {', '.join(foreign)}: options of another fidelity; "
-                                     "the rings are the vortex lattice's (tailless fidelities "
-                                     "lists its options)", param_hint="march")
+                                     f"the march is {fidelity}'s (tailless fidelities lists "
+                                     "its options)", param_hint="march")
+        wake = wake_model or ("freestream" if fidelity == "vlm" else "prescribed")
+        march_of = time_march if fidelity == "vlm" else panel_time_march
+        if wake not in (WAKES if fidelity == "vlm" else PANEL_WAKES):
+            raise typer.BadParameter(f"got {wake!r} for --fidelity {fidelity}: one of "
+                                     f"{', '.join(WAKES if fidelity == 'vlm' else PANEL_WAKES)}",
+                                     param_hint="--wake-model")
         ac = load(aircraft)
         cond = condition_from_options(mach, speed, alpha, beta, 0.0, 0.0, 0.0, altitude,
                                       density, temperature, parse_deflections(deflect))
@@ -562,8 +576,8 @@ def march(aircraft: AircraftOption = "ice101", mach: MachOption = None,
                     else amplitude / 100.0 * ac.reference.chord)
             moving = Oscillation(cond, ac.reference, motion, size, k)
         with _progress_bar("march") as progress:
-            run = time_march(ac, moving, cond, steps, dt, wake=wake_model, progress=progress,
-                             folder=out, **_given(settings))
+            run = march_of(ac, moving, cond, steps, dt, wake=wake, progress=progress,
+                           folder=out, **_given(settings))
         if csv_out is not None:
             write_csv(csv_out, ("time_s",) + HISTORY,
                       zip(run.time, *(run[name] for name in HISTORY)))
@@ -581,9 +595,10 @@ def march(aircraft: AircraftOption = "ice101", mach: MachOption = None,
         if as_json:
             print(json.dumps(report, indent=2, default=float))
             return
-        table = Table(title=f"{ac.name}: vortex rings, {run.settings['panels']} vortices, "
-                            f"{motion}, {steps} steps of {run.settings['dt']:.4g} s, "
-                            f"{wake_model} wake")
+        elements = "vortex rings" if fidelity == "vlm" else "panel method"
+        table = Table(title=f"{ac.name}: {elements}, {run.settings['panels']} "
+                            f"{'vortices' if fidelity == 'vlm' else 'panels'}, {motion}, "
+                            f"{steps} steps of {run.settings['dt']:.4g} s, {wake} wake")
         harmonics = report.get("first harmonic")
         for name in ("coefficient", "last step") + (
                 ("1st harmonic", "phase deg", "change") if harmonics else ()):

@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 import tailless as tl
+from tailless.aero import kernels
 from tailless.derivatives.compute import dynamic_derivatives
 from tests.validation.wings import avl_flying_wing
 
@@ -509,3 +510,111 @@ def test_a_stopped_panel_run_resumes_from_its_folder(ice, tmp_path):
     assert np.allclose(doublet[panels:panels + rows], whole.circulation[-1])
     with pytest.raises(tl.InputError, match="folder"):
         tl.panel_time_march(ice, motion, fc, 120, panels=800, folder=tmp_path)
+
+
+def thick_rectangle(aspect: float) -> tl.Aircraft:
+    """:func:`rectangle` (4 x 13 panels' layout) with a NACA 0012 section, for the panel
+    method."""
+    wing = rectangle(aspect, 4, 13, span_spacing=0.0)
+    section = tl.Airfoil.naca4("0012")
+    return wing.replace(surfaces=tuple(
+        s.replace(sections=tuple(sec.replace(airfoil=section) for sec in s.sections))
+        for s in wing.surfaces))
+
+
+def test_the_panel_free_wake_moved_by_the_mean_wind_is_the_prescribed_wake(monkeypatch):
+    # the panel method's free wake (aero/panel/free_wake.py), its nodes moved by the mean wind
+    # and every row summed alone: the rows lie where the prescribed rows lie and the run is the
+    # prescribed one's (measured 1.6e-15 apart), which checks the rows' bookkeeping; with its
+    # far rows lumped (LUMPING 0.1) within 2.8e-4 of the CL at every step
+    from tailless.aero.motion import freestream_geometry
+    from tailless.aero.panel import free_wake
+    wing = thick_rectangle(4.0)
+    fc = tl.FlightCondition(speed=SPEED, alpha=math.radians(5.0), altitude=0.0)
+    flight = tl.SteadyFlight(fc, wing.reference)
+    prescribed = tl.panel_time_march(wing, flight, fc, 50, panels=600)
+    monkeypatch.setattr(free_wake.PanelFreeWake, "velocity", lambda self, points, *rest: (
+        np.broadcast_to(freestream_geometry(fc), points.shape), np.zeros_like(points)))
+    lumped = tl.panel_time_march(wing, flight, fc, 50, panels=600, wake="free")
+    monkeypatch.setattr(free_wake, "LUMPING", 0.0)
+    rigid = tl.panel_time_march(wing, flight, fc, 50, panels=600, wake="free")
+    assert np.abs(rigid["CL"] - prescribed["CL"]).max() < 1e-12 * prescribed["CL"][-1]
+    assert np.abs(lumped["CL"] - prescribed["CL"]).max() < 1e-3 * prescribed["CL"][-1]
+    assert rigid.settings["wake"] == "free" and prescribed.settings["wake"] == "prescribed"
+
+
+def test_the_panel_free_wakes_velocity_is_the_gradient_of_its_potential(monkeypatch):
+    # at M 0.5 (Goethert's stretch), after 12 steps of an impulsive start: the velocity the free
+    # wake moves its nodes with, at points 0.6 to 1.5 chords from the wing, is the gradient of
+    # the physical perturbation potential phi = phi' / beta of the body's doublets and sources
+    # and the wake's doublets (panel_influence, central differences): the doublet panels as
+    # vortex rings of circulation minus their strength, the sources as points (their error
+    # there: (panel size / distance)^2 of a small part); measured 1.2e-3 of the largest
+    from tailless.aero.panel import free_wake
+    from tailless.aero.potential.compressibility import stretch
+    wing = thick_rectangle(4.0)
+    fc = tl.FlightCondition(mach=0.5, alpha=math.radians(5.0), altitude=0.0)
+    seen = {}
+    convect = free_wake.PanelFreeWake.convect
+
+    def keep(self, mu, sigma, jumps, n, wind):
+        if n == 12:
+            seen.update(wake=self, mu=mu.copy(), sigma=sigma.copy(), jumps=jumps.copy())
+        return convect(self, mu, sigma, jumps, n, wind)
+    monkeypatch.setattr(free_wake.PanelFreeWake, "convect", keep)
+    monkeypatch.setattr(free_wake, "SOURCE_REACH", 1e9)
+    tl.panel_time_march(wing, tl.SteadyFlight(fc, wing.reference), fc, 12, panels=600,
+                        wake="free", theta=None, core=1e-9)
+    wake, b = seen["wake"], seen["wake"].body.beta
+    rng = np.random.default_rng(2)
+    points = rng.uniform([-0.5, -2.5, 0.6], [2.5, 2.5, 1.5], size=(12, 3))
+    points[::2, 2] *= -1.0
+    _, induced = wake.velocity(points, seen["mu"], seen["sigma"], seen["jumps"], 12,
+                               lambda p: np.zeros_like(p))
+    body = wake.body
+    rows = stretch(wake.rows.wake.corners(slice(0, 12)), b)
+    jumps = seen["jumps"][12 - np.arange(12)].ravel()
+
+    def potential(p):
+        at = stretch(p, b)
+        dub, src = kernels.panel_influence(at, body.corners_s, body.mesh.is_triangle)
+        shed, _ = kernels.panel_influence(at, rows, np.zeros(len(rows), dtype=bool))
+        return (dub @ seen["mu"] + src @ seen["sigma"] + shed @ jumps) / b
+    h = 1e-5
+    gradient = np.stack([(potential(points + h * e) - potential(points - h * e)) / (2 * h)
+                         for e in np.eye(3)], axis=1)
+    assert np.abs(induced - gradient).max() < 2.5e-3 * np.abs(gradient).max()
+
+
+def test_the_panel_free_wake_of_an_impulsive_start(tmp_path):
+    # Katz & Plotkin's AR-4 start (alpha 5 deg, V dt = c / 16) by the panel method, NACA 0012,
+    # 626 panels, free wake: after 10 chords its CL is the prescribed wake's (measured 0.20 %
+    # below, as the lattice's free wake 0.05 %), the largest velocity induced at a node 0.19 U
+    # (the lattice's 0.20 U); the tips' nodes stay above the sheet's middle, which the downwash
+    # lowers; a run stopped at step 70 goes on from its folder's step 50 and ends as the
+    # uninterrupted run
+    wing = thick_rectangle(4.0)
+    fc = tl.FlightCondition(speed=SPEED, alpha=math.radians(5.0), altitude=0.0)
+    flight = tl.SteadyFlight(fc, wing.reference)
+    prescribed = tl.panel_time_march(wing, flight, fc, 160, panels=600)
+    whole, again = stopped_and_resumed(tl.panel_time_march, tmp_path, 160, 70, wing, flight,
+                                       fc, panels=600, wake="free")
+    assert whole["CL"][-1] == pytest.approx(prescribed["CL"][-1], rel=0.005)
+    assert again.settings["resumed_at"] == 50 and np.array_equal(again["CL"], whole["CL"])
+    assert 0.05 * SPEED < whole.wake_speed.max() < 0.3 * SPEED
+    with np.load(tmp_path / "state.npz") as state:
+        nodes = state["wake_nodes"]                      # (steps + 2, K, 3)
+    row = nodes[100]
+    tip, middle = np.argmax(np.abs(row[:, 1])), np.argmin(np.abs(row[:, 1]))
+    assert row[tip, 2] > row[middle, 2] + 0.1      # measured 0.27 chord, 6 chords back
+
+
+def test_the_panel_free_wake_refuses_bad_settings(ice):
+    fc = tl.FlightCondition(speed=SPEED, alpha=0.0, altitude=0.0)
+    flight = tl.SteadyFlight(fc, ice.reference)
+    with pytest.raises(tl.InputError, match="wake"):
+        tl.panel_time_march(ice, flight, fc, 5, panels=300, wake="rigid")
+    with pytest.raises(tl.InputError, match="core"):
+        tl.panel_time_march(ice, flight, fc, 5, panels=300, core=0.01)
+    with pytest.raises(tl.InputError, match="theta"):
+        tl.panel_time_march(ice, flight, fc, 5, panels=300, wake="free", theta=1.5)

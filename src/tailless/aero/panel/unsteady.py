@@ -1,8 +1,8 @@
 """The panel method marched in time: a rigid aircraft in a prescribed motion with a prescribed
-wake, in the body frame.
+or a free wake (:mod:`.free_wake`), in the body frame.
 
-The wake is the steady solver's sheet along its direction (:mod:`.steady`), cut into rows a
-step's flight (V dt) long, fixed to the body: row 0, from the trailing edge to SHED of a step
+The prescribed wake is the steady solver's sheet along its direction (:mod:`.steady`), cut into
+rows a step's flight (V dt) long, fixed to the body: row 0, from the trailing edge to SHED of a step
 behind it, carries this step's jump mu_upper - mu_lower (the Kutta condition, folded into the
 body's matrix, which is assembled with that short row and factorized once a run); row r the
 jump of r steps before (Katz & Plotkin, Low-Speed Aerodynamics, 2nd ed., sec. 13.12, their wake
@@ -31,15 +31,17 @@ from ...errors import InputError
 from ...geometry.aircraft import Aircraft
 from .. import kernels
 from ..coefficients import coefficients
-from ..history import RunState, UnsteadyHistory, check_run, time_step
+from ..history import RunState, UnsteadyHistory, check_free_wake, check_run, time_step
 from ..motion import Motion
 from ..potential.compressibility import stretch
 from ..run_folder import RunFolder, run_key
 from ...geometry.mesh import SurfaceMesh
 from .body import PanelBody
+from .free_wake import THETA, PanelFreeWake
 from .options import PanelOptions
 from .wake import Wake, prescribed_wake
 
+WAKES = ("prescribed", "free")   # "free": .free_wake
 STORE_EVERY = 50          # steps between a run's stored states and snapshots (its folder)
 SHED = 0.5                # row 0's length, in a step's flight (rows r >= 1 a step long behind
                           # it): the vorticity shed in a step then lies at its mean place
@@ -50,7 +52,8 @@ def time_march(aircraft: Aircraft, motion: Motion, condition: FlightCondition, s
                dt: float | None = None, options: PanelOptions | None = None, *,
                progress: Callable[[int, int, str], None] | None = None,
                folder: str | Path | None = None, every: int = STORE_EVERY,
-               **settings) -> UnsteadyHistory:
+               wake: str = "prescribed", core: float | None = None,
+               theta: float | None = THETA, **settings) -> UnsteadyHistory:
     """March the panel method of ``aircraft`` (its mesh at the fidelity 'panel' options, as
     :func:`tailless.solve` takes them) through ``steps`` steps of ``dt`` [s] (default: the
     flight of 1/16 reference chord) in ``motion`` (a :class:`~tailless.aero.motion.Motion`)
@@ -60,11 +63,17 @@ def time_march(aircraft: Aircraft, motion: Motion, condition: FlightCondition, s
     its state and its snapshots (the surface with Cp and mu, the wake's rows with their
     strengths) every ``every`` steps and at the end, a killed or shorter run of the same
     settings and motion going on from its last stored step (:mod:`..run_folder`). The
-    history's ``circulation`` holds the wake's jumps (T, W) [m^2/s]."""
+    history's ``circulation`` holds the wake's jumps (T, W) [m^2/s]. ``wake``: "prescribed"
+    (the rows fixed to the body along the steady wake's direction) or "free"
+    (:mod:`.free_wake`: its segments' core radius ``core`` [m], its sums by the treecode with
+    opening ratio ``theta``, None: direct sums)."""
     from ..registry import get_fidelity
     check_run(motion, steps)
     if isinstance(every, bool) or not isinstance(every, int) or not 1 <= every <= 100_000:
         raise InputError("every", every, "a whole number from 1 to 100,000")
+    if wake not in WAKES:
+        raise InputError("wake", wake, " or ".join(repr(w) for w in WAKES))
+    check_free_wake(wake == "free", core, theta)
     if aircraft.z_symmetry:
         raise InputError("z_symmetry", aircraft.z_symmetry, "0: the panel method's time "
                          "marching has no image plane yet")
@@ -76,24 +85,29 @@ def time_march(aircraft: Aircraft, motion: Motion, condition: FlightCondition, s
     mesh, b = solver.mesh, solver.beta
     step = condition.V * dt
     lateral = np.array([1.0, b, b])
-    run = _Run(motion, steps, mesh, dt, len(solver.wake))
-    store = None if folder is None else RunFolder(folder)
-    key = run_key(aircraft=aircraft.to_file_dict(), condition=condition.to_file_dict(),
-                  options=dataclasses.asdict(prepared), dt=dt, method="panel")
-    start = 0 if store is None else run.resume(store.load(key), store.path)
-    settings_out = {"panels": mesh.n_panels, "wake_panels": len(solver.wake), "dt": dt,
-                    "mach": condition.M, "steps": steps, "resumed_at": start}
-    if start >= steps:
-        return run.history(settings_out, b)
     body = PanelBody(aircraft, mesh, condition.M, prescribed_wake(mesh, SHED * step,
                                                                   solver.wake.direction))
-    rows = _Rows(mesh, solver.wake.direction, step, body.centroids_s, b, steps)
+    rows = _Rows(mesh, solver.wake.direction, step, body.centroids_s, b, steps,
+                 kept=wake == "prescribed")
+    free = (PanelFreeWake(rows, body, step, dt, ref.chord, core, theta) if wake == "free"
+            else None)
+    run = _Run(motion, steps, mesh, dt, len(solver.wake), rows.wake if free else None)
+    store = None if folder is None else RunFolder(folder)
+    key = run_key(aircraft=aircraft.to_file_dict(), condition=condition.to_file_dict(),
+                  options=dataclasses.asdict(prepared), dt=dt, method="panel",
+                  **({} if free is None else {"wake": wake, "core": free.core,
+                                              "theta": free.theta}))
+    start = 0 if store is None else run.resume(store.load(key), store.path)
+    settings_out = {"panels": mesh.n_panels, "wake_panels": len(solver.wake), "dt": dt,
+                    "mach": condition.M, "steps": steps, "resumed_at": start, "wake": wake}
+    if start >= steps:
+        return run.history(settings_out, b)
     up, low = rows.wake.upper, rows.wake.lower
     for n in range(start + 1, steps + 1):
         t = n * dt
         wind_s = run.winds(n)[0] * lateral
         sigma = -np.einsum("ij,ij->i", wind_s, body.normals_s)
-        rhs = -body.source.matvec(sigma) - rows.potential(run.shed, n)
+        rhs = -body.source.matvec(sigma) - (free or rows).potential(run.shed, n)
         mu = body.system.solve(rhs[None], direct=True)[0][0]
         run.shed[n] = mu[up] - mu[low]
         before = run.before
@@ -105,9 +119,14 @@ def time_march(aircraft: Aircraft, motion: Motion, condition: FlightCondition, s
         force = -(condition.dynamic_pressure * cp)[:, None] * mesh.vector_areas
         moment = np.cross(mesh.centroids - np.asarray(ref.point), force)
         run.record(n, coefficients(force.sum(0), moment.sum(0), condition, ref, cdi=0.0))
-        if store is not None and (n % every == 0 or n == steps):
-            store.save(key, **run.state(n))
+        stored = store is not None and (n % every == 0 or n == steps)
+        if stored:
             store.snapshot(n, t, *rows.snapshot(mesh, cp, mu / b, run.shed, n))
+        if free is not None:
+            run.wake_speed[n - 1] = free.convect(
+                mu, sigma, run.shed, n, lambda points: motion.relative_wind(points, t))
+        if stored:
+            store.save(key, **run.state(n))
         if progress and (n % 10 == 0 or n == steps):
             progress(n, steps, f"t = {t:.4g} s")
     return run.history(settings_out, b)
@@ -115,11 +134,19 @@ def time_march(aircraft: Aircraft, motion: Motion, condition: FlightCondition, s
 
 class _Run(RunState):
     """The panel method's run state (:class:`~..history.RunState`): the wake's jumps as the
-    shed strengths, mu one and two steps back."""
+    shed strengths, mu one and two steps back, and a free wake's node rows (``free``: its
+    :class:`.wake.Wake`, or None)."""
 
-    def __init__(self, motion, steps: int, mesh, dt: float, edges: int):
+    def __init__(self, motion, steps: int, mesh, dt: float, edges: int, free: Wake | None):
         super().__init__(motion, steps, edges, mesh.n_panels, dt)
-        self.mesh = mesh
+        self.mesh, self.free = mesh, free
+
+    def extra(self) -> dict:
+        return {} if self.free is None else {"wake_nodes": self.free.nodes}
+
+    def take(self, state: dict) -> None:
+        if self.free is not None:
+            self.free.nodes[:] = state["wake_nodes"]
 
     def winds(self, n: int) -> tuple[np.ndarray]:
         """The relative wind at step ``n`` at the panels' centroids."""
@@ -130,17 +157,19 @@ class _Run(RunState):
 
 class _Rows:
     """The wake's rows: row 0 from the trailing edge to SHED steps' flight ``step`` [m] behind
-    it along ``direction``, row r from r - 1 + SHED to r + SHED; and their doublet potential at
-    the stretched collocation points per unit strength, computed when first needed and kept
+    it along ``direction``, row r from r - 1 + SHED to r + SHED (one row more than ``steps``,
+    where a free wake moves its last); and their doublet potential at the stretched collocation
+    points per unit strength, computed when needed and (``kept``: rows fixed to the body) kept
     while it fits in BANK_BYTES."""
 
-    def __init__(self, mesh, direction, step: float, centroids_s, beta: float, steps: int):
+    def __init__(self, mesh, direction, step: float, centroids_s, beta: float, steps: int,
+                 kept: bool = True):
         self.wake = Wake.behind(mesh, direction)
-        for r in range(steps):
+        for r in range(steps + 1):
             self.wake.extend(self.wake.nodes[0] + (r + SHED) * step * self.wake.direction)
         self.centroids_s, self.beta = centroids_s, beta
         size = steps * len(centroids_s) * len(self.wake) * 8
-        self.kept: dict[int, np.ndarray] | None = {} if size <= BANK_BYTES else None
+        self.kept: dict[int, np.ndarray] | None = {} if kept and size <= BANK_BYTES else None
 
     def influence(self, r: int) -> np.ndarray:
         """(N, W) the doublet potential of row r's panels per unit strength."""

@@ -28,7 +28,8 @@ class Wake:
     """A growable wake sheet (module docstring): ``edges`` (W, 2) node columns (a, b) of each
     wake-shedding edge, ordered along n x ``direction``; ``upper``, ``lower`` (W,) the body
     panels above and below it; ``chord`` (W,) [m] of the strip it ends; ``direction`` (3,) the
-    unit shedding direction the edges are ordered by; ``trailing_edge`` (K, 3) [m] row 0."""
+    unit shedding direction the edges are ordered by; ``trailing_edge`` (K, 3) [m] row 0;
+    ``mesh_nodes`` (K,) the mesh's nodes there, where :meth:`behind` knows them (else None)."""
 
     def __init__(self, trailing_edge, edges, upper, lower, chord, direction):
         self.edges, self.upper, self.lower = edges, upper, lower
@@ -37,6 +38,7 @@ class Wake:
         self._nodes[0] = trailing_edge
         self._strength = np.zeros((2, len(edges)))   # a row per node row: one to spare
         self._rows = 0
+        self.mesh_nodes = None
 
     def __len__(self) -> int:
         """Panels per row: one per wake-shedding edge."""
@@ -93,8 +95,10 @@ class Wake:
         target = mesh.normals[edges.upper] - mesh.normals[edges.lower]
         swap = np.einsum("ij,ij->i", np.cross(target, d), b - a) < 0
         ordered = np.where(swap[:, None], index[:, ::-1], index)
-        return cls(mesh.nodes[columns], ordered, edges.upper.copy(), edges.lower.copy(),
+        wake = cls(mesh.nodes[columns], ordered, edges.upper.copy(), edges.lower.copy(),
                    edges.chord.copy(), d)
+        wake.mesh_nodes = columns     # the mesh's node of each of row 0's nodes
+        return wake
 
 
 def prescribed_wake(mesh: SurfaceMesh, length: float, direction=(1.0, 0.0, 0.0)) -> Wake:
