@@ -30,6 +30,7 @@ bench: $(STAMP)
 	$(PY) benchmarks/interactive.py --no-study
 	$(PY) benchmarks/memory.py
 	$(PY) benchmarks/unsteady.py
+	$(PY) benchmarks/cfd.py
 
 compare: $(STAMP)
 	$(PY) -m pip install --quiet -e '.[compare]'

@@ -35,7 +35,7 @@ from .dynamics.linear import LinearModel, linearize
 from .dynamics.modes import Mode, ModeSet, modes
 from .dynamics.static import static_stability
 from .dynamics.trim import sideslip_trim, trim
-from .errors import FileFormatError, InputError, MeshError, SchemaError, TaillessError
+from .errors import CaseFailed, FileFormatError, InputError, MeshError, SchemaError, TaillessError
 from .frames import body_to_geometry, geometry_to_body, vector_geometry_to_body
 from .geometry.aircraft import (Aircraft, ControlSurface, LiftingSurface, MassProperties,
                                 Reference, Section)
@@ -61,7 +61,7 @@ __all__ = [
     "Motion", "Oscillation", "SteadyFlight", "UnsteadyHistory", "first_harmonic",
     "harmonic_response", "harmonic_responses", "time_march", "panel_time_march",
     "Aircraft", "Airfoil", "ConstrainedPolynomial", "ControlSurface", "EdgeSet",
-    "FileFormatError", "InputError", "Lattice", "LatticeSurface", "LiftingSurface",
+    "CaseFailed", "FileFormatError", "InputError", "Lattice", "LatticeSurface", "LiftingSurface",
     "MassProperties", "MeshError", "Reference", "SchemaError", "Section", "SurfaceMesh",
     "TaillessError", "body_to_geometry", "deg", "ellipsoid", "fit_constrained_polynomial",
     "geometry_to_body", "ice101", "load_aircraft", "load_airfoil", "panel_mesh",

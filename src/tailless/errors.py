@@ -33,6 +33,15 @@ class InputError(TaillessError, ValueError):
         super().__init__(f"{field}: got {shown(value)}; expected {expected}")
 
 
+class CaseFailed(TaillessError):
+    """An external engine's case failed (mesh, divergence, no convergence, time limit): its
+    ``folder``, the ``reason`` and the ``tail`` of its log."""
+
+    def __init__(self, folder, reason: str, tail: str = ""):
+        self.folder, self.reason, self.tail = folder, reason, tail
+        super().__init__(f"case {folder}: {reason}" + (f"\n{tail}" if tail else ""))
+
+
 class MeshError(TaillessError):
     """A mesh fails a quality or topology check (watertightness, orientation, degeneracy)."""
 

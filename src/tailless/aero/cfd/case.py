@@ -1,0 +1,197 @@
+"""An OpenFOAM case of an aircraft in one flight condition, written by tailless in a folder of
+its own, to be run by :mod:`.engine` and opened, edited or rerun by its user (``./Allrun``).
+
+The body is tailless's closed panel mesh with the condition's deflections, as a triangulated
+STL (``constant/triSurface/body.stl``). The mesh: a cube of side 2 ``domain`` body lengths
+(the body's largest extent) around it, of cells half the body long (blockMesh), refined to
+the body by snappyHexMesh: the surface to the options' level (cells 2^-level of the background
+cell), its feature edges (leading and trailing edges, tips: surfaceFeatureExtract, edges whose
+faces turn more than 30 deg) one level more, a box around the body and a body length behind
+it to two levels less, then snapped to the surface; checkMesh checks it. The flow: rhoSimpleFoam,
+steady compressible, an Euler proxy on a pressure-based solver: slip walls (no boundary layer)
+and laminar flow with the air's viscosity, whose diffusion on these cells is far below the
+scheme's own (with none, a cell that carries no flux at the start has no diagonal: the delta at
+20 deg stops in its first iteration on the fine mesh); SIMPLE with the relaxation of OpenFOAM's
+rhoSimpleFoam aerofoil example, the temperature bounded while it settles. The freestream by
+OpenFOAM's freestream conditions on the far field, air as a perfect gas with the condition's
+density, temperature and pressure. Forces and moments about the reference point by the
+``forces`` function object, every iteration, in geometry axes (tailless's: x aft, y right, z
+up), as the case itself is.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from ...conditions import GAMMA, R_AIR, FlightCondition, sutherland_viscosity
+from ...geometry.aircraft import Aircraft
+from ...geometry.meshing import panel_mesh
+from ...io.mesh_files import write_mesh
+from ..motion import freestream_geometry
+from .dictionary import write_dictionary
+from .options import MESH_LEVELS, EulerOptions
+
+SOLVER = "rhoSimpleFoam"
+UNIVERSAL_GAS = 8314.462618     # J / (kmol K): OpenFOAM's molWeight gives R = this / molWeight
+RESIDUAL = 1e-5     # the solver's residual control: every field's initial residual below it
+LIMIT_T = (100.0, 1000.0)   # [K] the temperature's bounds while the solution settles (without
+                            # them the delta at 20 deg diverges in 2 iterations from the
+                            # uniform start: a negative temperature)
+TOOLS = ("blockMesh", "surfaceFeatureExtract", "snappyHexMesh", "checkMesh", "decomposePar",
+         SOLVER, "reconstructPar")
+
+
+def write_case(folder: Path, aircraft: Aircraft, condition: FlightCondition,
+               options: EulerOptions) -> Path:
+    """Write the case of ``aircraft`` at ``condition`` into ``folder`` (made if missing)."""
+    folder.mkdir(parents=True, exist_ok=True)
+    mesh = panel_mesh(aircraft, deflections=condition.deflections)
+    write_mesh(mesh, folder / "constant" / "triSurface" / "body.stl")
+    low, high = mesh.nodes.min(axis=0), mesh.nodes.max(axis=0)
+    length = float(np.max(high - low))
+    centre = 0.5 * (low + high)
+    _write_mesh_dictionaries(folder, centre, length, options)
+    _write_flow(folder, aircraft, condition, options)
+    (folder / "Allrun").write_text(_allrun(options.rank_count))
+    (folder / "Allrun").chmod(0o755)
+    return folder
+
+
+def _write_mesh_dictionaries(folder: Path, centre, length: float, options: EulerOptions):
+    system = folder / "system"
+    half = options.domain * length
+    low, high = centre - half, centre + half
+    cells = int(math.ceil(2 * half / (0.5 * length)))
+    corners = [(low[0], low[1], low[2]), (high[0], low[1], low[2]), (high[0], high[1], low[2]),
+               (low[0], high[1], low[2]), (low[0], low[1], high[2]), (high[0], low[1], high[2]),
+               (high[0], high[1], high[2]), (low[0], high[1], high[2])]
+    vertices = "\n".join("    (%r %r %r)" % tuple(map(float, c)) for c in corners)
+    block = (f"scale 1;\nvertices\n(\n{vertices}\n);\nblocks\n(\n    hex (0 1 2 3 4 5 6 7) "
+             f"({cells} {cells} {cells}) simpleGrading (1 1 1)\n);\nboundary\n(\n    farfield\n"
+             "    {\n        type patch;\n        faces ((0 3 2 1) (4 5 6 7) (0 4 7 3) (1 2 6 5) "
+             "(0 1 5 4) (3 7 6 2));\n    }\n);\n")
+    write_dictionary(system / "blockMeshDict", "dictionary", {}, block)
+    write_dictionary(system / "surfaceFeatureExtractDict", "dictionary", {"body.stl": {
+        "extractionMethod": "extractFromSurface", "includedAngle": 150,
+        "subsetFeatures": {"nonManifoldEdges": "no", "openEdges": "yes"}, "writeObj": "no"}})
+    level = MESH_LEVELS[options.mesh_level]
+    inside = (centre[0] - 0.5 * length, centre[1] - 0.6 * length, centre[2] - 0.4 * length)
+    behind = (centre[0] + 1.5 * length, centre[1] + 0.6 * length, centre[2] + 0.4 * length)
+    seed = low + np.array([0.1031, 0.1137, 0.1193]) * (high - low)   # in the fluid, off faces
+    write_dictionary(system / "snappyHexMeshDict", "dictionary", {
+        "castellatedMesh": True, "snap": True, "addLayers": False,
+        "geometry": {"body.stl": {"type": "triSurfaceMesh", "name": "body"},
+                     "near": {"type": "box", "min": inside, "max": behind}},
+        "castellatedMeshControls": {
+            "maxLocalCells": 5_000_000, "maxGlobalCells": 20_000_000, "minRefinementCells": 0,
+            "maxLoadUnbalance": 0.1, "nCellsBetweenLevels": 2,
+            "features": '( { file "body.eMesh"; level %d; } )' % (level + 1),
+            "refinementSurfaces": {"body": {"level": (level, level), "patchInfo": {
+                "type": "wall"}}},
+            "resolveFeatureAngle": 30,
+            "refinementRegions": {"near": {"mode": "inside",
+                                           "levels": "((1e15 %d))" % max(level - 2, 1)}},
+            "locationInMesh": tuple(map(float, seed)), "allowFreeStandingZoneFaces": True},
+        "snapControls": {"nSmoothPatch": 3, "tolerance": 2.0, "nSolveIter": 50,
+                         "nRelaxIter": 5, "nFeatureSnapIter": 10, "implicitFeatureSnap": True,
+                         "explicitFeatureSnap": False, "multiRegionFeatureSnap": False},
+        "addLayersControls": {"relativeSizes": True, "layers": {}, "expansionRatio": 1.0,
+                              "finalLayerThickness": 0.3, "minThickness": 0.1, "nGrow": 0,
+                              "featureAngle": 60, "nRelaxIter": 3, "nSmoothSurfaceNormals": 1,
+                              "nSmoothNormals": 3, "nSmoothThickness": 10,
+                              "maxFaceThicknessRatio": 0.5, "maxThicknessToMedialRatio": 0.3,
+                              "minMedialAxisAngle": 90, "nBufferCellsNoExtrude": 0,
+                              "nLayerIter": 50},
+        "meshQualityControls": {"maxNonOrtho": 65, "maxBoundarySkewness": 20,
+                                "maxInternalSkewness": 4, "maxConcave": 80, "minVol": 1e-13,
+                                "minTetQuality": 1e-15, "minArea": -1, "minTwist": 0.02,
+                                "minDeterminant": 0.001, "minFaceWeight": 0.05,
+                                "minVolRatio": 0.01, "minTriangleTwist": -1,
+                                "nSmoothScale": 4, "errorReduction": 0.75},
+        "mergeTolerance": 1e-6})
+    write_dictionary(system / "decomposeParDict", "dictionary", {
+        "numberOfSubdomains": options.rank_count, "method": "hierarchical",
+        "hierarchicalCoeffs": {"n": (options.rank_count, 1, 1), "order": "xyz"}})
+
+
+def _write_flow(folder: Path, aircraft: Aircraft, condition: FlightCondition,
+                options: EulerOptions):
+    system, constant, start = folder / "system", folder / "constant", folder / "0"
+    _, temperature, pressure = condition.atmosphere
+    wind = "uniform (%r %r %r)" % tuple(map(float, freestream_geometry(condition)))
+    write_dictionary(system / "controlDict", "dictionary", {
+        "application": SOLVER, "startFrom": "latestTime", "startTime": 0, "stopAt": "endTime",
+        "endTime": options.iterations, "deltaT": 1, "writeControl": "timeStep",
+        "writeInterval": options.iterations, "purgeWrite": 1, "writeFormat": "binary",
+        "writePrecision": 10, "timeFormat": "general", "runTimeModifiable": False,
+        "functions": {
+            "forces": {"type": "forces", "libs": '("libforces.so")', "writeControl": "timeStep",
+                       "writeInterval": 1, "patches": "(body)", "rho": "rho",
+                       "CofR": tuple(map(float, aircraft.reference.point)), "log": False},
+            "residuals": {"type": "solverInfo", "libs": '("libutilityFunctionObjects.so")',
+                          "fields": "(U p e)"}}})
+    write_dictionary(system / "fvSchemes", "dictionary", {
+        "ddtSchemes": {"default": "steadyState"},
+        "gradSchemes": {"default": "Gauss linear", "limited": "cellLimited Gauss linear 1",
+                        "grad(U)": "$limited", "grad(e)": "$limited"},
+        "divSchemes": {"default": "none", "div(phi,U)": "bounded Gauss linearUpwind limited",
+                       "energy": "bounded Gauss linearUpwind limited", "div(phi,e)": "$energy",
+                       "div(phi,K)": "$energy", "div(phi,Ekp)": "$energy",
+                       "div(phid,p)": "Gauss upwind",
+                       "div(((rho*nuEff)*dev2(T(grad(U)))))": "Gauss linear"},
+        "laplacianSchemes": {"default": "Gauss linear limited corrected 0.5"},
+        "interpolationSchemes": {"default": "linear"},
+        "snGradSchemes": {"default": "limited corrected 0.5"}})
+    write_dictionary(system / "fvSolution", "dictionary", {
+        "solvers": {"p": {"solver": "GAMG", "smoother": "GaussSeidel", "tolerance": 1e-8,
+                          "relTol": 0.01},
+                    '"(U|e)"': {"solver": "PBiCGStab", "preconditioner": "DILU",
+                                "tolerance": 1e-8, "relTol": 0.1}},
+        "SIMPLE": {"nNonOrthogonalCorrectors": 0, "pMinFactor": 0.5, "pMaxFactor": 2.0,
+                   "transonic": "no", "consistent": "no",
+                   "residualControl": {"p": RESIDUAL, "U": RESIDUAL, "e": RESIDUAL}},
+        "relaxationFactors": {"fields": {"p": 0.7, "rho": 0.01},
+                              "equations": {"U": 0.3, "e": 0.7}}})
+    write_dictionary(system / "fvOptions", "dictionary", {"limitT": {
+        "type": "limitTemperature", "min": LIMIT_T[0], "max": LIMIT_T[1],
+        "selectionMode": "all"}})
+    write_dictionary(constant / "thermophysicalProperties", "dictionary", {
+        "thermoType": {"type": "hePsiThermo", "mixture": "pureMixture", "transport": "const",
+                       "thermo": "hConst", "equationOfState": "perfectGas",
+                       "specie": "specie", "energy": "sensibleInternalEnergy"},
+        "mixture": {"specie": {"molWeight": UNIVERSAL_GAS / R_AIR},
+                    "thermodynamics": {"Cp": GAMMA * R_AIR / (GAMMA - 1.0), "Hf": 0},
+                    "transport": {"mu": sutherland_viscosity(temperature), "Pr": 0.71}}})
+    write_dictionary(constant / "turbulenceProperties", "dictionary",
+                     {"simulationType": "laminar"})
+    write_dictionary(start / "U", "volVectorField", {
+        "dimensions": "[0 1 -1 0 0 0 0]", "internalField": wind, "boundaryField": {
+            "farfield": {"type": "freestreamVelocity", "freestreamValue": wind, "value": wind},
+            "body": {"type": "slip"}}})
+    write_dictionary(start / "p", "volScalarField", {
+        "dimensions": "[1 -1 -2 0 0 0 0]", "internalField": f"uniform {pressure!r}",
+        "boundaryField": {"farfield": {"type": "freestreamPressure",
+                                       "freestreamValue": f"uniform {pressure!r}"},
+                          "body": {"type": "zeroGradient"}}})
+    write_dictionary(start / "T", "volScalarField", {
+        "dimensions": "[0 0 0 1 0 0 0]", "internalField": f"uniform {temperature!r}",
+        "boundaryField": {"farfield": {"type": "inletOutlet",
+                                       "inletValue": f"uniform {temperature!r}",
+                                       "value": f"uniform {temperature!r}"},
+                          "body": {"type": "zeroGradient"}}})
+
+
+def _allrun(ranks: int) -> str:
+    """The shell script that meshes and runs the case as tailless does."""
+    run = (f"mpirun --allow-run-as-root -np {ranks} {SOLVER} -parallel > log.{SOLVER} 2>&1\n"
+           "reconstructPar -latestTime > log.reconstructPar 2>&1\n" if ranks > 1
+           else f"{SOLVER} > log.{SOLVER} 2>&1\n")
+    decompose = "decomposePar -force > log.decomposePar 2>&1\n" if ranks > 1 else ""
+    return ("#!/bin/sh\n# Written by tailless: mesh and run this case (OpenFOAM v1912, "
+            "Debian).\ncd \"${0%/*}\" || exit 1\nexport WM_PROJECT_DIR=${WM_PROJECT_DIR:-"
+            "/usr/share/openfoam}\nblockMesh > log.blockMesh 2>&1\nsurfaceFeatureExtract > "
+            "log.surfaceFeatureExtract 2>&1\nsnappyHexMesh -overwrite > log.snappyHexMesh 2>&1\n"
+            "checkMesh > log.checkMesh 2>&1\n" + decompose + run)

@@ -1,0 +1,110 @@
+"""Euler through OpenFOAM as a registered fidelity: each condition one case (:mod:`.case`),
+run by :mod:`.engine`, in a folder of its own under the options' ``cases`` folder, named after
+the aircraft, the flow angles and a digest of everything that sets the answer, so that a later
+solve of the same case (a study that stopped, a derivative's base point) reads it back.
+
+The coefficients come from the surface's pressure forces: ``CD`` is their drag
+(``CD_nearfield``; no Trefftz plane, ``CDi`` 0). Rates (p, q, r) are refused (the rotating
+frame is not built yet), as are Mach numbers of 0.9 and above (the pressure-based solver is
+set up for subsonic flow).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import re
+import time
+from collections.abc import Sequence
+from pathlib import Path
+
+from ...conditions import FlightCondition
+from ...errors import InputError
+from ...geometry.aircraft import Aircraft
+from ..base import Capabilities, Fidelity, Solver
+from ..coefficients import coefficients
+from ..diagnostics import Diagnostics
+from ..result import AeroResult
+from ..run_folder import run_key
+from .case import write_case
+from .engine import run_case
+from .options import EulerOptions
+
+MAX_MACH = 0.9
+ANSWER_OPTIONS = ("mesh_level", "iterations", "domain")   # the options that set the answer
+
+
+class EulerSolver(Solver):
+    """The Euler cases of ``aircraft`` with one set of deflections and one Mach number."""
+
+    fidelity = "euler"
+
+    def __init__(self, aircraft: Aircraft, condition: FlightCondition, options: EulerOptions):
+        self.aircraft, self.options, self.mach = aircraft, options, condition.M
+        self.deflections = dict(condition.deflections)
+        self.cells = 0
+
+    @property
+    def n_panels(self) -> int:
+        return self.cells
+
+    def folder(self, condition: FlightCondition) -> Path:
+        """The case folder of ``condition``."""
+        key = run_key(aircraft=self.aircraft.to_file_dict(), condition=condition.to_file_dict(),
+                      options={k: getattr(self.options, k) for k in ANSWER_OPTIONS},
+                      engine="rhoSimpleFoam-euler-1")
+        name = re.sub(r"[^A-Za-z0-9_.-]+", "-", self.aircraft.name).strip("-") or "aircraft"
+        angles = f"M{condition.M:.3f}-a{condition.alpha * 57.29577951308232:+.2f}-" \
+                 f"b{condition.beta * 57.29577951308232:+.2f}"
+        return Path(self.options.cases) / f"{name}-{angles}-{key[:12]}"
+
+    def solve(self, conditions: Sequence[FlightCondition]) -> list[AeroResult]:
+        return [self._solve(c) for c in conditions]
+
+    def _solve(self, condition: FlightCondition) -> AeroResult:
+        if any((condition.p, condition.q, condition.r)):
+            raise InputError("rates", (condition.p, condition.q, condition.r), "0 for the "
+                             "Euler fidelity (its rotating frame is not built yet)")
+        if condition.M >= MAX_MACH:
+            raise InputError("mach", condition.M, f"below {MAX_MACH} for the Euler fidelity's "
+                             "pressure-based solver")
+        if dict(condition.deflections) != self.deflections:
+            raise InputError("deflections", dict(condition.deflections), f"the solver's "
+                             f"{self.deflections} (build one per deflection)")
+        folder = self.folder(condition)
+        t0 = time.perf_counter()
+        if not (folder / "result.json").exists():
+            write_case(folder, self.aircraft, condition, self.options)
+        case = run_case(folder, self.options)
+        self.cells = case.cells
+        ref = self.aircraft.reference
+        c = coefficients(case.force, case.moment, condition, ref, cdi=0.0)
+        c = dataclasses.replace(c, CD=c.CD_nearfield)
+        settings = {"cells": case.cells, "mesh_level": self.options.mesh_level,
+                    "ranks": self.options.rank_count, "iterations": case.iterations,
+                    "case": str(folder), "engine": "OpenFOAM rhoSimpleFoam (inviscid)"}
+        return AeroResult(c, condition, "euler", None, settings=settings,
+                          timings={"mesh": case.mesh_seconds, "solve": case.solve_seconds,
+                                   "total": time.perf_counter() - t0},
+                          diagnostics=Diagnostics(converged=True, iterations=case.iterations,
+                                                  checks={"converged_by_" + case.converged: 1.0}))
+
+
+class Euler(Fidelity):
+    """Euler (inviscid) flow by OpenFOAM's rhoSimpleFoam on a snappyHexMesh mesh (module
+    docstring)."""
+
+    name = "euler"
+    title = "Euler (OpenFOAM)"
+    level = 3
+    elements = "cells"
+    Options = EulerOptions
+    capabilities = Capabilities(batch=False, exact_sensitivities=False, external=True)
+    study_resolution = {"default": {"mesh_level": "medium"}, "quick": {"mesh_level": "coarse"}}
+
+    def build_solver(self, aircraft: Aircraft, condition: FlightCondition,
+                     options: EulerOptions, like: Solver | None = None) -> EulerSolver:
+        """The cases of ``condition``'s deflections and Mach number."""
+        return EulerSolver(aircraft, condition, options)
+
+
+FIDELITY = Euler()

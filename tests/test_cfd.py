@@ -1,0 +1,87 @@
+"""The Euler fidelity through OpenFOAM (aero/cfd/): its dictionaries, a coarse end-to-end case
+of a flat delta against Polhamus' data, a finished case read back, failures reported with their
+folder, reason and log, and bad settings refused. The engine's tests skip, with the reason,
+where OpenFOAM is not installed (.ci/run installs it)."""
+
+import json
+import math
+from pathlib import Path
+
+import pytest
+
+import tailless as tl
+from tailless.aero.cfd.case import write_case
+from tailless.aero.cfd.dictionary import dictionary_text
+from tailless.aero.cfd.engine import engine_missing, run_case
+from tailless.aero.cfd.options import EulerOptions
+from tests.validation.wings import delta_wing
+
+MISSING = engine_missing()
+needs_engine = pytest.mark.skipif(MISSING is not None, reason=MISSING or "")
+POLHAMUS = json.loads((Path(__file__).parent / "validation" / "data" /
+                       "polhamus_1966_fig12.json").read_text())
+
+
+def delta() -> tl.Aircraft:
+    """Polhamus' sharp-edged flat delta of aspect ratio 1 as a closed body (NACA 0004, root
+    chord 1 m, 16 x 16 panels a side)."""
+    return delta_wing(1.0, n_chord=16, n_span=16, airfoil="0004")
+
+
+def test_dictionaries_are_openfoam_text():
+    text = dictionary_text({"a": 1, "b": {"c": (1.5, -2, True), "d": "Gauss linear"}})
+    assert text == "a 1;\nb\n{\n    c (1.5 -2 true);\n    d Gauss linear;\n}\n"
+
+
+@needs_engine
+def test_a_coarse_delta_beside_polhamus(tmp_path):
+    # Polhamus' measured CL of the A = 1 delta at 10 deg (TN D-3767 Fig. 12: 0.2983 at 9.95
+    # deg, 0.3052 at 10.09): the coarse Euler case (11,820 cells, 16 s on 2 ranks) measured
+    # 0.2930, 2.9 % below their mean (medium 0.2951, fine 0.2945: benchmarks/cfd.py); the flow
+    # symmetric in y within the mesh's asymmetry (CY, Cl, Cn measured below 3.3e-4, the STL's
+    # quads split along one diagonal on both sides); the force normal to the flat body, so
+    # that CD is CL tan(alpha) within 5 % (measured 0.05206 against 0.05166: no leading-edge
+    # suction); a second solve of the same case reads its folder's result back
+    fc = tl.FlightCondition(mach=0.3, alpha=math.radians(10.0), altitude=0.0)
+    result = tl.solve(delta(), fc, "euler", mesh_level="coarse", cases=str(tmp_path))
+    measured = [p["CL"] for p in POLHAMUS["by_aspect_ratio"]["1.0"]
+                if 9.9 <= p["alpha_deg"] <= 10.1]
+    assert result.CL == pytest.approx(sum(measured) / len(measured), rel=0.06)
+    assert max(abs(result.CY), abs(result.Cl), abs(result.Cn)) < 1e-3
+    assert result.CD == pytest.approx(result.CL * math.tan(fc.alpha), rel=0.05)
+    case = Path(result.settings["case"])
+    assert (case / "Allrun").exists() and (case / "log.rhoSimpleFoam").exists()
+    again = tl.solve(delta(), fc, "euler", mesh_level="coarse", cases=str(tmp_path))
+    assert again.CL == result.CL and again.timings["total"] < 1.0
+
+
+@needs_engine
+def test_failures_name_the_folder_the_reason_and_the_log(tmp_path):
+    fc = tl.FlightCondition(mach=0.3, alpha=math.radians(10.0), altitude=0.0)
+    options = EulerOptions(mesh_level="coarse", iterations=10, ranks=1)
+    folder = write_case(tmp_path / "short", delta(), fc, options)
+    with pytest.raises(tl.CaseFailed, match="not converged in 10 iterations") as failed:
+        run_case(folder, options)
+    assert failed.value.folder == folder and "Time = 10" in failed.value.tail
+    folder = write_case(tmp_path / "no-surface", delta(), fc, options)
+    (folder / "constant" / "triSurface" / "body.stl").unlink()
+    with pytest.raises(tl.CaseFailed, match="surfaceFeatureExtract exited") as failed:
+        run_case(folder, options)
+    assert "FOAM FATAL" in failed.value.tail
+    quick = EulerOptions(mesh_level="coarse", time_limit=0.5, ranks=1)
+    folder = write_case(tmp_path / "slow", delta(), fc, quick)
+    with pytest.raises(tl.CaseFailed, match="time limit"):
+        run_case(folder, quick)
+    assert not (folder / "result.json").exists()
+
+
+def test_bad_settings_are_refused():
+    for field, value in (("mesh_level", "huge"), ("ranks", 0), ("domain", 1.0),
+                         ("iterations", 5), ("time_limit", -1.0)):
+        with pytest.raises(tl.InputError, match=field):
+            EulerOptions(**{field: value})
+    ac = delta()
+    with pytest.raises(tl.InputError, match="rates"):
+        tl.solve(ac, tl.FlightCondition(mach=0.3, q=0.1, altitude=0.0), "euler")
+    with pytest.raises(tl.InputError, match="mach"):
+        tl.solve(ac, tl.FlightCondition(mach=0.92, altitude=0.0), "euler")
