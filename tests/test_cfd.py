@@ -56,6 +56,24 @@ def test_a_coarse_delta_beside_polhamus(tmp_path):
 
 
 @needs_engine
+def test_later_cases_take_the_first_cases_mesh(tmp_path):
+    # 10 and 12 deg in one call: the 12-deg case takes the 10-deg case's mesh (not meshed
+    # again: measured 2.9 s of meshing saved of 11 s) and gives the CL of a case meshed on its
+    # own (measured: the same to the last digit, snappyHexMesh being deterministic)
+    conditions = [tl.FlightCondition(mach=0.3, alpha=math.radians(a), altitude=0.0)
+                  for a in (10.0, 12.0)]
+    first, second = tl.solve(delta(), conditions, "euler", mesh_level="coarse",
+                             cases=str(tmp_path / "sweep"))
+    alone = tl.solve(delta(), conditions[1], "euler", mesh_level="coarse",
+                     cases=str(tmp_path / "alone"))
+    assert second.settings["mesh_from"] == first.settings["case"]
+    assert second.timings["mesh"] < 0.1 * first.timings["mesh"]
+    assert second.settings["cells"] == alone.settings["cells"]
+    assert second.CL == pytest.approx(alone.CL, rel=1e-9)
+    assert not (Path(second.settings["case"]) / "log.snappyHexMesh").exists()
+
+
+@needs_engine
 def test_failures_name_the_folder_the_reason_and_the_log(tmp_path):
     fc = tl.FlightCondition(mach=0.3, alpha=math.radians(10.0), altitude=0.0)
     options = EulerOptions(mesh_level="coarse", iterations=10, ranks=1)

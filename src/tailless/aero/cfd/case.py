@@ -22,6 +22,7 @@ up), as the case itself is.
 from __future__ import annotations
 
 import math
+import shutil
 from pathlib import Path
 
 import numpy as np
@@ -45,9 +46,14 @@ TOOLS = ("blockMesh", "surfaceFeatureExtract", "snappyHexMesh", "checkMesh", "de
 
 
 def write_case(folder: Path, aircraft: Aircraft, condition: FlightCondition,
-               options: EulerOptions) -> Path:
-    """Write the case of ``aircraft`` at ``condition`` into ``folder`` (made if missing)."""
+               options: EulerOptions, mesh_from: Path | None = None) -> Path:
+    """Write the case of ``aircraft`` at ``condition`` into ``folder`` (made if missing);
+    ``mesh_from``: a finished case of the same geometry whose mesh it takes
+    (``constant/polyMesh``; :func:`.engine.run_case` then does not mesh)."""
     folder.mkdir(parents=True, exist_ok=True)
+    if mesh_from is not None:
+        shutil.copytree(mesh_from / "constant" / "polyMesh", folder / "constant" / "polyMesh",
+                        dirs_exist_ok=True)
     mesh = panel_mesh(aircraft, deflections=condition.deflections)
     write_mesh(mesh, folder / "constant" / "triSurface" / "body.stl")
     low, high = mesh.nodes.min(axis=0), mesh.nodes.max(axis=0)

@@ -10,6 +10,10 @@ control (the solver stops itself), or else the force's magnitude varying less th
 FORCE_TOLERANCE over the last FORCE_WINDOW iterations. A finished case writes ``result.json``
 (force and moment [N, N m] in geometry axes about the reference point, iterations, cells, how
 it converged, seconds), which a later solve of the same case reads instead of running again.
+A case of a geometry already meshed takes that case's mesh (the freestream turned, never the
+mesh), so that a derivative's or a sweep's neighbours are solved on the same cells, without
+meshing again. They start from the uniform freestream: started from the neighbour's solution
+(mapFields), the delta at 12 deg took 505 iterations from 10 deg's against 397 from rest.
 """
 
 from __future__ import annotations
@@ -59,9 +63,11 @@ def engine_missing() -> str | None:
     return None
 
 
-def run_case(folder: Path, options: EulerOptions) -> CaseResult:
+def run_case(folder: Path, options: EulerOptions, mesh_from: Path | None = None
+             ) -> CaseResult:
     """Mesh and run the case written in ``folder``; its :class:`CaseResult` (read from
-    ``result.json`` where it finished before)."""
+    ``result.json`` where it finished before). ``mesh_from``: a finished case whose mesh the
+    case took (:func:`.case.write_case`), so that it is not meshed again."""
     done = folder / "result.json"
     if done.exists():
         return CaseResult(**json.loads(done.read_text()))
@@ -70,13 +76,17 @@ def run_case(folder: Path, options: EulerOptions) -> CaseResult:
         raise InputError("fidelity", "euler", why)
     deadline = time.monotonic() + options.time_limit
     t0 = time.monotonic()
-    for tool in (["blockMesh"], ["surfaceFeatureExtract"], ["snappyHexMesh", "-overwrite"],
-                 ["checkMesh"]):
-        _tool(folder, tool, deadline)
-    check = (folder / "log.checkMesh").read_text()
-    if "Mesh OK." not in check:
-        raise CaseFailed(folder, "checkMesh failed the mesh", _tail(folder / "log.checkMesh"))
-    cells = int(re.search(r"cells:\s+(\d+)", check).group(1))
+    if mesh_from is None:
+        for tool in (["blockMesh"], ["surfaceFeatureExtract"], ["snappyHexMesh", "-overwrite"],
+                     ["checkMesh"]):
+            _tool(folder, tool, deadline)
+        check = (folder / "log.checkMesh").read_text()
+        if "Mesh OK." not in check:
+            raise CaseFailed(folder, "checkMesh failed the mesh",
+                             _tail(folder / "log.checkMesh"))
+        cells = int(re.search(r"cells:\s+(\d+)", check).group(1))
+    else:
+        cells = json.loads((mesh_from / "result.json").read_text())["cells"]
     t1 = time.monotonic()
     ranks = options.rank_count
     if ranks > 1:

@@ -1,7 +1,8 @@
 """Euler through OpenFOAM as a registered fidelity: each condition one case (:mod:`.case`),
 run by :mod:`.engine`, in a folder of its own under the options' ``cases`` folder, named after
 the aircraft, the flow angles and a digest of everything that sets the answer, so that a later
-solve of the same case (a study that stopped, a derivative's base point) reads it back.
+solve of the same case (a study that stopped, a derivative's base point) reads it back. A
+solver's later cases take its first case's mesh.
 
 The coefficients come from the surface's pressure forces: ``CD`` is their drag
 (``CD_nearfield``; no Trefftz plane, ``CDi`` 0). Rates (p, q, r) are refused (the rotating
@@ -42,6 +43,7 @@ class EulerSolver(Solver):
         self.aircraft, self.options, self.mach = aircraft, options, condition.M
         self.deflections = dict(condition.deflections)
         self.cells = 0
+        self.base: Path | None = None      # its first finished case, whose mesh the others take
 
     @property
     def n_panels(self) -> int:
@@ -72,16 +74,19 @@ class EulerSolver(Solver):
                              f"{self.deflections} (build one per deflection)")
         folder = self.folder(condition)
         t0 = time.perf_counter()
+        mesh_from = None
         if not (folder / "result.json").exists():
-            write_case(folder, self.aircraft, condition, self.options)
-        case = run_case(folder, self.options)
-        self.cells = case.cells
+            mesh_from = self.base
+            write_case(folder, self.aircraft, condition, self.options, mesh_from=mesh_from)
+        case = run_case(folder, self.options, mesh_from=mesh_from)
+        self.cells, self.base = case.cells, self.base or folder
         ref = self.aircraft.reference
         c = coefficients(case.force, case.moment, condition, ref, cdi=0.0)
         c = dataclasses.replace(c, CD=c.CD_nearfield)
         settings = {"cells": case.cells, "mesh_level": self.options.mesh_level,
                     "ranks": self.options.rank_count, "iterations": case.iterations,
-                    "case": str(folder), "engine": "OpenFOAM rhoSimpleFoam (inviscid)"}
+                    "case": str(folder), "engine": "OpenFOAM rhoSimpleFoam (inviscid)",
+                    "mesh_from": None if mesh_from is None else str(mesh_from)}
         return AeroResult(c, condition, "euler", None, settings=settings,
                           timings={"mesh": case.mesh_seconds, "solve": case.solve_seconds,
                                    "total": time.perf_counter() - t0},
