@@ -49,6 +49,11 @@ def test_a_coarse_delta_beside_polhamus(tmp_path):
     assert result.CL == pytest.approx(sum(measured) / len(measured), rel=0.06)
     assert max(abs(result.CY), abs(result.Cl), abs(result.Cn)) < 1e-3
     assert result.CD == pytest.approx(result.CL * math.tan(fc.alpha), rel=0.05)
+    cp = result.surface["cp"]      # on the panels, each the nearest face's: their normal
+    mesh = result.mesh             # force -sum Cp n_z A / S measured 0.2786, 6.4 % below the
+    normal_force = -(cp * mesh.vector_areas[:, 2]).sum() / 0.25   # case's own (coarse faces)
+    assert len(cp) == mesh.n_panels and cp.min() < -0.5 < 0.2 < cp.max()
+    assert normal_force == pytest.approx(result.CN, rel=0.1)
     case = Path(result.settings["case"])
     assert (case / "Allrun").exists() and (case / "log.rhoSimpleFoam").exists()
     again = tl.solve(delta(), fc, "euler", mesh_level="coarse", cases=str(tmp_path))

@@ -16,7 +16,8 @@ rhoSimpleFoam aerofoil example, the temperature bounded while it settles. The fr
 OpenFOAM's freestream conditions on the far field, air as a perfect gas with the condition's
 density, temperature and pressure. Forces and moments about the reference point by the
 ``forces`` function object, every iteration, in geometry axes (tailless's: x aft, y right, z
-up), as the case itself is.
+up), as the case itself is; the body's face pressures at the end by the ``surfaces`` function
+object (``postProcessing/surface/<time>/p_body.raw``).
 """
 
 from __future__ import annotations
@@ -138,7 +139,11 @@ def _write_flow(folder: Path, aircraft: Aircraft, condition: FlightCondition,
                        "writeInterval": 1, "patches": "(body)", "rho": "rho",
                        "CofR": tuple(map(float, aircraft.reference.point)), "log": False},
             "residuals": {"type": "solverInfo", "libs": '("libutilityFunctionObjects.so")',
-                          "fields": "(U p e)"}}})
+                          "fields": "(U p e)"},
+            "surface": {"type": "surfaces", "libs": '("libsampling.so")',
+                        "writeControl": "writeTime", "surfaceFormat": "raw", "fields": "(p)",
+                        "interpolationScheme": "cellPoint", "surfaces": {"body": {
+                            "type": "patch", "patches": "(body)", "interpolate": False}}}}})
     write_dictionary(system / "fvSchemes", "dictionary", {
         "ddtSchemes": {"default": "steadyState"},
         "gradSchemes": {"default": "Gauss linear", "limited": "cellLimited Gauss linear 1",

@@ -5,9 +5,11 @@ solve of the same case (a study that stopped, a derivative's base point) reads i
 solver's later cases take its first case's mesh.
 
 The coefficients come from the surface's pressure forces: ``CD`` is their drag
-(``CD_nearfield``; no Trefftz plane, ``CDi`` 0). Rates (p, q, r) are refused (the rotating
-frame is not built yet), as are Mach numbers of 0.9 and above (the pressure-based solver is
-set up for subsonic flow).
+(``CD_nearfield``; no Trefftz plane, ``CDi`` 0). The result carries tailless's panel mesh and,
+on its panels, the case's surface pressure coefficient (``surface["cp"]``, each panel the
+nearest body face's), for the report and the VTK files as the other fidelities' Cp. Rates
+(p, q, r) are refused (the rotating frame is not built yet), as are Mach numbers of 0.9 and
+above (the pressure-based solver is set up for subsonic flow).
 """
 
 from __future__ import annotations
@@ -18,9 +20,13 @@ import time
 from collections.abc import Sequence
 from pathlib import Path
 
+import numpy as np
+from scipy.spatial import cKDTree
+
 from ...conditions import FlightCondition
-from ...errors import InputError
+from ...errors import CaseFailed, InputError
 from ...geometry.aircraft import Aircraft
+from ...geometry.meshing import panel_mesh
 from ..base import Capabilities, Fidelity, Solver
 from ..coefficients import coefficients
 from ..diagnostics import Diagnostics
@@ -31,6 +37,7 @@ from .engine import run_case
 from .options import EulerOptions
 
 MAX_MACH = 0.9
+NEAREST = 8      # body faces a panel's Cp is chosen among (panel_cp)
 ANSWER_OPTIONS = ("mesh_level", "iterations", "domain")   # the options that set the answer
 
 
@@ -83,15 +90,37 @@ class EulerSolver(Solver):
         ref = self.aircraft.reference
         c = coefficients(case.force, case.moment, condition, ref, cdi=0.0)
         c = dataclasses.replace(c, CD=c.CD_nearfield)
+        mesh = panel_mesh(self.aircraft, deflections=condition.deflections)
         settings = {"cells": case.cells, "mesh_level": self.options.mesh_level,
                     "ranks": self.options.rank_count, "iterations": case.iterations,
                     "case": str(folder), "engine": "OpenFOAM rhoSimpleFoam (inviscid)",
                     "mesh_from": None if mesh_from is None else str(mesh_from)}
-        return AeroResult(c, condition, "euler", None, settings=settings,
+        surface = {"cp": panel_cp(folder, mesh, condition)}
+        return AeroResult(c, condition, "euler", mesh, surface=surface, settings=settings,
                           timings={"mesh": case.mesh_seconds, "solve": case.solve_seconds,
                                    "total": time.perf_counter() - t0},
                           diagnostics=Diagnostics(converged=True, iterations=case.iterations,
                                                   checks={"converged_by_" + case.converged: 1.0}))
+
+
+def panel_cp(folder: Path, mesh, condition: FlightCondition) -> np.ndarray:
+    """(N,) the pressure coefficient on the panels of ``mesh``, (p - p_inf) / q_inf: each
+    panel's the nearest body face's of the case in ``folder`` (its ``surfaces`` output) among
+    the NEAREST nearest on the panel's side (not behind it along its normal: on a thin wing
+    the cells are thicker than the wing, and the other side's faces are as near)."""
+    written = sorted((folder / "postProcessing" / "surface").glob("*/p_body.raw"),
+                     key=lambda p: float(p.parent.name))
+    if not written:
+        raise CaseFailed(folder, "no surface pressure written (postProcessing/surface)")
+    faces = np.loadtxt(written[-1], comments="#", ndmin=2)
+    count = min(NEAREST, len(faces))
+    distance, near = cKDTree(faces[:, :3]).query(mesh.centroids, k=count)
+    near, distance = near.reshape(len(mesh.centroids), count), distance.reshape(near.shape)
+    offset = faces[near, :3] - mesh.centroids[:, None]
+    behind = np.einsum("pkj,pj->pk", offset, mesh.normals) < -0.25 * distance
+    pick = np.where(behind.all(axis=1), 0, np.argmax(~behind, axis=1))
+    chosen = near[np.arange(len(near)), pick]
+    return (faces[chosen, 3] - condition.atmosphere[2]) / condition.dynamic_pressure
 
 
 class Euler(Fidelity):
