@@ -108,3 +108,5 @@ def test_bad_settings_are_refused():
         tl.solve(ac, tl.FlightCondition(mach=0.3, q=0.1, altitude=0.0), "euler")
     with pytest.raises(tl.InputError, match="mach"):
         tl.solve(ac, tl.FlightCondition(mach=0.92, altitude=0.0), "euler")
+    with pytest.raises(tl.InputError, match="solves body rates for the rotary derivatives"):
+        tl.derivatives(ac, tl.FlightCondition(mach=0.3, altitude=0.0), "euler")

@@ -44,6 +44,8 @@ class Capabilities:
     of their own. unsteady: time-accurate
     solutions of a prescribed motion. external: an external engine that runs in a working
     folder, takes minutes and may fail to converge (its results say so in their diagnostics).
+    rates: it solves conditions with body rates (p, q, r), so that a derivative set has its
+    rotary derivatives.
     """
 
     batch: bool
@@ -51,6 +53,7 @@ class Capabilities:
     shared_factorization: bool = False
     unsteady: bool = False
     external: bool = False
+    rates: bool = True
 
     def words(self) -> list[str]:
         """The capabilities as short phrases, for listings."""

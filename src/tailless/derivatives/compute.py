@@ -123,6 +123,10 @@ def derivatives(aircraft: Aircraft, condition: FlightCondition, fidelity: str | 
     the fidelity's solver options, as :func:`tailless.solve` takes them."""
     fid = get_fidelity(fidelity)
     method = choose_method(fid, method)
+    if not fid.capabilities.rates:
+        having = ", ".join(f"'{f.name}'" for f in fidelities() if f.capabilities.rates)
+        raise InputError("fidelity", fid.name, f"a fidelity that solves body rates for the "
+                         f"rotary derivatives ({having}): '{fid.name}' does not yet")
     if dynamic is not None:
         check_dynamic(fid, dynamic)
     prepared = fid.setup(aircraft, options, **settings)

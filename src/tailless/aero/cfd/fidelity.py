@@ -132,7 +132,8 @@ class Euler(Fidelity):
     level = 3
     elements = "cells"
     Options = EulerOptions
-    capabilities = Capabilities(batch=False, exact_sensitivities=False, external=True)
+    capabilities = Capabilities(batch=False, exact_sensitivities=False, external=True,
+                                rates=False)
     study_resolution = {"default": {"mesh_level": "medium"}, "quick": {"mesh_level": "coarse"}}
 
     def build_solver(self, aircraft: Aircraft, condition: FlightCondition,
