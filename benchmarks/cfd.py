@@ -1,4 +1,5 @@
-"""Benchmark: the Euler fidelity through OpenFOAM (aero/cfd/), issue 18's points 4, 5 and 7.
+"""Benchmark: the Euler and RANS fidelities through OpenFOAM (aero/cfd/), issue 18's points 4,
+5 and 7.
 
 1. A sharp-edged flat delta of aspect ratio 1 (NACA 0004 as its closed body, root chord 1 m,
    M 0.3) at alpha 10, 15 and 20 deg at the three mesh levels, beside Polhamus' measured CL
@@ -7,6 +8,7 @@
 2. The same case (medium, 10 deg) on 1 and 2 MPI ranks: the parallel efficiency.
 3. The ICE 101 (the built-in, wing only) at M 0.3, alpha 3.76 deg, coarse and medium, beside
    the paper's Table 2 Euler CN (0.122184) and our panel method at about 3,000 panels.
+4. The delta of 1. by RANS at the coarse and medium levels.
 
 Run: ``python benchmarks/cfd.py`` (each case in a temporary folder; about 10 minutes here).
 """
@@ -43,6 +45,24 @@ def row(label: str, result: tl.AeroResult, extra: str = "") -> str:
     return (f"{label:26s} {s['cells']:7d} {s['iterations']:6d} {t['mesh']:7.1f} "
             f"{t['solve']:7.1f} {own:6.2f} {result.CL:8.4f} {result.CD:8.4f} "
             f"{result.Cm:+8.4f} {extra}")
+
+
+def rans(folder: str) -> None:
+    """4. The delta by RANS (Spalart-Allmaras, 3 prism layers asked) at the coarse and medium
+    levels."""
+    points = json.loads(DATA.read_text())["by_aspect_ratio"]["1.0"]
+    alphas = np.array([p["alpha_deg"] for p in points])
+    order = np.argsort(alphas)
+    measured = np.array([p["CL"] for p in points])[order]
+    print("\n4. flat delta A 1 by RANS (Spalart-Allmaras, wall functions)")
+    for level in ("coarse", "medium"):
+        for alpha in (10.0, 15.0, 20.0):
+            fc = tl.FlightCondition(mach=0.3, alpha=math.radians(alpha), altitude=0.0)
+            result = tl.solve(delta(), fc, "rans", mesh_level=level, cases=folder)
+            data = float(np.interp(alpha, alphas[order], measured))
+            print(row(f"rans {level} {alpha:4.1f} deg", result,
+                      f"data {data:.4f} ({100 * (result.CL / data - 1):+.1f} %), layers "
+                      f"{result.settings['layers']:.2f}"))
 
 
 def main():
@@ -82,6 +102,7 @@ def main():
         print(f"{'panel method':26s} {panel.settings['panels']:7d} {'':6s} {'':7s} "
               f"{time.perf_counter() - t0:7.1f} {'':6s} {panel.CL:8.4f} {panel.CD:8.4f} "
               f"{panel.Cm:+8.4f} {panel.CN:.4f}")
+        rans(folder)
 
 
 if __name__ == "__main__":

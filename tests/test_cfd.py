@@ -1,7 +1,7 @@
-"""The Euler fidelity through OpenFOAM (aero/cfd/): its dictionaries, a coarse end-to-end case
-of a flat delta against Polhamus' data, a finished case read back, failures reported with their
-folder, reason and log, and bad settings refused. The engine's tests skip, with the reason,
-where OpenFOAM is not installed (.ci/run installs it)."""
+"""The Euler and RANS fidelities through OpenFOAM (aero/cfd/): their dictionaries, coarse
+end-to-end cases of a flat delta against Polhamus' data, a finished case read back, failures
+reported with their folder, reason and log, and bad settings refused. The engine's tests skip,
+with the reason, where OpenFOAM is not installed (.ci/run installs it)."""
 
 import json
 import math
@@ -13,7 +13,7 @@ import tailless as tl
 from tailless.aero.cfd.case import write_case
 from tailless.aero.cfd.dictionary import dictionary_text
 from tailless.aero.cfd.engine import engine_missing, run_case
-from tailless.aero.cfd.options import EulerOptions
+from tailless.aero.cfd.options import EulerOptions, RansOptions
 from tests.validation.wings import delta_wing
 
 MISSING = engine_missing()
@@ -26,6 +26,17 @@ def delta() -> tl.Aircraft:
     """Polhamus' sharp-edged flat delta of aspect ratio 1 as a closed body (NACA 0004, root
     chord 1 m, 16 x 16 panels a side)."""
     return delta_wing(1.0, n_chord=16, n_span=16, airfoil="0004")
+
+
+def coarse_delta(fidelity: str, folder: Path) -> tuple:
+    """(condition, result) of the delta at 10 deg on the coarse mesh by ``fidelity``, its CL
+    checked against Polhamus' within 6 %: the mean of his two points there."""
+    fc = tl.FlightCondition(mach=0.3, alpha=math.radians(10.0), altitude=0.0)
+    result = tl.solve(delta(), fc, fidelity, mesh_level="coarse", cases=str(folder))
+    measured = [p["CL"] for p in POLHAMUS["by_aspect_ratio"]["1.0"]
+                if 9.9 <= p["alpha_deg"] <= 10.1]
+    assert result.CL == pytest.approx(sum(measured) / len(measured), rel=0.06)
+    return fc, result
 
 
 def test_dictionaries_are_openfoam_text():
@@ -42,11 +53,7 @@ def test_a_coarse_delta_beside_polhamus(tmp_path):
     # quads split along one diagonal on both sides); the force normal to the flat body, so
     # that CD is CL tan(alpha) within 5 % (measured 0.05206 against 0.05166: no leading-edge
     # suction); a second solve of the same case reads its folder's result back
-    fc = tl.FlightCondition(mach=0.3, alpha=math.radians(10.0), altitude=0.0)
-    result = tl.solve(delta(), fc, "euler", mesh_level="coarse", cases=str(tmp_path))
-    measured = [p["CL"] for p in POLHAMUS["by_aspect_ratio"]["1.0"]
-                if 9.9 <= p["alpha_deg"] <= 10.1]
-    assert result.CL == pytest.approx(sum(measured) / len(measured), rel=0.06)
+    fc, result = coarse_delta("euler", tmp_path)
     assert max(abs(result.CY), abs(result.Cl), abs(result.Cn)) < 1e-3
     assert result.CD == pytest.approx(result.CL * math.tan(fc.alpha), rel=0.05)
     cp = result.surface["cp"]      # on the panels, each the nearest face's: their normal
@@ -58,6 +65,18 @@ def test_a_coarse_delta_beside_polhamus(tmp_path):
     assert (case / "Allrun").exists() and (case / "log.rhoSimpleFoam").exists()
     again = tl.solve(delta(), fc, "euler", mesh_level="coarse", cases=str(tmp_path))
     assert again.CL == result.CL and again.timings["total"] < 1.0
+
+
+@needs_engine
+def test_a_coarse_rans_delta_beside_polhamus(tmp_path):
+    # the same delta by RANS (Spalart-Allmaras, wall functions, 3 prism layers asked: 1.7 laid
+    # on average on the coarse mesh, 12,576 cells, 12 s): CL measured 0.3023, 0.2 % above
+    # Polhamus' mean at 10 deg; the skin friction adds drag beyond the normal force's
+    # CL tan(alpha) (measured CD 0.0606 against 0.0533)
+    fc, result = coarse_delta("rans", tmp_path)
+    assert result.CD > 1.05 * result.CL * math.tan(fc.alpha)
+    assert result.settings["layers"] > 1.0 and result.fidelity == "rans"
+    assert "Spalart-Allmaras" in result.settings["engine"]
 
 
 @needs_engine
@@ -103,6 +122,8 @@ def test_bad_settings_are_refused():
                          ("iterations", 5), ("time_limit", -1.0)):
         with pytest.raises(tl.InputError, match=field):
             EulerOptions(**{field: value})
+    with pytest.raises(tl.InputError, match="layers"):
+        RansOptions(layers=0)
     ac = delta()
     with pytest.raises(tl.InputError, match="rates"):
         tl.solve(ac, tl.FlightCondition(mach=0.3, q=0.1, altitude=0.0), "euler")

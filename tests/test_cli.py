@@ -183,8 +183,8 @@ def test_fidelities_and_solver_options_come_from_the_registry():
                                  "6", "--vortex-lift"])
     assert result.exit_code == 2
     assert "vortex_lift: got True; expected an option of fidelity 'panel'" in result.output
-    result = runner.invoke(app, ["derivatives", "--fidelity", "rans"])
-    assert result.exit_code == 2 and "vlm" in result.output and "euler" in result.output
+    result = runner.invoke(app, ["derivatives", "--fidelity", "les"])
+    assert result.exit_code == 2 and "vlm" in result.output and "rans" in result.output
     result = runner.invoke(app, ["solve", "--fidelity", "euler", "--mesh-level", "huge"])
     assert result.exit_code == 2 and "'huge' is not one of 'coarse', 'medium'" in result.output
     result = runner.invoke(app, ["trim", "--n-chord", "6", "--n-span", "6", "--wake", "x",

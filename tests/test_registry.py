@@ -62,7 +62,7 @@ def external():
 
 
 def test_the_registry_lists_each_fidelity_once_with_documented_options():
-    assert [f.name for f in tl.fidelities()] == ["vlm", "panel", "euler"]
+    assert [f.name for f in tl.fidelities()] == ["vlm", "panel", "euler", "rans"]
     for fid in tl.fidelities():
         assert tl.get_fidelity(fid.name) is fid
         assert fid.capabilities.exact_sensitivities != fid.capabilities.external
@@ -71,9 +71,9 @@ def test_the_registry_lists_each_fidelity_once_with_documented_options():
             options.panels = 100
         for f in fid.Options.fields():
             assert len(f.metadata["help"]) > 20, f.name          # each default documented
-    with pytest.raises(tl.InputError, match="fidelity: got 'rans'; expected one of vlm, "
-                                            "panel, euler"):
-        tl.get_fidelity("rans")
+    with pytest.raises(tl.InputError, match="fidelity: got 'les'; expected one of vlm, "
+                                            "panel, euler, rans"):
+        tl.get_fidelity("les")
     with pytest.raises(tl.InputError, match="a name not registered yet"):
         tl.register_fidelity(VLM)
 

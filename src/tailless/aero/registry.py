@@ -1,7 +1,8 @@
 """The fidelity registry: every fidelity once, by name.
 
 A built-in fidelity is a subpackage of :mod:`tailless.aero` whose ``__init__`` defines
-``FIDELITY``, a :class:`~tailless.aero.base.Fidelity`; the registry finds those packages on
+``FIDELITY``, a :class:`~tailless.aero.base.Fidelity` (or ``FIDELITIES``, several that share
+the package's code); the registry finds those packages on
 first use, so adding a fidelity touches its own package and nothing else. Code outside the
 package registers its own with :func:`register_fidelity`.
 """
@@ -67,14 +68,15 @@ def in_fidelity_threads(compute):
 
 
 def _load_built_ins() -> None:
-    """Import every subpackage of tailless.aero once and register its FIDELITY."""
+    """Import every subpackage of tailless.aero once and register its FIDELITY (or
+    FIDELITIES)."""
     if _FOUND["built-ins"]:
         return
     _FOUND["built-ins"] = True
     package = importlib.import_module(__package__)
     for info in pkgutil.iter_modules(package.__path__):
         if info.ispkg:
-            found = getattr(importlib.import_module(f"{__package__}.{info.name}"), "FIDELITY",
-                            None)
-            if found is not None:
+            module = importlib.import_module(f"{__package__}.{info.name}")
+            one = getattr(module, "FIDELITY", None)
+            for found in getattr(module, "FIDELITIES", (one,) if one is not None else ()):
                 _REGISTERED.setdefault(found.name, found)

@@ -1,5 +1,7 @@
-"""The CFD level: Euler through OpenFOAM (:mod:`.fidelity`)."""
+"""The CFD level: Euler and RANS through OpenFOAM (:mod:`.fidelity`)."""
 
-from .fidelity import FIDELITY
+from .fidelity import FIDELITY, RANS
 
-__all__ = ["FIDELITY"]
+FIDELITIES = (FIDELITY, RANS)
+
+__all__ = ["FIDELITIES", "FIDELITY", "RANS"]

@@ -18,6 +18,12 @@ density, temperature and pressure. Forces and moments about the reference point 
 ``forces`` function object, every iteration, in geometry axes (tailless's: x aft, y right, z
 up), as the case itself is; the body's face pressures at the end by the ``surfaces`` function
 object (``postProcessing/surface/<time>/p_body.raw``).
+
+RANS (options of the model "rans"): no-slip walls, Spalart-Allmaras with nuTilda three
+kinematic viscosities in the freestream (fully turbulent), nut and alphat by wall functions
+(Spalding's law, valid at any first-cell height: these meshes do not resolve the viscous
+sublayer), and the options' prism layers added by snappyHexMesh (how many it managed is in
+the result).
 """
 
 from __future__ import annotations
@@ -39,6 +45,8 @@ from .options import MESH_LEVELS, EulerOptions
 SOLVER = "rhoSimpleFoam"
 UNIVERSAL_GAS = 8314.462618     # J / (kmol K): OpenFOAM's molWeight gives R = this / molWeight
 RESIDUAL = 1e-5     # the solver's residual control: every field's initial residual below it
+FREESTREAM_NU_TILDA = 3.0   # Spalart-Allmaras' freestream nuTilda, in kinematic viscosities
+                            # (Spalart & Rumsey's 3 to 5: fully turbulent)
 LIMIT_T = (100.0, 1000.0)   # [K] the temperature's bounds while the solution settles (without
                             # them the delta at 20 deg diverges in 2 iterations from the
                             # uniform start: a negative temperature)
@@ -89,7 +97,7 @@ def _write_mesh_dictionaries(folder: Path, centre, length: float, options: Euler
     behind = (centre[0] + 1.5 * length, centre[1] + 0.6 * length, centre[2] + 0.4 * length)
     seed = low + np.array([0.1031, 0.1137, 0.1193]) * (high - low)   # in the fluid, off faces
     write_dictionary(system / "snappyHexMeshDict", "dictionary", {
-        "castellatedMesh": True, "snap": True, "addLayers": False,
+        "castellatedMesh": True, "snap": True, "addLayers": options.model == "rans",
         "geometry": {"body.stl": {"type": "triSurfaceMesh", "name": "body"},
                      "near": {"type": "box", "min": inside, "max": behind}},
         "castellatedMeshControls": {
@@ -105,8 +113,10 @@ def _write_mesh_dictionaries(folder: Path, centre, length: float, options: Euler
         "snapControls": {"nSmoothPatch": 3, "tolerance": 2.0, "nSolveIter": 50,
                          "nRelaxIter": 5, "nFeatureSnapIter": 10, "implicitFeatureSnap": True,
                          "explicitFeatureSnap": False, "multiRegionFeatureSnap": False},
-        "addLayersControls": {"relativeSizes": True, "layers": {}, "expansionRatio": 1.0,
-                              "finalLayerThickness": 0.3, "minThickness": 0.1, "nGrow": 0,
+        "addLayersControls": {"relativeSizes": True, "layers": {"body": {
+                                  "nSurfaceLayers": getattr(options, "layers", 0)}},
+                              "expansionRatio": 1.2, "finalLayerThickness": 0.5,
+                              "minThickness": 0.1, "nGrow": 0,
                               "featureAngle": 60, "nRelaxIter": 3, "nSmoothSurfaceNormals": 1,
                               "nSmoothNormals": 3, "nSmoothThickness": 10,
                               "maxFaceThicknessRatio": 0.5, "maxThicknessToMedialRatio": 0.3,
@@ -127,8 +137,10 @@ def _write_mesh_dictionaries(folder: Path, centre, length: float, options: Euler
 def _write_flow(folder: Path, aircraft: Aircraft, condition: FlightCondition,
                 options: EulerOptions):
     system, constant, start = folder / "system", folder / "constant", folder / "0"
-    _, temperature, pressure = condition.atmosphere
+    density, temperature, pressure = condition.atmosphere
     wind = "uniform (%r %r %r)" % tuple(map(float, freestream_geometry(condition)))
+    rans = options.model == "rans"
+    fields = "(U p e nuTilda)" if rans else "(U p e)"
     write_dictionary(system / "controlDict", "dictionary", {
         "application": SOLVER, "startFrom": "latestTime", "startTime": 0, "stopAt": "endTime",
         "endTime": options.iterations, "deltaT": 1, "writeControl": "timeStep",
@@ -139,7 +151,7 @@ def _write_flow(folder: Path, aircraft: Aircraft, condition: FlightCondition,
                        "writeInterval": 1, "patches": "(body)", "rho": "rho",
                        "CofR": tuple(map(float, aircraft.reference.point)), "log": False},
             "residuals": {"type": "solverInfo", "libs": '("libutilityFunctionObjects.so")',
-                          "fields": "(U p e)"},
+                          "fields": fields},
             "surface": {"type": "surfaces", "libs": '("libsampling.so")',
                         "writeControl": "writeTime", "surfaceFormat": "raw", "fields": "(p)",
                         "interpolationScheme": "cellPoint", "surfaces": {"body": {
@@ -151,21 +163,23 @@ def _write_flow(folder: Path, aircraft: Aircraft, condition: FlightCondition,
         "divSchemes": {"default": "none", "div(phi,U)": "bounded Gauss linearUpwind limited",
                        "energy": "bounded Gauss linearUpwind limited", "div(phi,e)": "$energy",
                        "div(phi,K)": "$energy", "div(phi,Ekp)": "$energy",
-                       "div(phid,p)": "Gauss upwind",
+                       "div(phid,p)": "Gauss upwind", "div(phi,nuTilda)": "bounded Gauss upwind",
                        "div(((rho*nuEff)*dev2(T(grad(U)))))": "Gauss linear"},
         "laplacianSchemes": {"default": "Gauss linear limited corrected 0.5"},
         "interpolationSchemes": {"default": "linear"},
-        "snGradSchemes": {"default": "limited corrected 0.5"}})
+        "snGradSchemes": {"default": "limited corrected 0.5"},
+        "wallDist": {"method": "meshWave"}})
     write_dictionary(system / "fvSolution", "dictionary", {
         "solvers": {"p": {"solver": "GAMG", "smoother": "GaussSeidel", "tolerance": 1e-8,
                           "relTol": 0.01},
-                    '"(U|e)"': {"solver": "PBiCGStab", "preconditioner": "DILU",
-                                "tolerance": 1e-8, "relTol": 0.1}},
+                    '"(U|e|nuTilda)"': {"solver": "PBiCGStab", "preconditioner": "DILU",
+                                        "tolerance": 1e-8, "relTol": 0.1}},
         "SIMPLE": {"nNonOrthogonalCorrectors": 0, "pMinFactor": 0.5, "pMaxFactor": 2.0,
                    "transonic": "no", "consistent": "no",
-                   "residualControl": {"p": RESIDUAL, "U": RESIDUAL, "e": RESIDUAL}},
+                   "residualControl": {"p": RESIDUAL, "U": RESIDUAL, "e": RESIDUAL,
+                                       "nuTilda": RESIDUAL}},
         "relaxationFactors": {"fields": {"p": 0.7, "rho": 0.01},
-                              "equations": {"U": 0.3, "e": 0.7}}})
+                              "equations": {"U": 0.3, "e": 0.7, "nuTilda": 0.7}}})
     write_dictionary(system / "fvOptions", "dictionary", {"limitT": {
         "type": "limitTemperature", "min": LIMIT_T[0], "max": LIMIT_T[1],
         "selectionMode": "all"}})
@@ -176,12 +190,17 @@ def _write_flow(folder: Path, aircraft: Aircraft, condition: FlightCondition,
         "mixture": {"specie": {"molWeight": UNIVERSAL_GAS / R_AIR},
                     "thermodynamics": {"Cp": GAMMA * R_AIR / (GAMMA - 1.0), "Hf": 0},
                     "transport": {"mu": sutherland_viscosity(temperature), "Pr": 0.71}}})
-    write_dictionary(constant / "turbulenceProperties", "dictionary",
-                     {"simulationType": "laminar"})
+    write_dictionary(constant / "turbulenceProperties", "dictionary", {
+        "simulationType": "RAS", "RAS": {"RASModel": "SpalartAllmaras", "turbulence": "on",
+                                         "printCoeffs": "off"}} if rans else
+        {"simulationType": "laminar"})
     write_dictionary(start / "U", "volVectorField", {
         "dimensions": "[0 1 -1 0 0 0 0]", "internalField": wind, "boundaryField": {
             "farfield": {"type": "freestreamVelocity", "freestreamValue": wind, "value": wind},
-            "body": {"type": "slip"}}})
+            "body": {"type": "noSlip" if rans else "slip"}}})
+    if rans:
+        _write_turbulence(start, FREESTREAM_NU_TILDA * sutherland_viscosity(temperature)
+                          / density)
     write_dictionary(start / "p", "volScalarField", {
         "dimensions": "[1 -1 -2 0 0 0 0]", "internalField": f"uniform {pressure!r}",
         "boundaryField": {"farfield": {"type": "freestreamPressure",
@@ -193,6 +212,26 @@ def _write_flow(folder: Path, aircraft: Aircraft, condition: FlightCondition,
                                        "inletValue": f"uniform {temperature!r}",
                                        "value": f"uniform {temperature!r}"},
                           "body": {"type": "zeroGradient"}}})
+
+
+def _write_turbulence(start: Path, nu_tilda: float) -> None:
+    """The Spalart-Allmaras fields: nuTilda ``nu_tilda`` [m^2/s] in the freestream and 0 on
+    the wall, nut and alphat by wall functions (Spalding's law: any first-cell height)."""
+    zero = "uniform 0"
+    write_dictionary(start / "nuTilda", "volScalarField", {
+        "dimensions": "[0 2 -1 0 0 0 0]", "internalField": f"uniform {nu_tilda!r}",
+        "boundaryField": {"farfield": {"type": "inletOutlet",
+                                       "inletValue": f"uniform {nu_tilda!r}",
+                                       "value": f"uniform {nu_tilda!r}"},
+                          "body": {"type": "fixedValue", "value": zero}}})
+    write_dictionary(start / "nut", "volScalarField", {
+        "dimensions": "[0 2 -1 0 0 0 0]", "internalField": zero, "boundaryField": {
+            "farfield": {"type": "calculated", "value": zero},
+            "body": {"type": "nutUSpaldingWallFunction", "value": zero}}})
+    write_dictionary(start / "alphat", "volScalarField", {
+        "dimensions": "[1 -1 -1 0 0 0 0]", "internalField": zero, "boundaryField": {
+            "farfield": {"type": "calculated", "value": zero},
+            "body": {"type": "compressible::alphatWallFunction", "value": zero}}})
 
 
 def _allrun(ranks: int) -> str:

@@ -52,6 +52,7 @@ class CaseResult:
     converged: str
     mesh_seconds: float
     solve_seconds: float
+    layers: float = 0.0     # the prism layers snappyHexMesh laid on the body, on average
 
 
 def engine_missing() -> str | None:
@@ -85,8 +86,12 @@ def run_case(folder: Path, options: EulerOptions, mesh_from: Path | None = None
             raise CaseFailed(folder, "checkMesh failed the mesh",
                              _tail(folder / "log.checkMesh"))
         cells = int(re.search(r"cells:\s+(\d+)", check).group(1))
+        laid = re.findall(r"^body\s+\d+\s+([0-9.]+)\s+[0-9.eE+-]+\s+[0-9.]+\s*$",
+                          (folder / "log.snappyHexMesh").read_text(), re.M)
+        layers = float(laid[-1]) if laid else 0.0
     else:
-        cells = json.loads((mesh_from / "result.json").read_text())["cells"]
+        earlier = json.loads((mesh_from / "result.json").read_text())
+        cells, layers = earlier["cells"], earlier.get("layers", 0.0)
     t1 = time.monotonic()
     ranks = options.rank_count
     if ranks > 1:
@@ -111,7 +116,7 @@ def run_case(folder: Path, options: EulerOptions, mesh_from: Path | None = None
                              f"{FORCE_TOLERANCE:g})", _tail(log))
         how = "forces"
     result = CaseResult(tuple(map(float, force[-1])), tuple(map(float, moment[-1])),
-                        len(force), cells, how, t1 - t0, time.monotonic() - t1)
+                        len(force), cells, how, t1 - t0, time.monotonic() - t1, layers)
     done.write_text(json.dumps(asdict(result), indent=1))
     return result
 

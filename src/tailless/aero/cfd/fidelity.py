@@ -1,8 +1,8 @@
-"""Euler through OpenFOAM as a registered fidelity: each condition one case (:mod:`.case`),
-run by :mod:`.engine`, in a folder of its own under the options' ``cases`` folder, named after
-the aircraft, the flow angles and a digest of everything that sets the answer, so that a later
-solve of the same case (a study that stopped, a derivative's base point) reads it back. A
-solver's later cases take its first case's mesh.
+"""Euler and RANS through OpenFOAM as registered fidelities: each condition one case
+(:mod:`.case`), run by :mod:`.engine`, in a folder of its own under the options' ``cases``
+folder, named after the aircraft, the flow angles and a digest of everything that sets the
+answer, so that a later solve of the same case (a study that stopped, a derivative's base
+point) reads it back. A solver's later cases take its first case's mesh.
 
 The coefficients come from the surface's pressure forces: ``CD`` is their drag
 (``CD_nearfield``; no Trefftz plane, ``CDi`` 0). The result carries tailless's panel mesh and,
@@ -34,19 +34,21 @@ from ..result import AeroResult
 from ..run_folder import run_key
 from .case import write_case
 from .engine import run_case
-from .options import EulerOptions
+from .options import EulerOptions, RansOptions
 
 MAX_MACH = 0.9
 NEAREST = 8      # body faces a panel's Cp is chosen among (panel_cp)
-ANSWER_OPTIONS = ("mesh_level", "iterations", "domain")   # the options that set the answer
+RUN_OPTIONS = ("ranks", "time_limit", "cases")   # the options that do not change the answer
 
 
-class EulerSolver(Solver):
-    """The Euler cases of ``aircraft`` with one set of deflections and one Mach number."""
+class CfdSolver(Solver):
+    """The cases of ``aircraft`` with one set of deflections and one Mach number, for the flow
+    model of its ``options`` (Euler or RANS)."""
 
     fidelity = "euler"
 
     def __init__(self, aircraft: Aircraft, condition: FlightCondition, options: EulerOptions):
+        self.fidelity = options.model
         self.aircraft, self.options, self.mach = aircraft, options, condition.M
         self.deflections = dict(condition.deflections)
         self.cells = 0
@@ -59,8 +61,9 @@ class EulerSolver(Solver):
     def folder(self, condition: FlightCondition) -> Path:
         """The case folder of ``condition``."""
         key = run_key(aircraft=self.aircraft.to_file_dict(), condition=condition.to_file_dict(),
-                      options={k: getattr(self.options, k) for k in ANSWER_OPTIONS},
-                      engine="rhoSimpleFoam-euler-1")
+                      options={f.name: getattr(self.options, f.name)
+                               for f in self.options.fields() if f.name not in RUN_OPTIONS},
+                      engine=f"rhoSimpleFoam-{self.options.model}-1")
         name = re.sub(r"[^A-Za-z0-9_.-]+", "-", self.aircraft.name).strip("-") or "aircraft"
         angles = f"M{condition.M:.3f}-a{condition.alpha * 57.29577951308232:+.2f}-" \
                  f"b{condition.beta * 57.29577951308232:+.2f}"
@@ -72,9 +75,9 @@ class EulerSolver(Solver):
     def _solve(self, condition: FlightCondition) -> AeroResult:
         if any((condition.p, condition.q, condition.r)):
             raise InputError("rates", (condition.p, condition.q, condition.r), "0 for the "
-                             "Euler fidelity (its rotating frame is not built yet)")
+                             "CFD fidelities (their rotating frame is not built yet)")
         if condition.M >= MAX_MACH:
-            raise InputError("mach", condition.M, f"below {MAX_MACH} for the Euler fidelity's "
+            raise InputError("mach", condition.M, f"below {MAX_MACH} for the CFD fidelities' "
                              "pressure-based solver")
         if dict(condition.deflections) != self.deflections:
             raise InputError("deflections", dict(condition.deflections), f"the solver's "
@@ -91,12 +94,13 @@ class EulerSolver(Solver):
         c = coefficients(case.force, case.moment, condition, ref, cdi=0.0)
         c = dataclasses.replace(c, CD=c.CD_nearfield)
         mesh = panel_mesh(self.aircraft, deflections=condition.deflections)
-        settings = {"cells": case.cells, "mesh_level": self.options.mesh_level,
+        settings = {"cells": case.cells, "layers": case.layers,
+                    "mesh_level": self.options.mesh_level,
                     "ranks": self.options.rank_count, "iterations": case.iterations,
-                    "case": str(folder), "engine": "OpenFOAM rhoSimpleFoam (inviscid)",
+                    "case": str(folder), "engine": ENGINES[self.options.model],
                     "mesh_from": None if mesh_from is None else str(mesh_from)}
         surface = {"cp": panel_cp(folder, mesh, condition)}
-        return AeroResult(c, condition, "euler", mesh, surface=surface, settings=settings,
+        return AeroResult(c, condition, self.fidelity, mesh, surface=surface, settings=settings,
                           timings={"mesh": case.mesh_seconds, "solve": case.solve_seconds,
                                    "total": time.perf_counter() - t0},
                           diagnostics=Diagnostics(converged=True, iterations=case.iterations,
@@ -137,9 +141,22 @@ class Euler(Fidelity):
     study_resolution = {"default": {"mesh_level": "medium"}, "quick": {"mesh_level": "coarse"}}
 
     def build_solver(self, aircraft: Aircraft, condition: FlightCondition,
-                     options: EulerOptions, like: Solver | None = None) -> EulerSolver:
+                     options: EulerOptions, like: Solver | None = None) -> CfdSolver:
         """The cases of ``condition``'s deflections and Mach number."""
-        return EulerSolver(aircraft, condition, options)
+        return CfdSolver(aircraft, condition, options)
 
 
+class Rans(Euler):
+    """Reynolds-averaged Navier-Stokes flow (Spalart-Allmaras, wall functions, prism layers) by
+    the same engine and cases (:mod:`.case`)."""
+
+    name = "rans"
+    title = "RANS, Spalart-Allmaras (OpenFOAM)"
+    level = 4
+    Options = RansOptions
+
+
+ENGINES = {"euler": "OpenFOAM rhoSimpleFoam (inviscid: slip walls)",
+           "rans": "OpenFOAM rhoSimpleFoam (Spalart-Allmaras, wall functions)"}
 FIDELITY = Euler()
+RANS = Rans()

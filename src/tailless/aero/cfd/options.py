@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 import os
 from dataclasses import dataclass
+from typing import ClassVar
 
 from ...errors import InputError
 from ..base import SolverOptions, option
@@ -19,6 +20,7 @@ class EulerOptions(SolverOptions):
     """Options of the Euler fidelity (:mod:`.case`, :mod:`.engine`)."""
 
     resolution = ("mesh_level",)
+    model: ClassVar[str] = "euler"      # the flow model its cases are written for
 
     mesh_level: str = option("medium", "the mesh's resolution: coarse, medium or fine (surface "
                                        "cells 1/16, 1/32, 1/64 of the body's length, twice as "
@@ -52,3 +54,20 @@ class EulerOptions(SolverOptions):
     def rank_count(self) -> int:
         """The ranks a case runs on."""
         return self.ranks or os.cpu_count() or 1
+
+
+@dataclass(frozen=True)
+class RansOptions(EulerOptions):
+    """Options of the RANS fidelity: the Euler fidelity's, and the boundary layer's prism
+    layers."""
+
+    model: ClassVar[str] = "rans"
+
+    layers: int = option(3, "prism layers snappyHexMesh adds on the body (their growth 1.2, the "
+                            "outermost half the surface cell)")
+
+    def __post_init__(self):
+        super().__post_init__()
+        if isinstance(self.layers, bool) or not isinstance(self.layers, int) or not (
+                1 <= self.layers <= 20):
+            raise InputError("layers", self.layers, "a whole number of prism layers from 1 to 20")
