@@ -216,7 +216,7 @@ def test_panels_target_and_result_contents(ice):
 
 @pytest.mark.parametrize("bad, message", [
     (dict(fidelity="cfd"), "fidelity: got 'cfd'"),
-    (dict(fidelity="rans"), "fidelity: got 'rans'; expected one of vlm, panel"),
+    (dict(fidelity="les"), "fidelity: got 'les'; expected one of vlm, panel, euler, rans"),
     (dict(fidelity="panel", vortex_lift=True), "vortex_lift"),
     (dict(panels=3, fidelity="vlm"), "panels: got 3"),
     (dict(panels=500, n_chord=4), "not both"),

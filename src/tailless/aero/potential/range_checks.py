@@ -34,8 +34,8 @@ def condition_warnings(condition: FlightCondition) -> list[SolverWarning]:
     if condition.M > MACH_LIMIT:
         found.append(SolverWarning(
             "flow_range", f"Mach {condition.M:.3g} is beyond {MACH_LIMIT:g}: Prandtl-Glauert's "
-            "linear compressibility misses the shocks of transonic flow (use 'euler' or 'rans' "
-            "for such flow)"))
+            "linear compressibility misses the shocks of transonic flow (the 'euler' and "
+            "'rans' fidelities solve the nonlinear flow up to Mach 0.9)"))
     return found
 
 
