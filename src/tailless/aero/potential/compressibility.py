@@ -26,8 +26,8 @@ def beta(mach: float, solver: str) -> float:
     """sqrt(1 - M^2); refuses Mach numbers a potential-flow solver cannot represent."""
     if not 0.0 <= mach < MAX_MACH:
         raise InputError("mach", mach, f"a subsonic Mach number below {MAX_MACH} for the "
-                         f"potential-flow solver '{solver}' (the 'euler' and 'rans' fidelities are set "
-                         "up for subsonic flow below 0.9 today)")
+                         f"potential-flow solver '{solver}' (the 'euler' and 'rans' "
+                         "fidelities are set up for subsonic flow below 0.9 today)")
     return math.sqrt(1.0 - mach * mach)
 
 
