@@ -11,6 +11,7 @@ import pytest
 
 import tailless as tl
 from tailless.aero.cfd.case import write_case
+from tailless.aero.cfd.convergence import residuals
 from tailless.aero.cfd.dictionary import dictionary_text
 from tailless.aero.cfd.engine import engine_missing, run_case
 from tailless.aero.cfd.options import EulerOptions, RansOptions
@@ -63,6 +64,10 @@ def test_a_coarse_delta_beside_polhamus(tmp_path):
     assert normal_force == pytest.approx(result.CN, rel=0.1)
     case = Path(result.settings["case"])
     assert (case / "Allrun").exists() and (case / "log.rhoSimpleFoam").exists()
+    assert (case / "convergence.png").stat().st_size > 10_000
+    fields = residuals(case)                   # every field's initial residual went below
+    assert set(fields) >= {"Ux", "p", "e"}     # the residual control at the end
+    assert all(values[-1] < 1e-5 < values[0] for values in fields.values())
     again = tl.solve(delta(), fc, "euler", mesh_level="coarse", cases=str(tmp_path))
     assert again.CL == result.CL and again.timings["total"] < 1.0
 

@@ -9,7 +9,8 @@ iterations unconverged. Converged: every field's initial residual below the case
 control (the solver stops itself), or else the force's magnitude varying less than
 FORCE_TOLERANCE over the last FORCE_WINDOW iterations. A finished case writes ``result.json``
 (force and moment [N, N m] in geometry axes about the reference point, iterations, cells, how
-it converged, seconds), which a later solve of the same case reads instead of running again.
+it converged, seconds), which a later solve of the same case reads instead of running again,
+and ``convergence.png`` (:mod:`.convergence`), also where it ran unconverged.
 A case of a geometry already meshed takes that case's mesh (the freestream turned, never the
 mesh), so that a derivative's or a sweep's neighbours are solved on the same cells, without
 meshing again. They start from the uniform freestream: started from the neighbour's solution
@@ -31,6 +32,7 @@ import numpy as np
 
 from ...errors import CaseFailed, InputError
 from .case import SOLVER, TOOLS
+from .convergence import write_convergence_plot
 from .options import EulerOptions
 
 FORCE_WINDOW = 100      # iterations over which a force history must have settled
@@ -105,6 +107,7 @@ def run_case(folder: Path, options: EulerOptions, mesh_from: Path | None = None
     log = folder / f"log.{SOLVER}"
     if not (np.isfinite(force).all() and np.isfinite(moment).all()):
         raise CaseFailed(folder, "diverged: the forces hold NaN or infinity", _tail(log))
+    write_convergence_plot(folder, force)
     if "solution converged" in log.read_text():
         how = "residuals"
     else:
