@@ -8,6 +8,7 @@ import math
 from pathlib import Path
 
 import pytest
+from typer.testing import CliRunner
 
 import tailless as tl
 from tailless.aero.cfd.case import write_case
@@ -15,6 +16,7 @@ from tailless.aero.cfd.convergence import residuals
 from tailless.aero.cfd.dictionary import dictionary_text
 from tailless.aero.cfd.engine import engine_missing, run_case
 from tailless.aero.cfd.options import EulerOptions, RansOptions
+from tailless.cli import app
 from tests.validation.wings import delta_wing
 
 MISSING = engine_missing()
@@ -82,6 +84,24 @@ def test_a_coarse_rans_delta_beside_polhamus(tmp_path):
     assert result.CD > 1.05 * result.CL * math.tan(fc.alpha)
     assert result.settings["layers"] > 1.0 and result.fidelity == "rans"
     assert "Spalart-Allmaras" in result.settings["engine"]
+
+
+@needs_engine
+def test_the_solve_command_at_euler(tmp_path):
+    # tailless solve --fidelity euler: the case's coefficients (CL as the API's), its Cp on the
+    # panels written as VTK; a span loading, which only the potential methods give, refused
+    aircraft = tmp_path / "delta.json"
+    aircraft.write_text(json.dumps(delta().to_file_dict()))
+    args = ["solve", "--aircraft", str(aircraft), "--fidelity", "euler", "--mesh-level",
+            "coarse", "--alpha", "10", "--cases", str(tmp_path / "cases"), "--json"]
+    result = CliRunner().invoke(app, args + ["--out", str(tmp_path / "cp.vtp")])
+    assert result.exit_code == 0, result.output
+    report = json.loads(result.output[result.output.index("{"):])
+    assert 0.28 < report["coefficients"]["CL"] < 0.31 and "CL_trefftz" not in \
+        report["coefficients"]
+    assert (tmp_path / "cp.vtp").stat().st_size > 10_000
+    result = CliRunner().invoke(app, args + ["--loading", str(tmp_path / "loading.csv")])
+    assert result.exit_code == 2 and "gives no span loading" in result.output
 
 
 @needs_engine

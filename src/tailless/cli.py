@@ -59,6 +59,7 @@ FIDELITY_HELP = "; ".join(f"{f.name}: {f.title}" for f in fidelities())
 FidelityName = Literal[tuple(f.name for f in fidelities())]   # the registered ones
 FidelityOption = Annotated[FidelityName, typer.Option(
     help=f"Fidelity ({FIDELITY_HELP}; tailless fidelities lists their options).")]
+SURFACE_FIDELITIES = ("panel", "euler", "rans")  # those whose results carry Cp on panels
 MachOption = Annotated[Optional[float], typer.Option(
     help="Mach number (default 0.3; or give --speed).")]
 SpeedOption = Annotated[Optional[float], typer.Option(
@@ -315,15 +316,23 @@ def solve(aircraft: AircraftOption = "ice101",
     """Solve one flight condition and print the coefficients (body, wind, moments) and the
     Trefftz-plane lift CL_trefftz (AVL's CLff)."""
     def body():
-        if (out is not None or picture is not None) and fidelity != "panel":
-            raise typer.BadParameter("surface output needs --fidelity panel",
+        if (out is not None or picture is not None) and fidelity not in SURFACE_FIDELITIES:
+            raise typer.BadParameter(f"surface output needs --fidelity "
+                                     f"{' or '.join(SURFACE_FIDELITIES)}",
                                      param_hint="--out/--picture")
         _check_picture(picture)
         ac = load(aircraft)
         cond = condition_from_options(mach, speed, alpha, beta, p, q, r, altitude, density,
                                       temperature, parse_deflections(deflect))
         res = solve_case(ac, cond, fidelity, **_given(settings))
-        coefficients = {**res.coefficients.to_dict(), "CL_trefftz": res.loading.CL}
+        if loading is not None and res.loading is None:
+            raise typer.BadParameter(f"fidelity {fidelity} gives no span loading (a "
+                                     "potential-flow fidelity does)", param_hint="--loading")
+        coefficients = res.coefficients.to_dict()
+        if res.loading is not None:
+            coefficients["CL_trefftz"] = res.loading.CL
+        count = res.settings.get("panels", res.settings.get("cells"))
+        elements = get_fidelity(fidelity).elements
         report = {"aircraft": ac.name, "fidelity": fidelity,
                   "condition": cond.to_file_dict(), "coefficients": coefficients,
                   "settings": res.settings, "diagnostics": res.diagnostics.to_dict(),
@@ -335,7 +344,7 @@ def solve(aircraft: AircraftOption = "ice101",
             written.append(str(write_mesh(res.mesh, out, {"Cp": res.surface["cp"]})))
         if picture is not None:
             from .report.render import render_mesh
-            title = (f"{ac.name}: Cp, panel method, {res.settings['panels']} panels, "
+            title = (f"{ac.name}: Cp, {get_fidelity(fidelity).title}, {count} {elements}, "
                      f"M {cond.M:.2f}, alpha {alpha:g} deg, beta {beta:g} deg")
             written.append(str(render_mesh(res.mesh, picture, res.surface["cp"], "Cp", title)))
         if written:
@@ -343,7 +352,7 @@ def solve(aircraft: AircraftOption = "ice101",
         if as_json:
             print(json.dumps(report, indent=2, default=float))
             return
-        table = Table(title=f"{ac.name}: {fidelity}, {res.settings['panels']} panels, "
+        table = Table(title=f"{ac.name}: {fidelity}, {count} {elements}, "
                             f"M {cond.M:.3f}, alpha {alpha:g} deg, beta {beta:g} deg")
         for name in ("coefficient", "value"):
             table.add_column(name)
