@@ -15,6 +15,7 @@ above (the pressure-based solver is set up for subsonic flow).
 from __future__ import annotations
 
 import dataclasses
+import math
 import re
 import time
 from collections.abc import Sequence
@@ -65,8 +66,8 @@ class CfdSolver(Solver):
                                for f in self.options.fields() if f.name not in RUN_OPTIONS},
                       engine=f"rhoSimpleFoam-{self.options.model}-1")
         name = re.sub(r"[^A-Za-z0-9_.-]+", "-", self.aircraft.name).strip("-") or "aircraft"
-        angles = f"M{condition.M:.3f}-a{condition.alpha * 57.29577951308232:+.2f}-" \
-                 f"b{condition.beta * 57.29577951308232:+.2f}"
+        angles = (f"M{condition.M:.3f}-a{math.degrees(condition.alpha):+.2f}-"
+                  f"b{math.degrees(condition.beta):+.2f}")
         return Path(self.options.cases) / f"{name}-{angles}-{key[:12]}"
 
     def solve(self, conditions: Sequence[FlightCondition]) -> list[AeroResult]:

@@ -83,9 +83,7 @@ class PanelFreeWake:
         area = np.linalg.norm(np.cross(corners[..., 2, :] - corners[..., 0, :],
                                        corners[..., 3, :] - corners[..., 1, :]), axis=-1)
         strength = jumps[n - np.arange(1, n)]                       # (n - 1, W)
-        groups = lumped_rows(n - 1, n, self.lumping)
-        first = np.array([g[0] for g in groups])
-        last = np.array([g[1] for g in groups])
+        first, last = lumped_rows(n - 1, n, self.lumping)
         weight = np.add.reduceat(area * strength, first - 1) / np.add.reduceat(area, first - 1)
         a, e = wake.edges[:, 0], wake.edges[:, 1]
         near, far = stretch(nodes[first], b), stretch(nodes[last + 1], b)
@@ -125,9 +123,9 @@ class PanelFreeWake:
         return float(np.sqrt((induced**2).sum(axis=1)).max(initial=0.0))
 
 
-def lumped_rows(count: int, n: int, lumping: float) -> list[tuple[int, int]]:
-    """Rows 1 .. ``count`` at step ``n`` (row r shed at step n - r) in consecutive groups
-    (first, last): a row of age r at level j = floor(log2(``lumping`` r)) (0 below 2), groups
+def lumped_rows(count: int, n: int, lumping: float) -> tuple[np.ndarray, np.ndarray]:
+    """Rows 1 .. ``count`` at step ``n`` (row r shed at step n - r) in consecutive groups,
+    their first and last rows (G,) each: a row of age r at level j = floor(log2(``lumping`` r)) (0 below 2), groups
     the rows of one level whose shed steps agree but for their last j bits, so that 2^j rows
     between (2^j, 2^(j + 1)) / lumping behind the trailing edge make a group (at most lumping
     of its distance long) and a group keeps its rows from step to step until they pass to the
@@ -138,8 +136,7 @@ def lumped_rows(count: int, n: int, lumping: float) -> list[tuple[int, int]]:
     key = (n - age) >> level
     new = np.r_[True, (level[1:] != level[:-1]) | (key[1:] != key[:-1])]
     first = age[new]
-    last = np.r_[first[1:] - 1, count]
-    return list(zip(first.tolist(), last.tolist()))
+    return first, np.r_[first[1:] - 1, count]
 
 
 def _wake_rings(wake, offset: int) -> np.ndarray:
