@@ -1,5 +1,6 @@
 """The Euler and RANS fidelities through OpenFOAM (aero/cfd/): their dictionaries, coarse
-end-to-end cases of a flat delta against Polhamus' data, a finished case read back, failures
+end-to-end cases of a flat delta against Polhamus' data, a derivative set on one mesh (its
+rotary derivatives in a rotating frame), a finished case read back, failures
 reported with their folder, reason and log, and bad settings refused. The engine's tests skip,
 with the reason, where OpenFOAM is not installed (.ci/run installs it)."""
 
@@ -7,15 +8,17 @@ import json
 import math
 from pathlib import Path
 
+import numpy as np
 import pytest
 from typer.testing import CliRunner
 
 import tailless as tl
-from tailless.aero.cfd.case import write_case
+from tailless.aero.cfd.case import rotating_frame, write_case
 from tailless.aero.cfd.convergence import residuals
 from tailless.aero.cfd.dictionary import dictionary_text
 from tailless.aero.cfd.engine import engine_missing, run_case
 from tailless.aero.cfd.options import EulerOptions, RansOptions
+from tailless.aero.motion import freestream_geometry, rates_geometry
 from tailless.cli import app
 from tests.validation.wings import delta_wing
 
@@ -45,6 +48,8 @@ def coarse_delta(fidelity: str, folder: Path) -> tuple:
 def test_dictionaries_are_openfoam_text():
     text = dictionary_text({"a": 1, "b": {"c": (1.5, -2, True), "d": "Gauss linear"}})
     assert text == "a 1;\nb\n{\n    c (1.5 -2 true);\n    d Gauss linear;\n}\n"
+    actions = dictionary_text({"actions": ({"name": "all", "sourceInfo": {"box": "(0 0 0)"}},)})
+    assert actions == "actions ({ name all; sourceInfo { box (0 0 0); }; });\n"
 
 
 @needs_engine
@@ -107,8 +112,8 @@ def test_the_solve_command_at_euler(tmp_path):
 @needs_engine
 def test_later_cases_take_the_first_cases_mesh(tmp_path):
     # 10 and 12 deg in one call: the 12-deg case takes the 10-deg case's mesh (not meshed
-    # again: measured 2.9 s of meshing saved of 11 s) and gives the CL of a case meshed on its
-    # own (measured: the same to the last digit, snappyHexMesh being deterministic)
+    # again: measured 2.9 s of meshing saved of 11 s), the same cells as a case meshed on its
+    # own (snappyHexMesh is deterministic)
     conditions = [tl.FlightCondition(mach=0.3, alpha=math.radians(a), altitude=0.0)
                   for a in (10.0, 12.0)]
     first, second = tl.solve(delta(), conditions, "euler", mesh_level="coarse",
@@ -118,8 +123,87 @@ def test_later_cases_take_the_first_cases_mesh(tmp_path):
     assert second.settings["mesh_from"] == first.settings["case"]
     assert second.timings["mesh"] < 0.1 * first.timings["mesh"]
     assert second.settings["cells"] == alone.settings["cells"]
-    assert second.CL == pytest.approx(alone.CL, rel=1e-9)
+    # and starts from the 10-deg flow (2 steps of FD_STEPS away), stopped once its forces
+    # settled: CL within 3.5e-5 of the case's run alone from rest (measured)
+    assert second.settings["start_from"] == first.settings["case"]
+    assert alone.settings["start_from"] is None
+    assert second.CL == pytest.approx(alone.CL, rel=1e-4)
+    print("iterations from 10 deg's flow", second.settings["iterations"], "from rest",
+          alone.settings["iterations"])
     assert not (Path(second.settings["case"]) / "log.snappyHexMesh").exists()
+
+
+def test_the_rotating_frame_gives_the_quasi_steady_wind():
+    # relative to the body at rest in the frame, the wind at a point r is the frame's
+    # far-field velocity less omega x (r - origin): it must be the turned freestream less
+    # omega x (r - r_ref), as the potential-flow methods take it (wind_derivatives), for a
+    # rate along the flight path (roll at alpha 12 deg, beta 4 deg: a screw) as for one across
+    fc = tl.FlightCondition(mach=0.3, alpha=math.radians(12.0), beta=math.radians(4.0),
+                            p=0.7, q=-0.4, r=0.3, altitude=0.0)
+    ac = delta()
+    origin, omega, far = rotating_frame(ac, fc)
+    assert np.cross(far, omega) == pytest.approx(np.zeros(3), abs=1e-9)   # along the axis
+    points = np.random.default_rng(3).normal(size=(5, 3))
+    frame_wind = far - np.cross(omega, points - origin)
+    wind = freestream_geometry(fc) - np.cross(rates_geometry(fc),
+                                              points - np.asarray(ac.reference.point))
+    assert frame_wind == pytest.approx(wind, abs=1e-9)
+    assert rotating_frame(ac, fc.replace(p=0.0, q=0.0, r=0.0)) is None
+
+
+def polhamus_slope_at_5_deg() -> float:
+    """dCL/dalpha [1/rad] at 5 deg of the A = 1 delta: the slope of the least-squares parabola
+    through Polhamus' points from 0 to 10 deg (1.735: 11 points; a straight line through those
+    from 2 to 8 deg gives 1.794)."""
+    points = [(math.radians(p["alpha_deg"]), p["CL"]) for p in POLHAMUS["by_aspect_ratio"]["1.0"]
+              if p["alpha_deg"] <= 10.1]
+    a, b, _ = np.polyfit(*zip(*points), 2)
+    return 2 * a * math.radians(5.0) + b
+
+
+@needs_engine
+def test_a_derivative_set_at_euler_on_one_mesh(tmp_path):
+    # The delta at 5 deg: base, alpha, beta, p^, q^, r^ +- and Mach +- (13 cases, 139 s on 2
+    # ranks), one mesh. Measured against references:
+    # - CL_alpha 1.648 against Polhamus' measured slope 1.735 (-5.0 %; polhamus_slope_at_5_deg);
+    # - Cl_p -0.0881 against the panel method's -0.0818 (+7.7 %): roll damping, attached flow;
+    # - the rotating frame (case.rotating_frame) against the turned freestream: CL_q / CL_alpha
+    #   2.774 and Cm_q / Cm_alpha 3.068 against the panel method's 2.772 and 3.078: the pitch
+    #   rate acts as the same camber on the vortex lift as on the attached flow;
+    # - symmetry: the longitudinal derivatives in beta, p, r and the lateral ones in alpha below
+    #   0.15 % of CL_alpha (the mesh's asymmetry); tolerance 0.5 %;
+    # - the rotating cases' mean CL is 2.3-4.5 % above the base's (notes["pair_offsets"]; the
+    #   frame's wall velocity on the slip wall, not its far field (an inletOutlet far field
+    #   without rotation moved CL 1e-4) nor its energy equation (a barotropic gas: 2.5 % left
+    #   at q^ = 1e-4)); it cancels in the central difference, as the ratios above show.
+    fc = tl.FlightCondition(mach=0.3, alpha=math.radians(5.0), altitude=0.0)
+    cases = tmp_path / "cases"
+    der = tl.derivatives(delta(), fc, "euler", mesh_level="coarse", cases=str(cases),
+                         controls=())
+    panel = tl.derivatives(delta(), fc, "panel", controls=()).stability
+    st = der.stability
+    assert st["CL_alpha"] == pytest.approx(polhamus_slope_at_5_deg(), rel=0.08)
+    assert st["Cl_p"] == pytest.approx(panel["Cl_p"], rel=0.12)
+    for ratio in (("CL_q", "CL_alpha"), ("Cm_q", "Cm_alpha")):
+        assert st[ratio[0]] / st[ratio[1]] == pytest.approx(
+            panel[ratio[0]] / panel[ratio[1]], rel=0.03)
+    cross = [f"{c}_{v}" for c in ("CL", "CD", "Cm") for v in ("beta", "p", "r")] + [
+        f"{c}_alpha" for c in ("CY", "Cl", "Cn")]
+    assert max(abs(st[name]) for name in cross) < 0.005 * st["CL_alpha"]
+    assert st["Cm_q"] < 0 and st["Cn_r"] < 0 and st["Cl_beta"] < 0
+    offsets = der.notes["pair_offsets"]
+    assert all(0.0 < offsets[rate] < 0.06 for rate in ("p", "q", "r"))
+    assert der.missing == ("C*_alphadot", "C*_betadot") and der.notes["elements"] == "cells"
+    folders = [json.loads(f.read_text()) for f in cases.glob("*/case.json")]
+    assert len(folders) == 13 and len({f["mesh"] for f in folders}) == 1
+    assert len(list(cases.glob("*/log.snappyHexMesh"))) == 1     # meshed once
+    rotating = list(cases.glob("*/constant/MRFProperties"))
+    assert len(rotating) == 6 and len(list(cases.glob("*/log.topoSet"))) == 6
+    started = [json.loads(f.read_text()) for f in cases.glob("*/result.json")]
+    assert sum(r["converged"] == "settled" for r in started) >= 4
+    again = tl.derivatives(delta(), fc, "euler", mesh_level="coarse", cases=str(cases),
+                           controls=())
+    assert again.stability == st
 
 
 @needs_engine
@@ -142,17 +226,41 @@ def test_failures_name_the_folder_the_reason_and_the_log(tmp_path):
     assert not (folder / "result.json").exists()
 
 
+@needs_engine
+def test_a_failed_case_is_retried_or_skipped_as_asked(tmp_path):
+    # retry: the case run once more from rest with half the relaxation and twice the
+    # iterations; failing again, both reasons are given and the first run is kept
+    fc = tl.FlightCondition(mach=0.3, alpha=math.radians(10.0), altitude=0.0)
+    with pytest.raises(tl.CaseFailed, match=r"not converged in 20 iterations.*retried after: "
+                                            r"not converged in 10 iterations") as failed:
+        tl.solve(delta(), fc, "euler", mesh_level="coarse", iterations=10, ranks=1,
+                 failures="retry", cases=str(tmp_path / "retry"))
+    kept = Path(str(failed.value.folder) + ".failed")
+    assert (kept / "log.rhoSimpleFoam").exists()
+    relaxed = (Path(failed.value.folder) / "system" / "fvSolution").read_text()
+    assert "U 0.15;" in relaxed and "U 0.3;" in (kept / "system" / "fvSolution").read_text()
+    # skip: the base solved, every neighbour stopped by the time limit: the derivatives that
+    # need them are missing, with their folders and reasons, and nothing raises
+    cases = str(tmp_path / "skip")
+    tl.solve(delta(), fc, "euler", mesh_level="coarse", cases=cases)
+    der = tl.derivatives(delta(), fc, "euler", mesh_level="coarse", cases=cases, controls=(),
+                         time_limit=0.5, failures="skip")
+    assert set(der.missing) >= {f"C*_{v}" for v in ("alpha", "beta", "p", "q", "r", "mach")}
+    assert set(der.notes["failed"]) == {"alpha", "beta", "p", "q", "r", "mach"}
+    assert all("time limit" in why for why in der.notes["failed"].values())
+    assert der.base["CL"] > 0.25 and der.value("CZ", "alpha") == 0.0
+    with pytest.raises(tl.CaseFailed, match="time limit"):
+        tl.derivatives(delta(), fc, "euler", mesh_level="coarse", cases=cases, controls=(),
+                       time_limit=0.5)
+
+
 def test_bad_settings_are_refused():
     for field, value in (("mesh_level", "huge"), ("ranks", 0), ("domain", 1.0),
-                         ("iterations", 5), ("time_limit", -1.0)):
+                         ("iterations", 5), ("time_limit", -1.0), ("failures", "ignore")):
         with pytest.raises(tl.InputError, match=field):
             EulerOptions(**{field: value})
     with pytest.raises(tl.InputError, match="layers"):
         RansOptions(layers=0)
     ac = delta()
-    with pytest.raises(tl.InputError, match="rates"):
-        tl.solve(ac, tl.FlightCondition(mach=0.3, q=0.1, altitude=0.0), "euler")
     with pytest.raises(tl.InputError, match="mach"):
         tl.solve(ac, tl.FlightCondition(mach=0.92, altitude=0.0), "euler")
-    with pytest.raises(tl.InputError, match="solves body rates for the rotary derivatives"):
-        tl.derivatives(ac, tl.FlightCondition(mach=0.3, altitude=0.0), "euler")

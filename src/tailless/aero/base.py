@@ -44,8 +44,6 @@ class Capabilities:
     of their own. unsteady: time-accurate
     solutions of a prescribed motion. external: an external engine that runs in a working
     folder, takes minutes and may fail to converge (its results say so in their diagnostics).
-    rates: it solves conditions with body rates (p, q, r), so that a derivative set has its
-    rotary derivatives.
     """
 
     batch: bool
@@ -53,7 +51,6 @@ class Capabilities:
     shared_factorization: bool = False
     unsteady: bool = False
     external: bool = False
-    rates: bool = True
 
     def words(self) -> list[str]:
         """The capabilities as short phrases, for listings."""
@@ -141,6 +138,8 @@ class Fidelity(ABC):
     capabilities: ClassVar[Capabilities]
     study_resolution: ClassVar[dict[str, dict]]   # the options of the paper's study's mesh,
                                                   # "default" and "quick" (a coarse one)
+    fd_steps: ClassVar[dict | None] = None        # its finite-difference derivatives' steps
+                                                  # where they are not STEPS (compute.py)
     blas_threads: ClassVar[int | None] = None     # BLAS threads while it computes (None: as
                                                   # the process has them; :meth:`threads`)
 

@@ -16,12 +16,15 @@ smooth branch (Richardson-extrapolated), they agree within 1e-4 relative on the 
 swept wing (measured worst 5e-5; ``tests/test_linearized_derivatives.py``); one
 factorization serves the whole set. ``method="fd"``
 (the default otherwise, e.g. for an external CFD engine): central differences of full solves at
-STEPS (:func:`step_study` shows the range where they are good), on one solver for the flow
-variables, a solver at M +- dM and a geometric solver for each deflected geometry; a control at
-a deflection limit (such as a spoiler at 0) gets the one-sided second-order difference (-3 f0 +
-4 f1 - f2) / 2h. Those carry the steps' truncation error (1e-4 relative at dM = 0.01 and 0.5
-deg) and, in the panel method, the jumps of the far-field switch between the solves (up to
-16 % of a small Cm_M). The speed derivative is C_u = V dC/dV at constant alpha = M dC/dM
+STEPS or the fidelity's own ``fd_steps`` (:func:`step_study` shows the range where they are
+good), the base solved first, on one solver for the flow variables (the mean of each pair's
+CL less the base's, relative to it, in ``notes["pair_offsets"]``: the curvature h^2 CL'' / 2
+where the solves are consistent, more where the perturbed solves are not the base's problem,
+as an external engine's rotating frame), a solver at M +- dM and a geometric solver for each
+deflected geometry; a control at a deflection limit (such as a spoiler at 0) gets the
+one-sided second-order difference (-3 f0 + 4 f1 - f2) / 2h. Those carry the steps'
+truncation error (1e-4 relative at dM = 0.01 and 0.5 deg) and, in the panel method, the jumps
+of the far-field switch between the solves (up to 16 % of a small Cm_M). The speed derivative is C_u = V dC/dV at constant alpha = M dC/dM
 (potential flow depends on speed only through the Mach number; rates held at constant p^, q^,
 r^). The unsteady derivatives (alphadot, betadot) come from forced oscillation
 (:func:`dynamic_derivatives`, ``dynamic=k``) on fidelities with unsteady solutions; without
@@ -43,7 +46,7 @@ from ..aero.motion import Oscillation
 from ..aero.registry import fidelities, get_fidelity, in_fidelity_threads
 from ..aero.result import AeroResult
 from ..conditions import FlightCondition
-from ..errors import InputError
+from ..errors import CaseFailed, InputError
 from ..geometry.aircraft import Aircraft
 from .table import COEFFICIENTS, StabilityDerivatives
 
@@ -119,14 +122,12 @@ def derivatives(aircraft: Aircraft, condition: FlightCondition, fidelity: str | 
     ``controls``: the controls to differentiate (default: all of the aircraft's). ``dynamic``:
     a reduced frequency k = w c / 2V at which the alpha-dot and beta-dot derivatives come from
     forced oscillation (:func:`dynamic_derivatives`; fidelities with unsteady solutions), else none.
-    ``progress(done, total, step)`` is called before each step. ``options`` and ``settings``:
+    ``progress(done, total, step)`` is called before each step. Where the fidelity's options
+say ``failures="skip"``, a derivative whose cases fail (:class:`~tailless.errors.CaseFailed`)
+is left out: reported missing, its reason in ``notes["failed"]``, never averaged in. ``options`` and ``settings``:
     the fidelity's solver options, as :func:`tailless.solve` takes them."""
     fid = get_fidelity(fidelity)
     method = choose_method(fid, method)
-    if not fid.capabilities.rates:
-        having = ", ".join(f"'{f.name}'" for f in fidelities() if f.capabilities.rates)
-        raise InputError("fidelity", fid.name, f"a fidelity that solves body rates for the "
-                         f"rotary derivatives ({having}): '{fid.name}' does not yet")
     if dynamic is not None:
         check_dynamic(fid, dynamic)
     prepared = fid.setup(aircraft, options, **settings)
@@ -148,31 +149,57 @@ def derivatives(aircraft: Aircraft, condition: FlightCondition, fidelity: str | 
 
     solver = solver_for(condition)
     table: dict = {}
+    pair_offsets: dict = {}
+    failed: dict[str, str] = {}
+    skip = getattr(prepared, "failures", "stop") == "skip"
+
+    def attempt(name: str, compute: Callable):
+        """compute(), or None where a case it needs failed and failures are skipped."""
+        try:
+            return compute()
+        except CaseFailed as failure:
+            if not skip:
+                raise
+            failed[name] = f"{failure.folder}: {failure.reason}"
+            return None
+
     tick("flow derivatives")
+    steps_used = {**STEPS, **(fid.fd_steps or {})}
     if method == "linear":   # the base then solved on the factorization, as its neighbours
         exact = solver.flow_sensitivities(condition)
         for var in FLOW_VARIABLES:
             table[var] = {k: exact[var][k] for k in COEFFICIENTS}
-    else:
-        conds = [perturbed(condition, v, s * STEPS[v], aircraft) for v in FLOW_VARIABLES
-                 for s in (1, -1)]
-        res = [_body(r) for r in solver.solve(conds)]
-        for k, var in enumerate(FLOW_VARIABLES):
-            table[var] = _central(res[2 * k], res[2 * k + 1], STEPS[var])
-    base_result = solver.solve_one(condition)
+        base_result = solver.solve_one(condition)
+    else:   # the base first: an external engine's neighbours start from its solution
+        base_result = solver.solve_one(condition)
+        lift = base_result.coefficients.CL
+        for var in FLOW_VARIABLES:
+            pair = attempt(var, lambda var=var: [_body(r) for r in solver.solve(
+                [perturbed(condition, var, s * steps_used[var], aircraft) for s in (1, -1)])])
+            if pair is not None:
+                table[var] = _central(*pair, steps_used[var])
+                if lift != 0.0:
+                    mean = 0.5 * (pair[0]["CL"] + pair[1]["CL"])
+                    pair_offsets[var] = (mean - lift) / abs(lift)
     base = _body(base_result)
     linear = method == "linear" and fid.capabilities.shared_factorization
+    if linear:
+        steps_used.update(LINEAR_STEPS)
     tick("Mach derivatives")
-    table["mach"] = _mach_derivative(condition, solver, solver_for, base, linear)
-    table["u"] = {k: condition.M * v for k, v in table["mach"].items()}
+    mach = attempt("mach", lambda: _mach_derivative(condition, solver, solver_for, base, linear,
+                                                    steps_used))
+    if mach is not None:
+        table["mach"], table["u"] = mach, {k: condition.M * v for k, v in mach.items()}
     symmetric = (solver.mirror_symmetric and condition.beta == 0.0 and condition.p == 0.0
                  and condition.r == 0.0)
     for name in controls:
         tick(f"control {name}")
         image = aircraft.mirror_control(name) if symmetric else None
-        table[name] = (mirrored(table[image]) if image in table else
-                       _control_derivative(aircraft, condition, name, solver, solver_for, base,
-                                           linear))
+        derivative = (mirrored(table[image]) if image in table else attempt(
+            name, lambda name=name: _control_derivative(aircraft, condition, name, solver,
+                                                        solver_for, base, linear, steps_used)))
+        if derivative is not None:
+            table[name] = derivative
     if progress:
         progress(steps, steps, "done")
     dynamic_notes = {}
@@ -185,13 +212,17 @@ def derivatives(aircraft: Aircraft, condition: FlightCondition, fidelity: str | 
     for var in table:
         table[var] = {k: table[var][k] for k in COEFFICIENTS}
     warnings = tuple(base_result.warnings) + tuple(control_caveats(aircraft, controls))
-    steps_used = {**STEPS, **LINEAR_STEPS} if linear else dict(STEPS)
-    return StabilityDerivatives.from_body(
+    derivatives_set = StabilityDerivatives.from_body(
         table, base, aircraft.reference, condition.alpha, method=method, fidelity=fid.name,
         warnings=warnings,
-        notes={"n_chord": prepared.n_chord, "n_span": prepared.n_span,
-               "panels": base_result.settings["panels"], "steps": steps_used,
-               "mach": condition.M, **dynamic_notes})
+        notes={"n_chord": getattr(prepared, "n_chord", None),   # None: not a panel mesh
+               "n_span": getattr(prepared, "n_span", None),
+               "panels": solver.n_panels, "elements": fid.elements, "steps": steps_used,
+               "mach": condition.M, **dynamic_notes,
+               **({"pair_offsets": pair_offsets} if pair_offsets else {}),
+               **({"failed": failed} if failed else {})})
+    lost = [f"C*_{name}" for name in controls if name not in table]
+    return derivatives_set.with_missing(derivatives_set.missing + tuple(lost))
 
 
 def check_dynamic(fid: Fidelity, k) -> None:
@@ -257,18 +288,19 @@ def _mach_condition(condition: FlightCondition, mach: float) -> FlightCondition:
     return c_m.replace(p=condition.p * ratio, q=condition.q * ratio, r=condition.r * ratio)
 
 
-def _mach_derivative(condition, solver, solver_for, base: dict, linear: bool) -> dict:
+def _mach_derivative(condition, solver, solver_for, base: dict, linear: bool,
+                     steps: dict) -> dict:
     """d(body coefficients)/dM: forward in M^2 on the base factorization (``linear``; the
     compressibility scaling's variable, 1 - beta^2, in which the coefficients are nearly
     linear), or central between two solvers."""
     mach = condition.M
     if linear:   # the condition itself on the solver at the new M: the same speed, so that
         # nothing scales with it (the coefficients depend on speed only through M)
-        ds = LINEAR_STEPS["mach_squared"]
+        ds = steps["mach_squared"]
         c_m = _mach_condition(condition, math.sqrt(mach * mach + ds))
         plus = _body(solver_for(c_m, solver).solve_one(condition))
         return {k: 2.0 * mach * (plus[k] - base[k]) / ds for k in base}
-    h = STEPS["mach"]
+    h = steps["mach"]
     if mach - h <= 0:
         raise InputError("mach", mach, f"> {h} for the Mach derivative by finite differences "
                          "(method 'fd')")
@@ -278,14 +310,14 @@ def _mach_derivative(condition, solver, solver_for, base: dict, linear: bool) ->
 
 
 def _control_derivative(aircraft, condition, name, solver, solver_for, base: dict,
-                        linear: bool) -> dict:
+                        linear: bool, steps: dict) -> dict:
     """d(body coefficients)/d(deflection of ``name``) [1/rad] at the condition's deflection:
     forward on the base factorization (``linear``), or the central (one-sided second-order at
     a limit) difference of geometric solves."""
     parts = aircraft.control_parts(name)
     lo, hi = max(p.limits[0] for p in parts), min(p.limits[1] for p in parts)
     d0 = condition.deflections.get(name, 0.0)
-    h = LINEAR_STEPS["control"] if linear else STEPS["control"]
+    h = steps["control"]
 
     def at(delta):
         c = condition.replace(deflections={**condition.deflections, name: delta})

@@ -29,16 +29,18 @@ the result).
 from __future__ import annotations
 
 import math
+import re
 import shutil
 from pathlib import Path
 
 import numpy as np
 
 from ...conditions import GAMMA, R_AIR, FlightCondition, sutherland_viscosity
+from ...errors import CaseFailed
 from ...geometry.aircraft import Aircraft
 from ...geometry.meshing import panel_mesh
 from ...io.mesh_files import write_mesh
-from ..motion import freestream_geometry
+from ..motion import freestream_geometry, rates_geometry
 from .dictionary import write_dictionary
 from .options import MESH_LEVELS, EulerOptions
 
@@ -50,15 +52,20 @@ FREESTREAM_NU_TILDA = 3.0   # Spalart-Allmaras' freestream nuTilda, in kinematic
 LIMIT_T = (100.0, 1000.0)   # [K] the temperature's bounds while the solution settles (without
                             # them the delta at 20 deg diverges in 2 iterations from the
                             # uniform start: a negative temperature)
-TOOLS = ("blockMesh", "surfaceFeatureExtract", "snappyHexMesh", "checkMesh", "decomposePar",
-         SOLVER, "reconstructPar")
+RELAXATION = {"fields": {"p": 0.7, "rho": 0.01},        # SIMPLE's (OpenFOAM's rhoSimpleFoam
+              "equations": {"U": 0.3, "e": 0.7, "nuTilda": 0.7}}   # aerofoil example's)
+TOOLS = ("blockMesh", "surfaceFeatureExtract", "snappyHexMesh", "checkMesh", "topoSet",
+         "decomposePar", SOLVER, "reconstructPar")
 
 
 def write_case(folder: Path, aircraft: Aircraft, condition: FlightCondition,
-               options: EulerOptions, mesh_from: Path | None = None) -> Path:
+               options: EulerOptions, mesh_from: Path | None = None,
+               start_from: Path | None = None, relaxation: float = 1.0) -> Path:
     """Write the case of ``aircraft`` at ``condition`` into ``folder`` (made if missing);
     ``mesh_from``: a finished case of the same geometry whose mesh it takes
-    (``constant/polyMesh``; :func:`.engine.run_case` then does not mesh)."""
+    (``constant/polyMesh``; :func:`.engine.run_case` then does not mesh); ``start_from``: a
+    finished case on that mesh whose final flow starts this one (:func:`restart_fields`);
+    ``relaxation``: its relaxation factors' fraction of the usual (RELAXATION)."""
     folder.mkdir(parents=True, exist_ok=True)
     if mesh_from is not None:
         shutil.copytree(mesh_from / "constant" / "polyMesh", folder / "constant" / "polyMesh",
@@ -69,8 +76,11 @@ def write_case(folder: Path, aircraft: Aircraft, condition: FlightCondition,
     length = float(np.max(high - low))
     centre = 0.5 * (low + high)
     _write_mesh_dictionaries(folder, centre, length, options)
-    _write_flow(folder, aircraft, condition, options)
-    (folder / "Allrun").write_text(_allrun(options.rank_count))
+    _write_flow(folder, aircraft, condition, options, relaxation)
+    rotating = _write_rotation(folder, aircraft, condition)
+    if start_from is not None:
+        restart_fields(start_from, folder)
+    (folder / "Allrun").write_text(_allrun(options.rank_count, rotating))
     (folder / "Allrun").chmod(0o755)
     return folder
 
@@ -135,17 +145,20 @@ def _write_mesh_dictionaries(folder: Path, centre, length: float, options: Euler
 
 
 def _write_flow(folder: Path, aircraft: Aircraft, condition: FlightCondition,
-                options: EulerOptions):
+                options: EulerOptions, relaxation: float):
     system, constant, start = folder / "system", folder / "constant", folder / "0"
     density, temperature, pressure = condition.atmosphere
-    wind = "uniform (%r %r %r)" % tuple(map(float, freestream_geometry(condition)))
+    frame = rotating_frame(aircraft, condition)
+    far = freestream_geometry(condition) if frame is None else frame[2]
+    wind = "uniform (%r %r %r)" % tuple(map(float, far))
     rans = options.model == "rans"
     fields = "(U p e nuTilda)" if rans else "(U p e)"
     write_dictionary(system / "controlDict", "dictionary", {
         "application": SOLVER, "startFrom": "latestTime", "startTime": 0, "stopAt": "endTime",
         "endTime": options.iterations, "deltaT": 1, "writeControl": "timeStep",
-        "writeInterval": options.iterations, "purgeWrite": 1, "writeFormat": "binary",
-        "writePrecision": 10, "timeFormat": "general", "runTimeModifiable": False,
+        "writeInterval": options.iterations, "purgeWrite": 1, "writeFormat": "ascii",
+        "writePrecision": 10, "timeFormat": "general", "runTimeModifiable": True,
+        "OptimisationSwitches": {"fileModificationSkew": 0},   # a stop request read at once
         "functions": {
             "forces": {"type": "forces", "libs": '("libforces.so")', "writeControl": "timeStep",
                        "writeInterval": 1, "patches": "(body)", "rho": "rho",
@@ -178,8 +191,9 @@ def _write_flow(folder: Path, aircraft: Aircraft, condition: FlightCondition,
                    "transonic": "no", "consistent": "no",
                    "residualControl": {"p": RESIDUAL, "U": RESIDUAL, "e": RESIDUAL,
                                        "nuTilda": RESIDUAL}},
-        "relaxationFactors": {"fields": {"p": 0.7, "rho": 0.01},
-                              "equations": {"U": 0.3, "e": 0.7, "nuTilda": 0.7}}})
+        "relaxationFactors": {
+            kind: {name: relaxation * factor for name, factor in factors.items()}
+            for kind, factors in RELAXATION.items()}})
     write_dictionary(system / "fvOptions", "dictionary", {"limitT": {
         "type": "limitTemperature", "min": LIMIT_T[0], "max": LIMIT_T[1],
         "selectionMode": "all"}})
@@ -194,24 +208,102 @@ def _write_flow(folder: Path, aircraft: Aircraft, condition: FlightCondition,
         "simulationType": "RAS", "RAS": {"RASModel": "SpalartAllmaras", "turbulence": "on",
                                          "printCoeffs": "off"}} if rans else
         {"simulationType": "laminar"})
+    # the far field: OpenFOAM's freestream conditions; in a rotating frame, whose far-field
+    # velocity may be zero (freestreamVelocity divides by it), inflow at the stream's velocity
+    # and outflow at its pressure, by the relative flux's direction
+    far_u, far_p = ({"type": "freestreamVelocity", "freestreamValue": wind, "value": wind},
+                    {"type": "freestreamPressure", "freestreamValue": f"uniform {pressure!r}"})
+    if frame is not None:
+        far_u = {"type": "inletOutlet", "inletValue": wind, "value": wind}
+        far_p = {"type": "outletInlet", "outletValue": f"uniform {pressure!r}",
+                 "value": f"uniform {pressure!r}"}
     write_dictionary(start / "U", "volVectorField", {
         "dimensions": "[0 1 -1 0 0 0 0]", "internalField": wind, "boundaryField": {
-            "farfield": {"type": "freestreamVelocity", "freestreamValue": wind, "value": wind},
-            "body": {"type": "noSlip" if rans else "slip"}}})
+            "farfield": far_u, "body": {"type": "noSlip" if rans else "slip"}}})
     if rans:
         _write_turbulence(start, FREESTREAM_NU_TILDA * sutherland_viscosity(temperature)
                           / density)
     write_dictionary(start / "p", "volScalarField", {
         "dimensions": "[1 -1 -2 0 0 0 0]", "internalField": f"uniform {pressure!r}",
-        "boundaryField": {"farfield": {"type": "freestreamPressure",
-                                       "freestreamValue": f"uniform {pressure!r}"},
-                          "body": {"type": "zeroGradient"}}})
+        "boundaryField": {"farfield": far_p, "body": {"type": "zeroGradient"}}})
     write_dictionary(start / "T", "volScalarField", {
         "dimensions": "[0 0 0 1 0 0 0]", "internalField": f"uniform {temperature!r}",
         "boundaryField": {"farfield": {"type": "inletOutlet",
                                        "inletValue": f"uniform {temperature!r}",
                                        "value": f"uniform {temperature!r}"},
                           "body": {"type": "zeroGradient"}}})
+
+
+def rotating_frame(aircraft: Aircraft, condition: FlightCondition):
+    """(origin [m], omega [rad/s], far-field velocity [m/s]), geometry axes, of the steady
+    rotating frame in which the body is at rest while it turns at the condition's rates
+    (None without rates): the body's motion, the flight velocity V and the rotation omega
+    about the reference point, is a screw, a rotation about the axis through origin = r_ref -
+    (V_perp x omega) / |omega|^2 (V_perp: V less its part along omega) and a translation
+    V_par along it. In the frame that moves with V_par the air streams at -V_par along the
+    axis, a uniform flow the frame's rotation leaves steady; relative to the body it is the
+    freestream less omega x (r - r_ref), the potential-flow methods' quasi-steady rotation."""
+    omega = rates_geometry(condition)
+    spin = float(omega @ omega)
+    if spin == 0.0:
+        return None
+    wind = freestream_geometry(condition)       # = -V
+    along = (wind @ omega) / spin * omega
+    origin = np.asarray(aircraft.reference.point, dtype=float) + np.cross(wind - along,
+                                                                            omega) / spin
+    return origin, omega, along
+
+
+def _write_rotation(folder: Path, aircraft: Aircraft, condition: FlightCondition) -> bool:
+    """Where the condition has body rates: the whole mesh as one rotating frame
+    (:func:`rotating_frame`; OpenFOAM's MRF, ``constant/MRFProperties``, absolute velocities,
+    its cell zone ``all`` made by topoSet), the far field not turning (its velocity the
+    stream along the axis), the body's faces turning with the frame (no flux through them).
+    Whether it wrote one."""
+    frame = rotating_frame(aircraft, condition)
+    if frame is None:
+        return False
+    origin, omega, _ = frame
+    speed = float(np.linalg.norm(omega))
+    write_dictionary(folder / "system" / "topoSetDict", "dictionary", {"actions": (
+        {"name": "all", "type": "cellSet", "action": "new", "source": "boxToCell",
+         "sourceInfo": {"box": "(-1e30 -1e30 -1e30) (1e30 1e30 1e30)"}},
+        {"name": "all", "type": "cellZoneSet", "action": "new", "source": "setToCellZone",
+         "sourceInfo": {"set": "all"}})})
+    write_dictionary(folder / "constant" / "MRFProperties", "dictionary", {"body": {
+        "cellZone": "all", "active": True, "nonRotatingPatches": ("farfield",),
+        "origin": tuple(map(float, origin)), "axis": tuple(map(float, omega / speed)),
+        "omega": speed}})
+    return True
+
+
+def restart_fields(source: Path, folder: Path) -> None:
+    """Start the case in ``folder`` from the final flow of the finished case ``source`` on the
+    same mesh: each field's internal values from ``source``'s latest time, its boundary
+    conditions (the new freestream) its own."""
+    times = sorted((t for t in source.iterdir() if re.fullmatch(r"[0-9.eE+-]+", t.name)
+                    and t.name != "0" and t.is_dir()), key=lambda t: float(t.name))
+    if not times:
+        raise CaseFailed(source, "no final flow written to restart from")
+    for path in sorted((folder / "0").iterdir()):
+        final = times[-1] / path.name
+        if not final.exists():
+            continue
+        internal = _internal_field(final.read_text())
+        text = path.read_text()
+        start, end = _internal_span(text)
+        path.write_text(text[:start] + internal + text[end:])
+
+
+def _internal_span(text: str) -> tuple[int, int]:
+    """Where the ``internalField`` entry of an ASCII field file starts and ends."""
+    start = text.index("internalField")
+    return start, text.index("boundaryField", start)
+
+
+def _internal_field(text: str) -> str:
+    start, end = _internal_span(text)
+    return text[start:end]
 
 
 def _write_turbulence(start: Path, nu_tilda: float) -> None:
@@ -234,7 +326,7 @@ def _write_turbulence(start: Path, nu_tilda: float) -> None:
             "body": {"type": "compressible::alphatWallFunction", "value": zero}}})
 
 
-def _allrun(ranks: int) -> str:
+def _allrun(ranks: int, rotating: bool) -> str:
     """The shell script that meshes and runs the case as tailless does."""
     run = (f"mpirun --allow-run-as-root -np {ranks} {SOLVER} -parallel > log.{SOLVER} 2>&1\n"
            "reconstructPar -latestTime > log.reconstructPar 2>&1\n" if ranks > 1
@@ -244,4 +336,5 @@ def _allrun(ranks: int) -> str:
             "Debian).\ncd \"${0%/*}\" || exit 1\nexport WM_PROJECT_DIR=${WM_PROJECT_DIR:-"
             "/usr/share/openfoam}\nblockMesh > log.blockMesh 2>&1\nsurfaceFeatureExtract > "
             "log.surfaceFeatureExtract 2>&1\nsnappyHexMesh -overwrite > log.snappyHexMesh 2>&1\n"
-            "checkMesh > log.checkMesh 2>&1\n" + decompose + run)
+            "checkMesh > log.checkMesh 2>&1\n" + ("topoSet > log.topoSet 2>&1\n" if rotating
+                                                   else "") + decompose + run)

@@ -1,9 +1,10 @@
 """OpenFOAM dictionaries written from Python values.
 
 A dictionary is a nested mapping: a mapping value is a sub-dictionary, a tuple or list a
-parenthesized list, a bool ``true``/``false``, a float with round-trip precision, anything else
-its ``str`` (already OpenFOAM text, e.g. ``"uniform (1 0 0)"`` or ``"Gauss linear"``). Only
-what tailless's cases need; the files stay plain text that a user can open, edit and rerun.
+parenthesized list (a mapping in it a braced dictionary), a bool ``true``/``false``, a float
+with round-trip precision, anything else its ``str`` (already OpenFOAM text, e.g. ``"uniform
+(1 0 0)"`` or ``"Gauss linear"``). Only what tailless's cases need; the files stay plain text
+that a user can open, edit and rerun.
 """
 
 from __future__ import annotations
@@ -17,6 +18,8 @@ def value_text(value) -> str:
     """One value as OpenFOAM text."""
     if isinstance(value, bool):
         return "true" if value else "false"
+    if isinstance(value, Mapping):   # a dictionary inside a list
+        return "{ " + " ".join(f"{k} {value_text(v)};" for k, v in value.items()) + " }"
     if isinstance(value, (list, tuple)):
         return "(" + " ".join(value_text(v) for v in value) + ")"
     if isinstance(value, numbers.Integral):

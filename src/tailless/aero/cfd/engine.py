@@ -5,16 +5,16 @@ failed or converged.
 A case fails (:class:`~tailless.errors.CaseFailed`, with its folder, the reason and the tail
 of the log) where a tool exits with an error or is stopped at the time limit, where checkMesh
 does not pass the mesh, where the forces hold a NaN (diverged), or where it ends its
-iterations unconverged. Converged: every field's initial residual below the case's residual
-control (the solver stops itself), or else the force's magnitude varying less than
+iterations unconverged. Converged (``CaseResult.converged``): ``"residuals"``, every field's
+initial residual below the case's residual control (the solver stops itself); ``"settled"``,
+stopped by tailless once its forces and moments have settled (:class:`SettledForces`);
+``"forces"``, at its last iteration with the force's magnitude varying less than
 FORCE_TOLERANCE over the last FORCE_WINDOW iterations. A finished case writes ``result.json``
 (force and moment [N, N m] in geometry axes about the reference point, iterations, cells, how
 it converged, seconds), which a later solve of the same case reads instead of running again,
-and ``convergence.png`` (:mod:`.convergence`), also where it ran unconverged.
-A case of a geometry already meshed takes that case's mesh (the freestream turned, never the
-mesh), so that a derivative's or a sweep's neighbours are solved on the same cells, without
-meshing again. They start from the uniform freestream: started from the neighbour's solution
-(mapFields), the delta at 12 deg took 505 iterations from 10 deg's against 397 from rest.
+and ``convergence.png`` (:mod:`.convergence`), also where it ran unconverged. A case that
+took another's mesh (:func:`.case.write_case`) is not meshed again; where it rotates, topoSet
+marks its cells as the rotating frame's zone first.
 """
 
 from __future__ import annotations
@@ -28,6 +28,7 @@ import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
+import meshio
 import numpy as np
 
 from ...errors import CaseFailed, InputError
@@ -37,6 +38,9 @@ from .options import EulerOptions
 
 FORCE_WINDOW = 100      # iterations over which a force history must have settled
 FORCE_TOLERANCE = 1e-3  # the force magnitude's relative range over that window
+SETTLE_WINDOW = 50      # iterations over which a running case's forces must have settled
+SETTLE_TOLERANCE = 3e-5  # to stop it early (SettledForces)
+POLL = 1.0              # [s] how often a running solver's forces are looked at
 TAIL = 20               # lines of a log a failure repeats
 ENGINE = "/usr/share/openfoam"   # Debian's OpenFOAM (WM_PROJECT_DIR, where none is set)
 
@@ -94,15 +98,19 @@ def run_case(folder: Path, options: EulerOptions, mesh_from: Path | None = None
     else:
         earlier = json.loads((mesh_from / "result.json").read_text())
         cells, layers = earlier["cells"], earlier.get("layers", 0.0)
+    if (folder / "constant" / "MRFProperties").exists():
+        _tool(folder, ["topoSet"], deadline)
     t1 = time.monotonic()
     ranks = options.rank_count
+    settled = SettledForces(folder)
     if ranks > 1:
         _tool(folder, ["decomposePar", "-force"], deadline)
         _tool(folder, ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(ranks),
-                       SOLVER, "-parallel"], deadline, log=SOLVER)
+                       SOLVER, "-parallel"], deadline, log=SOLVER, watch=settled)
         _tool(folder, ["reconstructPar", "-latestTime"], deadline)
     else:
-        _tool(folder, [SOLVER], deadline)
+        _tool(folder, [SOLVER], deadline, watch=settled)
+    settled.restore()
     force, moment = _history(folder, "force"), _history(folder, "moment")
     log = folder / f"log.{SOLVER}"
     if not (np.isfinite(force).all() and np.isfinite(moment).all()):
@@ -110,6 +118,8 @@ def run_case(folder: Path, options: EulerOptions, mesh_from: Path | None = None
     write_convergence_plot(folder, force)
     if "solution converged" in log.read_text():
         how = "residuals"
+    elif settled.stopped:
+        how = "settled"
     else:
         magnitude = np.linalg.norm(force[-FORCE_WINDOW:], axis=1)
         spread = float(np.ptp(magnitude) / max(np.abs(magnitude).max(), 1e-300))
@@ -124,19 +134,79 @@ def run_case(folder: Path, options: EulerOptions, mesh_from: Path | None = None
     return result
 
 
-def _tool(folder: Path, command: list[str], deadline: float, log: str | None = None) -> None:
-    """Run one tool in ``folder`` into ``log.<tool>``; a failure or the deadline raises."""
+class SettledForces:
+    """Stops a running case (``stopAt writeNow`` in its controlDict, which the solver reads
+    again each iteration) once its forces have settled: over the last SETTLE_WINDOW
+    iterations every component of the force varies less than SETTLE_TOLERANCE of the force's
+    magnitude, and every component of the moment less than that of the force's magnitude times
+    the body's length. Measured on the A = 1 delta at 16 deg (coarse mesh, started from the
+    15-deg solution): stopped at iteration 283 with the force within 2.7e-5 of where the
+    residuals' control (1e-5) ends it, at iteration 464."""
+
+    def __init__(self, folder: Path):
+        self.folder, self.stopped = folder, False
+        nodes = meshio.read(folder / "constant" / "triSurface" / "body.stl").points
+        self.length = float(np.max(np.ptp(nodes, axis=0)))
+
+    def __call__(self) -> bool:
+        """Whether it asked the solver to stop (now or before)."""
+        if self.stopped:
+            return True
+        try:
+            force, moment = _history(self.folder, "force"), _history(self.folder, "moment")
+        except CaseFailed:
+            return False
+        count = min(len(force), len(moment))
+        if count < SETTLE_WINDOW or not np.isfinite(force[-SETTLE_WINDOW:count]).all():
+            return False
+        scale = np.linalg.norm(force[count - 1])
+        ranges = np.concatenate([np.ptp(force[count - SETTLE_WINDOW:count], axis=0),
+                                 np.ptp(moment[count - SETTLE_WINDOW:count], axis=0)
+                                 / self.length])
+        if scale == 0.0 or ranges.max() > SETTLE_TOLERANCE * scale:
+            return False
+        self._stop_at("writeNow")
+        self.stopped = True
+        return True
+
+    def restore(self) -> None:
+        """Put the case's own end back (``stopAt endTime``), so that a rerun runs."""
+        if self.stopped:
+            self._stop_at("endTime")
+
+    def _stop_at(self, when: str) -> None:
+        control = self.folder / "system" / "controlDict"
+        control.write_text(re.sub(r"stopAt\s+\w+;", f"stopAt {when};", control.read_text()))
+
+
+def _tool(folder: Path, command: list[str], deadline: float, log: str | None = None,
+          watch: SettledForces | None = None) -> None:
+    """Run one tool in ``folder`` into ``log.<tool>``; a failure or the deadline raises.
+    ``watch``: called every POLL seconds while it runs (to stop it early)."""
     path = folder / f"log.{log or command[0]}"
     env = {**os.environ, "WM_PROJECT_DIR": os.environ.get("WM_PROJECT_DIR", ENGINE)}
-    left = deadline - time.monotonic()
-    if left <= 0:
+    if deadline - time.monotonic() <= 0:
         raise CaseFailed(folder, f"time limit reached before {command[0]}")
     with open(path, "w") as out:
+        process = subprocess.Popen(command, cwd=folder, env=env, stdout=out,
+                                   stderr=subprocess.STDOUT)
         try:
-            done = subprocess.run(command, cwd=folder, env=env, stdout=out,
-                                  stderr=subprocess.STDOUT, timeout=left)
+            while process.poll() is None:
+                left = deadline - time.monotonic()
+                if left <= 0:
+                    raise subprocess.TimeoutExpired(command, 0)
+                try:
+                    process.wait(timeout=min(POLL, left))
+                except subprocess.TimeoutExpired:
+                    if watch is not None:
+                        watch()
         except subprocess.TimeoutExpired:
             raise CaseFailed(folder, f"time limit: {command[0]} stopped", _tail(path)) from None
+        finally:
+            if process.poll() is None:
+                process.kill()
+                process.wait()
+    done = process
     if done.returncode != 0:
         text = path.read_text(errors="replace")
         reason = ("diverged (floating-point exception)" if re.search(

@@ -13,6 +13,8 @@ from ..base import SolverOptions, option
 MESH_LEVELS = {"coarse": 3, "medium": 4, "fine": 5}   # snappyHexMesh's surface refinement level
                                                       # (cells halve per level from a background
                                                       # of half the body's length)
+FAILURES = ("stop", "retry", "skip")
+CAUTION = 0.5           # a retried case's relaxation factors, of the first run's
 
 
 @dataclass(frozen=True)
@@ -31,8 +33,15 @@ class EulerOptions(SolverOptions):
     cases: str = option("tailless-cfd", "the folder where each case is written in a folder of "
                                         "its own, kept to open, rerun, or reuse")
     domain: float = option(5.0, "the far field's distance from the body [body lengths]")
+    failures: str = option("stop", "what a failed case does: stop (raise CaseFailed), retry "
+                                   "(run once more, cautiously: CAUTION's relaxation, twice "
+                                   "the iterations) or skip (a derivative that needs it is "
+                                   "left out, reported missing with the reason)",
+                           choices=FAILURES)
 
     def __post_init__(self):
+        if self.failures not in FAILURES:
+            raise InputError("failures", self.failures, f"one of {', '.join(FAILURES)}")
         if self.mesh_level not in MESH_LEVELS:
             raise InputError("mesh_level", self.mesh_level, f"one of {', '.join(MESH_LEVELS)}")
         if self.ranks is not None and (isinstance(self.ranks, bool) or not isinstance(
