@@ -363,6 +363,37 @@ def test_report_fidelity_cross_check(report, tmp_path):
     assert "the panel method could not run on this aircraft (no panels here)" in text
 
 
+def test_report_sets_the_cheaper_levels_beside_the_study(report, tmp_path):
+    # the levels below euler (vlm, panel) at the Table 2 condition and the effectors at 4 deg,
+    # set beside the vlm study's own: the lattice's level solve is the study's own case (the
+    # same numbers), the panel method's its own; the sentences read the signs off the table
+    from tailless.report.study_report import write_study_report
+    from tailless.study.paper import LevelPoint
+    from tailless.study.run import _levels
+    from tailless.study.store import ResultsStore
+    page, result = report
+    store = ResultsStore(tmp_path / "levels.sqlite")
+    levels = _levels(ICE.about_cg().to_file_dict(), ICE.about_cg(), "euler", True, store, None,
+                     False)
+    store.close()
+    assert levels.errors == {} and {p.fidelity for p in levels.solves} == {"vlm", "panel"}
+    ours = levels.solves[LevelPoint("vlm", "", 3.76)].coefficients
+    assert ours.CN == pytest.approx(result.table2.coefficients.CN, rel=1e-12)
+    text = (write_study_report(dataclasses.replace(result, levels=levels), tmp_path)
+            .parent / "report.md").read_text()
+    rows = (tmp_path / "fidelity_levels.csv").read_text().splitlines()
+    assert rows[0].startswith("quantity,vlm,panel,vlm,Park et al. panel")   # level order
+    panel = levels.solves[LevelPoint("panel", "", 3.76)].coefficients
+    cn = [float(v) for v in rows[1].split(",")[1:4]]
+    assert cn[1] == pytest.approx(panel.CN, rel=1e-4) and cn[0] == cn[2] != cn[1]
+    assert len(rows) == 1 + 2 + 3 * 4
+    ssd = [levels.solves[LevelPoint(f, e, 4.0)].coefficients.CL for f in ("vlm", "panel")
+           for e in ("ssd_right", "")]
+    word = "loses" if ssd[0] < ssd[1] else "gains"
+    assert f"ssd_right (spoiler) at 30 deg {word} lift at" in text
+    assert "amt_right (all-moving tip) yaws the nose" in text
+
+
 def test_eigenvalue_map_frames_every_root_with_the_categorys_bounds():
     # the ICE 101's short period (-4.98, -3.04 1/s at the paper's trim) and roll root (-4.79)
     # had fallen outside a fixed -2.5 frame; the rays were category A's for every category

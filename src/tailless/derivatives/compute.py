@@ -24,9 +24,9 @@ as an external engine's rotating frame), a solver at M +- dM and a geometric sol
 deflected geometry; a control at a deflection limit (such as a spoiler at 0) gets the
 one-sided second-order difference (-3 f0 + 4 f1 - f2) / 2h. Those carry the steps'
 truncation error (1e-4 relative at dM = 0.01 and 0.5 deg) and, in the panel method, the jumps
-of the far-field switch between the solves (up to 16 % of a small Cm_M). The speed derivative is C_u = V dC/dV at constant alpha = M dC/dM
-(potential flow depends on speed only through the Mach number; rates held at constant p^, q^,
-r^). The unsteady derivatives (alphadot, betadot) come from forced oscillation
+of the far-field switch between the solves (up to 16 % of a small Cm_M). The speed
+derivative is C_u = V dC/dV at constant alpha = M dC/dM (potential flow depends on speed only
+through the Mach number; rates held at constant p^, q^, r^). The unsteady derivatives (alphadot, betadot) come from forced oscillation
 (:func:`dynamic_derivatives`, ``dynamic=k``) on fidelities with unsteady solutions; without
 them they are reported missing. What a solver lays for its condition (the panel method's wake
 along the freestream) stays as laid for the perturbed flows and deflections, as a
@@ -123,9 +123,10 @@ def derivatives(aircraft: Aircraft, condition: FlightCondition, fidelity: str | 
     a reduced frequency k = w c / 2V at which the alpha-dot and beta-dot derivatives come from
     forced oscillation (:func:`dynamic_derivatives`; fidelities with unsteady solutions), else none.
     ``progress(done, total, step)`` is called before each step. Where the fidelity's options
-say ``failures="skip"``, a derivative whose cases fail (:class:`~tailless.errors.CaseFailed`)
-is left out: reported missing, its reason in ``notes["failed"]``, never averaged in. ``options`` and ``settings``:
-    the fidelity's solver options, as :func:`tailless.solve` takes them."""
+    say ``failures="skip"``, a derivative whose cases fail
+    (:class:`~tailless.errors.CaseFailed`) is left out: reported missing, its reason in
+    ``notes["failed"]``, never averaged in. ``options`` and ``settings``: the fidelity's
+    solver options, as :func:`tailless.solve` takes them."""
     fid = get_fidelity(fidelity)
     method = choose_method(fid, method)
     if dynamic is not None:

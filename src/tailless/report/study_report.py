@@ -25,8 +25,8 @@ from ..io.mesh_files import write_mesh  # noqa: E402
 from ..study.paper import (CROSS_CHECK, DERIVATIVE_SWEEP_DEG, DYNAMIC_K,  # noqa: E402
                            EFFECTOR_DEFLECTION_DEG, EFFECTORS, PAPER,
                            PAPER_CONDITIONS, SWEEP_DEG, TABLE2_ALPHA,
-                           DerivativeSet, DerivativeSweepPoint, EffectorPoint, SweepPoint,
-                           Table2Point, is_paper_aircraft)
+                           LEVELS_ALPHA, DerivativeSet, DerivativeSweepPoint, EffectorPoint,
+                           LevelPoint, SweepPoint, Table2Point, is_paper_aircraft)
 from ..study.run import StudyResult  # noqa: E402
 from ..tables import write_csv  # noqa: E402
 from .render import render_mesh  # noqa: E402
@@ -145,7 +145,7 @@ def write_study_report(study: StudyResult, out: str | Path) -> Path:
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     ac, fid, t2 = study.aircraft, study.fidelity, study.table2
-    panels = t2.settings["panels"]
+    panels = _count(t2.settings)
     mesh_words = f"{fid} method, {panels} {_elements(fid)}"
     rep = Report(out, f"tailless study: {ac.name}, {mesh_words}")
     paper = is_paper_aircraft(ac)
@@ -230,14 +230,17 @@ def write_study_report(study: StudyResult, out: str | Path) -> Path:
         ax.set_xlabel("alpha [deg]")
         ax.grid(alpha=0.3)
     fig.tight_layout()
-    rep.figure(fig, "fig_derivatives", f"Derivatives against alpha (exact linear "
-               f"sensitivities), {mesh_words}, M 0.3")
+    method = sweep_der[0].method
+    rep.figure(fig, "fig_derivatives", "Derivatives against alpha (" + (
+        "exact linear sensitivities" if method == "linear" else "central differences") +
+        f"), {mesh_words}, M 0.3")
     present = [e for e in EFFECTORS if e in controls]
     if not present:
         rep.text("This aircraft has none of the paper's effectors (amt_right, dlef_right, "
                  "ssd_right): no control-effectiveness sweep.")
     else:
         _effector_figure(rep, study, present, mesh_words)
+    _levels_table(rep, study, present)
 
     rep.heading("Trim, static stability, modes and handling qualities")
     trim = study.trim
@@ -305,7 +308,7 @@ def write_study_report(study: StudyResult, out: str | Path) -> Path:
     if t2.mesh is not None:
         write_mesh(t2.mesh, out / "surface_cp.vtp", {"Cp": t2.cp})
         path = render_mesh(t2.mesh, out / "fig_cp_tmp.png", t2.cp, "Cp",
-                           f"Cp, panel method, {panels} panels, M 0.3, alpha {TABLE2_ALPHA} deg")
+                           f"Cp, {mesh_words}, M 0.3, alpha {TABLE2_ALPHA} deg")
         path.rename(out / "fig_cp.png")
         rep.blocks.append(("figure", ("fig_cp", f"The aircraft coloured by Cp at alpha "
                                                 f"{TABLE2_ALPHA} deg, {mesh_words} (also "
@@ -428,6 +431,70 @@ def _case_warnings(study: StudyResult) -> dict[str, tuple]:
     return out
 
 
+def _count(settings: dict) -> int:
+    """How many elements a solve's mesh had (panels, vortices or cells)."""
+    return settings["panels"] if "panels" in settings else settings["cells"]
+
+
+def _levels_table(rep: Report, study: StudyResult, effectors: list) -> None:
+    """The study's Table 2 forces and 30-deg effector increments at LEVELS_ALPHA beside every
+    cheaper fidelity's (and the paper's Table 2), with what they say of the spoilers' lift
+    and the all-moving tips' yaw."""
+    levels, fid = study.levels, study.fidelity
+    cheaper = sorted({point.fidelity for point in levels.solves},
+                     key=lambda name: get_fidelity(name).level)
+    for name, error in levels.errors.items():
+        rep.text(f"The {name} method could not run beside the study's: {error}")
+    if not cheaper:
+        return
+    columns = cheaper + [fid]
+
+    def solve(level: str, effector: str, alpha: float):
+        if level == fid:
+            if alpha == TABLE2_ALPHA:
+                return study.table2
+            return study.effectors[(effector, alpha)] if effector else study.sweep[alpha]
+        return levels.solves[LevelPoint(level, effector, alpha)]
+
+    paper = is_paper_aircraft(study.aircraft)
+    extra = [f"Park et al. {k}" for k in PAPER["table2"]] if paper else []
+    rows = [[f"{key} at alpha {TABLE2_ALPHA} deg"] +
+            [getattr(solve(level, "", TABLE2_ALPHA).coefficients, key) for level in columns] +
+            ([PAPER["table2"][k][key] for k in PAPER["table2"]] if paper else [])
+            for key in ("CN", "CA")]
+    increments = {}
+    for effector in effectors:
+        for key in ("CL", "Cm", "Cl", "Cn"):
+            values = [getattr(solve(level, effector, LEVELS_ALPHA).coefficients, key)
+                      - getattr(solve(level, "", LEVELS_ALPHA).coefficients, key)
+                      for level in columns]
+            increments[(effector, key)] = dict(zip(columns, values))
+            rows.append([f"{effector} {EFFECTOR_DEFLECTION_DEG:g} deg: delta {key}"] + values
+                        + ["-"] * len(extra))
+    rep.heading("Fidelities side by side")
+    rep.table("fidelity_levels", f"The study's {fid} method beside the cheaper ones: Table 2 "
+              f"and the effectors' {EFFECTOR_DEFLECTION_DEG:g}-deg increments at alpha "
+              f"{LEVELS_ALPHA:g} deg (M 0.3, beta 0; each at its study resolution)",
+              ["quantity"] + columns + extra, rows)
+    kinds = {c.name: c.kind for c in study.aircraft.controls}
+    said = []
+    for effector in effectors:
+        if kinds.get(effector) == "spoiler":
+            change = increments[(effector, "CL")]
+            said.append(f"{effector} (spoiler) at {EFFECTOR_DEFLECTION_DEG:g} deg " + ", ".join(
+                f"{'loses' if v < 0 else 'gains'} lift at {level} ({v:+.4f})"
+                for level, v in change.items()))
+        if kinds.get(effector) == "all_moving_tip":
+            yaw = increments[(effector, "Cn")]
+            said.append(f"{effector} (all-moving tip) yaws the nose " + ", ".join(
+                f"{'right' if v > 0 else 'left'} at {level} (delta Cn {v:+.5f})"
+                for level, v in yaw.items()))
+    if said:
+        rep.text("; ".join(said) + ". Potential flow has no separated wake behind a deflected "
+                 "spoiler or tip; where the levels disagree in sign, the CFD level is the one "
+                 "that models it.")
+
+
 def _elements(fidelity: str) -> str:
     """What a fidelity's mesh is counted in."""
     return get_fidelity(fidelity).elements
@@ -455,6 +522,8 @@ def _cross_check_table(rep: Report, study: StudyResult) -> None:
               f"{alpha} deg): the study's {fid} method beside the {other} method "
               f"({check.panels} {_elements(other)})",
               ["derivative", fid, other, f"{other} - {fid}", "% of the larger"], rows)
+    if get_fidelity(fid).capabilities.external or get_fidelity(other).capabilities.external:
+        return
     rep.text("The two potential-flow methods model different surfaces and converge "
              "differently. The panel method has the sections' thickness, so its sideslip "
              "derivatives carry the thick centre section's destabilizing (Munk) yaw moment and "

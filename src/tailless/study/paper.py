@@ -5,8 +5,9 @@ Cases: an alpha sweep -4 to 30 deg (2-deg steps); the Table 2 condition (alpha 3
 surface kept for the Cp picture and the VTK file); full derivative sets (every control) at the
 paper's trim (alpha 1.63 deg), climb (9.97 deg) and sideslip (3.76 deg, beta 5 deg) conditions
 and at our own trim; flow derivatives (no controls) at the paper's trim by the other fidelity,
-as a cross-check; the dynamic (alpha-dot, beta-dot) derivatives by forced oscillation at those
-four conditions (k = DYNAMIC_K) and along reduced frequency at the paper's trim, by the study's
+as a cross-check; the Table 2 condition and the effectors' 30-deg deflections at 4 deg by
+every cheaper fidelity, to set the levels side by side; the dynamic (alpha-dot, beta-dot)
+derivatives by forced oscillation at those four conditions (k = DYNAMIC_K) and along reduced frequency at the paper's trim, by the study's
 fidelity where it has unsteady solutions, else by the cheapest one that has; derivatives
 without controls along alpha (0 to 28 deg, 4-deg steps); 30-deg deflections of the right
 AMT, DLEF and SSD along that alpha range (their effect is the difference to the sweep's clean
@@ -35,6 +36,8 @@ DERIVATIVE_SWEEP_DEG = tuple(float(a) for a in np.arange(0.0, 28.1, 4.0))
 EFFECTORS = ("amt_right", "dlef_right", "ssd_right")
 EFFECTOR_DEFLECTION_DEG = 30.0
 CROSS_CHECK = "trim"   # the condition at which the other fidelity's derivatives are computed
+LEVELS_ALPHA = 4.0     # [deg] where the cheaper levels' effector increments are set beside the
+                       # study's (a point of the alpha sweep and of the effector sweep)
 TABLE2_ALPHA = 3.76
 DYNAMIC_K = 0.05       # reduced frequency w c / 2V of the dynamic derivatives: the paper's short
                        # periods (0.50 and 1.54 1/s) are k 0.021 and 0.066 on the ICE 101 at M 0.3
@@ -140,6 +143,34 @@ class CrossCheck(CaseId):
 
     fidelity: str
     LABEL = f"derivatives {CROSS_CHECK}, " + "{fidelity} cross-check"
+
+
+@dataclass(frozen=True)
+class LevelPoint(CaseId):
+    """A solve by a ``fidelity`` cheaper than the study's, to set beside the study's own: at
+    ``alpha_deg``, clean (``effector`` "") or with ``effector`` at EFFECTOR_DEFLECTION_DEG."""
+
+    fidelity: str
+    effector: str
+    alpha_deg: float
+    LABEL = "{fidelity} {effector} alpha {alpha_deg:g}"
+
+
+def level_cases(aircraft, levels: dict[str, dict]) -> list[Case]:
+    """The solves of the cheaper ``levels`` (fidelity name -> its options) beside the study's:
+    the Table 2 condition, and LEVELS_ALPHA clean and with each of the paper's effectors the
+    aircraft has at its 30-deg deflection."""
+    names = set(aircraft.control_names)
+    cases = []
+    for fidelity, options in levels.items():
+        cases.append(Case.make(LevelPoint(fidelity, "", TABLE2_ALPHA), "solve",
+                               condition(TABLE2_ALPHA), fidelity, options))
+        for effector in ("",) + tuple(e for e in EFFECTORS if e in names):
+            defl = {effector: math.radians(EFFECTOR_DEFLECTION_DEG)} if effector else {}
+            cases.append(Case.make(LevelPoint(fidelity, effector, LEVELS_ALPHA), "solve",
+                                   condition(LEVELS_ALPHA, deflections=defl), fidelity,
+                                   options))
+    return cases
 
 
 def derivative_conditions(trim: TrimRecord) -> dict[str, FlightCondition]:

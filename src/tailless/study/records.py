@@ -19,13 +19,14 @@ from ..geometry.mesh import SurfaceMesh
 
 @dataclass(frozen=True)
 class SolveRecord:
-    """A stored solve: its coefficients, the wake's Trefftz-plane lift ``CL_trefftz``, the
-    solver's settings, diagnostics and timings [s]; where the case kept its surface, the
-    spanwise ``loading`` (y [m], cl, c cl / c_ref per wake strip) and, for a fidelity with
-    surface pressures, the ``mesh`` and its per-panel ``cp``."""
+    """A stored solve: its coefficients, the wake's Trefftz-plane lift ``CL_trefftz`` (None
+    without a wake), the solver's settings, diagnostics and timings [s]; where the case kept
+    its surface, the spanwise ``loading`` (y [m], cl, c cl / c_ref per wake strip; None
+    without a wake) and, for a fidelity with surface pressures, the ``mesh`` and its
+    per-panel ``cp``."""
 
     coefficients: Coefficients
-    CL_trefftz: float
+    CL_trefftz: float | None
     settings: dict
     diagnostics: Diagnostics
     timings: dict
@@ -36,12 +37,15 @@ class SolveRecord:
     @classmethod
     def of(cls, result: AeroResult, keep_surface: bool = False) -> "SolveRecord":
         loading = cp = mesh = None
+        wake = result.loading     # None where the fidelity has no wake (the CFD fidelities)
         if keep_surface:
-            loading = {k: getattr(result.loading, k) for k in ("y", "cl", "c_cl_cref")}
+            if wake is not None:
+                loading = {k: getattr(wake, k) for k in ("y", "cl", "c_cl_cref")}
             if "cp" in result.surface:
                 cp, mesh = result.surface["cp"], result.mesh
-        return cls(result.coefficients, result.loading.CL, _plain(result.settings),
-                   result.diagnostics, dict(result.timings), loading, cp, mesh)
+        return cls(result.coefficients, None if wake is None else wake.CL,
+                   _plain(result.settings), result.diagnostics, dict(result.timings), loading,
+                   cp, mesh)
 
     def to_dict(self, with_mesh: bool = True) -> dict:
         """Plain data; ``with_mesh`` False leaves the mesh out (it is in surface_cp.vtp)."""

@@ -20,8 +20,9 @@ from .cases import CaseId
 from .executor import check_executor, run_cases
 from .paper import (DERIVATIVE_SWEEP_DEG, DYNAMIC_SWEEP_K, EFFECTORS, SWEEP_DEG, DerivativeSet,
                     DerivativeSweepPoint, DynamicSet, DynamicSweepPoint, EffectorPoint,
-                    SweepPoint, Table2Point, TrimCase, cross_check_case, derivative_conditions,
-                    dynamic_cases, study_cases, trim_case, trimmed_cases)
+                    LevelPoint, SweepPoint, Table2Point, TrimCase, cross_check_case,
+                    derivative_conditions, dynamic_cases, level_cases, study_cases, trim_case,
+                    trimmed_cases)
 from .records import SolveRecord, TrimRecord
 from .store import ResultsStore
 
@@ -55,14 +56,24 @@ class DynamicResult:
 
 
 @dataclass(frozen=True)
+class LevelsResult:
+    """The cheaper fidelities' solves beside the study's (:func:`~.paper.level_cases`): the
+    ``solves`` by case, and for each fidelity that could not run, the ``errors`` saying why
+    (the study goes on without it)."""
+
+    solves: dict[LevelPoint, SolveRecord]
+    errors: dict[str, str]
+
+
+@dataclass(frozen=True)
 class StudyResult:
     """Everything the study computed: the ``aircraft`` (moments about its c.g.), the
     ``fidelity`` and its solver ``options``; the ``trim`` of its mass; the alpha ``sweep``
     (alpha [deg] -> solve), the ``table2`` solve (surface kept), the full ``derivative_sets``
     by condition name, the ``derivative_sweep`` (alpha [deg] -> flow derivatives), the
     ``effectors`` ((effector, alpha [deg]) -> solve at its 30-deg deflection); the
-    ``cross_check``; the flight-dynamics ``analyses`` by condition name at MIL-F-8785C
-    ``category`` (quasi-steady: no alpha-dot or beta-dot terms) and the ``dynamic``
+    ``cross_check``; the cheaper ``levels``; the flight-dynamics ``analyses`` by condition
+    name at MIL-F-8785C ``category`` (quasi-steady: no alpha-dot or beta-dot terms) and the ``dynamic``
     derivatives with the analyses they give; the stored ``records`` of those cases (the trim's
     and the cross-check's apart) by case; its wall time ``elapsed_s``, the number of
     ``cases`` and how many came from the store (``reused``)."""
@@ -77,6 +88,7 @@ class StudyResult:
     derivative_sweep: dict[float, StabilityDerivatives]
     effectors: dict[tuple[str, float], SolveRecord]
     cross_check: CrossCheckResult
+    levels: LevelsResult
     analyses: dict[str, FlightAnalysis]
     dynamic: DynamicResult
     category: str
@@ -146,6 +158,23 @@ def _cross_check(data: dict, fidelity: str, quick: bool, store, scheduler, show_
                             record["notes"]["panels"])
 
 
+def _levels(data: dict, aircraft: Aircraft, fidelity: str, quick: bool, store, scheduler,
+            show_progress) -> LevelsResult:
+    """The solves of every registered fidelity cheaper than ``fidelity`` beside its own, each
+    at its own study resolution."""
+    study_level = get_fidelity(fidelity).level
+    solves, errors = {}, {}
+    for other in (f.name for f in fidelities() if f.level < study_level):
+        cases = level_cases(aircraft, {other: _resolution(other, quick)})
+        try:
+            records = run_cases(data, cases, store, 1, scheduler, show_progress)
+        except TaillessError as exc:
+            errors[other] = str(exc)
+            continue
+        solves.update({case.id: SolveRecord.from_dict(records[case.id]) for case in cases})
+    return LevelsResult(solves, errors)
+
+
 def _dynamic_records(data: dict, fidelity: str, options: dict, quick: bool, trim: TrimRecord,
                      store, workers, scheduler, show_progress) -> tuple[str | None, dict, str]:
     """(fidelity, records by case, error): the dynamic derivative cases
@@ -167,7 +196,10 @@ def run_study(aircraft: Aircraft, out: str | Path, fidelity: str = "panel", work
               scheduler: str | None = None, quick: bool = False, show_progress: bool = True,
               category: str = "A", **settings) -> StudyResult:
     """Run (or resume) the study into ``out``. ``settings``: solver options for every case of
-    ``fidelity`` (:func:`study_options`)."""
+    ``fidelity`` (:func:`study_options`). An external engine's cases (the CFD fidelities) are
+    written under ``out/cfd-cases`` unless the settings name a ``cases`` folder, and run one
+    at a time on the local machine (each takes every core on its MPI ranks; a ``scheduler``
+    spreads them over a cluster's workers)."""
     if aircraft.mass is None:
         raise InputError("aircraft.mass", None, "mass properties (the study trims the aircraft "
                          "and computes its modes)")
@@ -176,6 +208,9 @@ def run_study(aircraft: Aircraft, out: str | Path, fidelity: str = "panel", work
     aircraft = aircraft.about_cg()   # trim, derivatives and modes take moments at the c.g.
     t0 = time.perf_counter()
     options = study_options(fidelity, quick, settings)
+    if get_fidelity(fidelity).capabilities.external:
+        options.setdefault("cases", str((Path(out) / "cfd-cases").resolve()))
+        workers = 1 if scheduler is None else workers
     store = ResultsStore(Path(out) / "results.sqlite")
     data = aircraft.to_file_dict()
     try:
@@ -194,6 +229,7 @@ def run_study(aircraft: Aircraft, out: str | Path, fidelity: str = "panel", work
         trim = (TrimRecord.from_dict(records[first[0].id]) if first else
                 TrimRecord(False, "the aircraft has no symmetric pitch control", float("nan")))
         cross_check = _cross_check(data, fidelity, quick, store, scheduler, show_progress)
+        levels = _levels(data, aircraft, fidelity, quick, store, scheduler, show_progress)
         unsteady, dynamic_records, dynamic_error = _dynamic_records(
             data, fidelity, options, quick, trim, store, workers, scheduler, show_progress)
         reused = store.hits
@@ -224,7 +260,8 @@ def run_study(aircraft: Aircraft, out: str | Path, fidelity: str = "panel", work
          for a in DERIVATIVE_SWEEP_DEG},
         {(e, a): SolveRecord.from_dict(records[EffectorPoint(e, a)])
          for e in present for a in DERIVATIVE_SWEEP_DEG},
-        cross_check, analyses, dynamic, category, {**records, **dynamic_records},
+        cross_check, levels, analyses, dynamic, category, {**records, **dynamic_records},
         time.perf_counter() - t0, len(cases) + (pitch is not None)
-        + (cross_check.derivatives is not None) + len(dynamic_records), reused)
+        + (cross_check.derivatives is not None) + len(levels.solves) + len(dynamic_records),
+        reused)
 
