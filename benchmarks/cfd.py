@@ -9,8 +9,12 @@
 3. The ICE 101 (the built-in, wing only) at M 0.3, alpha 3.76 deg, coarse and medium, beside
    the paper's Table 2 Euler CN (0.122184) and our panel method at about 3,000 panels.
 4. The delta of 1. by RANS at the coarse and medium levels.
+5. A derivative set of the delta at 5 deg on the coarse mesh (13 cases on one mesh, the rotary
+   ones in a rotating frame): cases, iterations, how each converged, seconds, and the
+   derivatives beside Polhamus' measured lift slope and the panel method's.
 
-Run: ``python benchmarks/cfd.py`` (each case in a temporary folder; about 10 minutes here).
+Run: ``python benchmarks/cfd.py`` (each case in a temporary folder; about 13 minutes here), or
+``python benchmarks/cfd.py derivatives`` for 5. alone.
 """
 
 from __future__ import annotations
@@ -65,7 +69,41 @@ def rans(folder: str) -> None:
                       f"{result.settings['layers']:.2f}"))
 
 
+def derivative_set(folder: str) -> None:
+    """5. The delta's derivative set at 5 deg, coarse, beside the references."""
+    points = json.loads(DATA.read_text())["by_aspect_ratio"]["1.0"]
+    low = [(math.radians(p["alpha_deg"]), p["CL"]) for p in points if p["alpha_deg"] <= 10.1]
+    a, b, _ = np.polyfit(*zip(*low), 2)
+    slope = 2 * a * math.radians(5.0) + b      # Polhamus' points, 0-10 deg, parabola's slope
+    fc = tl.FlightCondition(mach=0.3, alpha=math.radians(5.0), altitude=0.0)
+    t0 = time.perf_counter()
+    der = tl.derivatives(delta(), fc, "euler", mesh_level="coarse", cases=folder, controls=())
+    seconds = time.perf_counter() - t0
+    results = [json.loads(f.read_text()) for f in Path(folder).glob("*/result.json")]
+    how = {k: sum(r["converged"] == k for r in results) for k in ("residuals", "settled")}
+    print(f"\n5. flat delta A 1 at 5 deg, coarse: {len(results)} cases in {seconds:.0f} s, "
+          f"iterations {min(r['iterations'] for r in results)}-"
+          f"{max(r['iterations'] for r in results)}, converged by residuals {how['residuals']}, "
+          f"settled {how['settled']}")
+    panel = tl.derivatives(delta(), fc, "panel", controls=()).stability
+    st = der.stability
+    print(f"{'derivative':12s} {'euler':>9s} {'panel':>9s}")
+    for name in ("CL_alpha", "Cm_alpha", "CL_q", "Cm_q", "CY_beta", "Cl_beta", "Cn_beta",
+                 "Cl_p", "Cn_p", "Cl_r", "Cn_r", "CL_mach"):
+        print(f"{name:12s} {st[name]:9.4f} {panel[name]:9.4f}")
+    print(f"Polhamus' measured CL_alpha at 5 deg {slope:.3f}: euler "
+          f"{100 * (st['CL_alpha'] / slope - 1):+.1f} %; CL_q / CL_alpha "
+          f"{st['CL_q'] / st['CL_alpha']:.3f} (panel {panel['CL_q'] / panel['CL_alpha']:.3f}), "
+          f"Cm_q / Cm_alpha {st['Cm_q'] / st['Cm_alpha']:.3f} (panel "
+          f"{panel['Cm_q'] / panel['Cm_alpha']:.3f}); the pairs' mean CL less the base's: "
+          + ", ".join(f"{k} {100 * v:+.2f} %" for k, v in der.notes["pair_offsets"].items()))
+
+
 def main():
+    if sys.argv[1:] == ["derivatives"]:
+        with tempfile.TemporaryDirectory() as folder:
+            derivative_set(folder)
+        return
     points = json.loads(DATA.read_text())["by_aspect_ratio"]["1.0"]
     alphas, measured = np.array([p["alpha_deg"] for p in points]), [p["CL"] for p in points]
     order = np.argsort(alphas)
@@ -103,6 +141,8 @@ def main():
               f"{time.perf_counter() - t0:7.1f} {'':6s} {panel.CL:8.4f} {panel.CD:8.4f} "
               f"{panel.Cm:+8.4f} {panel.CN:.4f}")
         rans(folder)
+    with tempfile.TemporaryDirectory() as folder:
+        derivative_set(folder)
 
 
 if __name__ == "__main__":

@@ -35,6 +35,8 @@ from .dynamics.linear import LinearModel, linearize
 from .dynamics.modes import Mode, ModeSet, modes
 from .dynamics.static import static_stability
 from .dynamics.trim import sideslip_trim, trim
+from .flight_control.allocation import (Allocation, AttainableMoments, Effectors, allocate,
+                                        attainable_moments, effectors)
 from .errors import CaseFailed, FileFormatError, InputError, MeshError, SchemaError, TaillessError
 from .frames import body_to_geometry, geometry_to_body, vector_geometry_to_body
 from .geometry.aircraft import (Aircraft, ControlSurface, LiftingSurface, MassProperties,
@@ -58,6 +60,8 @@ __all__ = [
     "derivatives",
     "handling_qualities", "linearize", "modes", "sideslip_trim", "static_stability",
     "step_study", "trim",
+    "Allocation", "AttainableMoments", "Effectors", "allocate", "attainable_moments",
+    "effectors",
     "Motion", "Oscillation", "SteadyFlight", "UnsteadyHistory", "first_harmonic",
     "harmonic_response", "harmonic_responses", "time_march", "panel_time_march",
     "Aircraft", "Airfoil", "ConstrainedPolynomial", "ControlSurface", "EdgeSet",

@@ -36,6 +36,9 @@ from .dynamics.trim import symmetric_pitch_controls
 from .dynamics.trim import trim as trim_aircraft
 from .conditions import FlightCondition
 from .errors import InputError, TaillessError
+from .flight_control.allocation import allocate as tl_allocate
+from .flight_control.allocation import attainable_moments as tl_attainable
+from .flight_control.allocation import effectors as tl_effectors
 from .geometry.aircraft import Aircraft
 from .geometry.ice101 import ice101
 from .io.mesh_files import write_mesh
@@ -468,6 +471,52 @@ def derivatives(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = 
             print(json.dumps(der.to_dict(), indent=2, default=float))
         else:
             print(der.table())
+    _run(body)
+
+
+@app.command()
+@solver_options
+def allocate(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vlm",
+             mach: MachOption = None, alpha: AlphaOption = 0.0, beta: BetaOption = 0.0,
+             altitude: AltitudeOption = None, density: DensityOption = None,
+             temperature: TemperatureOption = None,
+             roll: Annotated[float, typer.Option(help="Commanded Cl increment (stability "
+                                                      "axes).")] = 0.0,
+             pitch: Annotated[float, typer.Option(help="Commanded Cm increment.")] = 0.0,
+             yaw: Annotated[float, typer.Option(help="Commanded Cn increment.")] = 0.0,
+             allocator: Annotated[str, typer.Option(
+                 "--allocator", help="wls (bounded weighted least squares) or pinv (weighted "
+                                     "pseudo-inverse, blind to the limits).")] = "wls",
+             as_json: JsonOption = False, **settings):
+    """Deflections of every control for a commanded moment (Cl, Cm, Cn increments about the
+    controls at zero), and the moments the controls can reach at this condition."""
+    def body():
+        ac = load(aircraft)
+        ac = ac.about_cg() if ac.mass is not None else ac     # moments about its c.g.
+        cond = condition_from_options(mach, None, alpha, beta, 0.0, 0.0, 0.0, altitude,
+                                      density, temperature, {})
+        eff = tl_effectors(_derivatives_at(ac, cond, fidelity, None, settings), ac)
+        done = tl_allocate(eff, {"Cl": roll, "Cm": pitch, "Cn": yaw}, allocator)
+        reach = tl_attainable(eff)
+        if as_json:
+            print(json.dumps({"deflections_deg": {k: math.degrees(v) for k, v in
+                                                  done.deflections.items()},
+                              "commanded": done.commanded, "achieved": done.achieved,
+                              "saturated": list(done.saturated),
+                              "beyond_limits": list(done.beyond_limits),
+                              "method": done.method, "pure_moments": reach.pure,
+                              "attainable_volume": reach.volume}, indent=2))
+            return
+        print(f"{ac.name}, {fidelity}, alpha {alpha:g} deg: allocation by {done.method}")
+        for name, value in done.deflections.items():
+            flag = (" (at a limit)" if name in done.saturated else
+                    " (past its limit)" if name in done.beyond_limits else "")
+            print(f"  {name:<20} {math.degrees(value):+8.3f} deg{flag}")
+        print("  moment      commanded    achieved")
+        for axis in ("Cl", "Cm", "Cn"):
+            print(f"  {axis:<8} {done.commanded[axis]:+12.6f} {done.achieved[axis]:+11.6f}")
+        print("largest pure moments (the other two at zero): " + ", ".join(
+            f"{k} {v:.5f}" for k, v in reach.pure.items()))
     _run(body)
 
 

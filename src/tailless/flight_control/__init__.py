@@ -1,0 +1,1 @@
+"""Flight control: effector allocation (:mod:`.allocation`)."""
