@@ -37,6 +37,7 @@ from .dynamics.static import static_stability
 from .dynamics.trim import sideslip_trim, trim
 from .flight_control.allocation import (Allocation, AttainableMoments, Effectors, allocate,
                                         attainable_moments, effectors)
+from .flight_control.augmentation import SasDesign, design_sas
 from .errors import CaseFailed, FileFormatError, InputError, MeshError, SchemaError, TaillessError
 from .frames import body_to_geometry, geometry_to_body, vector_geometry_to_body
 from .geometry.aircraft import (Aircraft, ControlSurface, LiftingSurface, MassProperties,
@@ -61,7 +62,7 @@ __all__ = [
     "handling_qualities", "linearize", "modes", "sideslip_trim", "static_stability",
     "step_study", "trim",
     "Allocation", "AttainableMoments", "Effectors", "allocate", "attainable_moments",
-    "effectors",
+    "effectors", "SasDesign", "design_sas",
     "Motion", "Oscillation", "SteadyFlight", "UnsteadyHistory", "first_harmonic",
     "harmonic_response", "harmonic_responses", "time_march", "panel_time_march",
     "Aircraft", "Airfoil", "ConstrainedPolynomial", "ControlSurface", "EdgeSet",

@@ -32,6 +32,7 @@ from .derivatives.compute import derivatives as compute_derivatives
 from .derivatives.harmonics import first_harmonic
 from .dynamics.analysis import analyse
 from .dynamics.handling import check_category
+from .dynamics.linear import linearize as tl_linearize
 from .dynamics.trim import symmetric_pitch_controls
 from .dynamics.trim import trim as trim_aircraft
 from .conditions import FlightCondition
@@ -39,6 +40,7 @@ from .errors import InputError, TaillessError
 from .flight_control.allocation import allocate as tl_allocate
 from .flight_control.allocation import attainable_moments as tl_attainable
 from .flight_control.allocation import effectors as tl_effectors
+from .flight_control.augmentation import design_sas as tl_design_sas
 from .geometry.aircraft import Aircraft
 from .geometry.ice101 import ice101
 from .io.mesh_files import write_mesh
@@ -518,6 +520,50 @@ def allocate(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vl
         print("largest pure moments (the other two at zero): " + ", ".join(
             f"{k} {v:.5f}" for k, v in reach.pure.items()))
     _run(body)
+
+
+@app.command()
+@solver_options
+def sas(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vlm",
+        mach: MachOption = None, speed: SpeedOption = None, altitude: AltitudeOption = None,
+        density: DensityOption = None, temperature: TemperatureOption = None,
+        design: Annotated[str, typer.Option(help="lqr (Bryson-weighted regulators) or dampers "
+                                                 "(pitch, roll and yaw rate loops).")] = "lqr",
+        pitch: PitchOption = [], category: CategoryOption = "A", **settings):
+    """Stability augmentation at the aircraft's trim: the loops and gains through the allocated
+    controls, the open- and closed-loop modes, MIL-F-8785C levels and the margins at the
+    actuators."""
+    def body():
+        ac = _with_mass(aircraft)
+        cond = condition_from_options(mach, speed, 0.0, 0.0, 0.0, 0.0, 0.0, altitude,
+                                      density, temperature, {})
+        trimmed = _trimmed(ac, cond, fidelity, pitch, 0.0, settings)
+        if not trimmed.feasible:
+            raise InputError("trim", "infeasible", f"a trimmed flight ({trimmed.reason})")
+        der = _derivatives_at(ac, trimmed.condition, fidelity, None, settings)
+        lin = tl_linearize(der, ac.mass, trimmed.condition)
+        done = tl_design_sas(lin, tl_effectors(der, ac, trimmed.deflections), design,
+                             category)
+        print(f"{ac.name}, {fidelity}, trimmed at alpha {to_deg(trimmed.alpha):+.3f} deg: "
+              f"{done.method} design")
+        for loop in done.loops:
+            print(f"  {loop.state:>6} -> {loop.axis}: gain {loop.gain:+.5g}")
+        for note in done.notes:
+            print(f"  note: {note}")
+        print("modes (open loop | closed loop):")
+        for label, found in (("open", done.open_modes), ("closed", done.closed_modes)):
+            for mode in found:
+                print(f"  {label:<6} {mode.name:<30} {_eigen(mode.eigenvalue)}")
+        for verdict in done.levels:
+            print(f"  closed-loop {verdict}")
+        for margin in done.margins:
+            print(f"  margins at the {margin.axis} actuator: gain {margin.gain_db:.1f} dB, "
+                  f"phase {margin.phase_deg:.1f} deg")
+    _run(body)
+
+
+def _eigen(value: complex) -> str:
+    return f"{value.real:+.4f} {'+-' if value.imag else '  '} {abs(value.imag):.4f}i"
 
 
 @app.command()

@@ -1,1 +1,2 @@
-"""Flight control: effector allocation (:mod:`.allocation`)."""
+"""Flight control: effector allocation (:mod:`.allocation`) and stability augmentation
+(:mod:`.augmentation`)."""

@@ -14,8 +14,8 @@ Methods (:func:`allocate`):
   squares problems in aircraft control allocation", CDC 2002): minimize |W_v (B d - c)|^2 +
   gamma |W_u d|^2 subject to the limits, one bounded linear least-squares problem
   (scipy.optimize.lsq_linear), gamma taken relative to |W_v B|^2. ``gamma`` small (1e-8) puts
-  reaching the command first and the least deflection second; where the command cannot be reached, the moment nearest to it in
-  the W_v norm.
+  reaching the command first and the least deflection second; where the command cannot be
+  reached, the moment nearest to it in the W_v norm.
 - ``"pinv"``: the weighted pseudo-inverse d = W^-1 B^T (B W^-1 B^T)^-1 c, W = W_u^2, blind to the
   limits: the classical reference, exact inside the limits, with the controls it drives past
   them listed (``beyond_limits``).
