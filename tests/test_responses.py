@@ -1,0 +1,67 @@
+"""Linear time responses (flight_control/responses.py) against the matrix exponential of the
+ICE 101's linear model at its trim by the lattice, and the closed loop's against the open."""
+
+import math
+
+import numpy as np
+import pytest
+from scipy.linalg import expm
+
+import tailless as tl
+from tailless.flight_control.augmentation import design_sas
+
+
+@pytest.fixture(scope="module")
+def model():
+    ac = tl.ice101().about_cg()
+    fc = tl.FlightCondition(mach=0.3, alpha=math.radians(1.63), density=1.10557,
+                            temperature=287.371)
+    t = tl.trim(ac, fc, pitch={"elevon_left": 1, "elevon_right": 1})
+    der = tl.derivatives(ac, t.condition, "vlm")
+    return tl.linearize(der, ac.mass, t.condition), tl.effectors(der, ac, t.deflections)
+
+
+def test_initial_and_impulse_responses_are_the_matrix_exponential(model):
+    # x(t) = expm(A t) x0 at t = 1.5 s (to 1e-6 of the largest state): from w = 1 m/s, and
+    # an elevon impulse of 0.01 rad s, which leaves x(0+) = B 0.01
+    lin, _ = model
+    a_lon = lin.longitudinal.A
+    run = tl.linear_response(lin, "initial", initial={"w": 1.0}, duration=3.0)
+    k = int(np.searchsorted(run.time, 1.5))
+    exact = expm(a_lon * run.time[k]) @ np.array([0.0, 1.0, 0.0, 0.0])
+    got = np.array([run.states[s][k] for s in ("u", "w", "q", "theta")])
+    assert got == pytest.approx(exact, abs=1e-6 * np.abs(exact).max())
+    kick = tl.linear_response(lin, "impulse", "elevon_right", amplitude=0.01, duration=3.0)
+    column = lin.lateral.B[:, lin.lateral.inputs.index("elevon_right")]
+    exact = expm(lin.lateral.A * kick.time[k]) @ (0.01 * column)
+    got = np.array([kick.states[s][k] for s in ("v", "p", "r", "phi", "psi")])
+    assert got == pytest.approx(exact, abs=1e-6 * np.abs(exact).max())
+
+
+def test_a_doublet_diverges_open_loop_and_settles_closed(model):
+    # an elevon doublet (1 deg, 1 s each way): the open loop's unstable short period and
+    # Dutch roll grow; with the LQR design's loops the motion decays to a hundredth of its
+    # peak within 20 s
+    lin, eff = model
+    opened = tl.linear_response(lin, "doublet", "elevon_left", duration=20.0)
+    closed = tl.linear_response(lin, "doublet", "elevon_left", duration=20.0,
+                                sas=design_sas(lin, eff))
+    assert opened.input.max() == pytest.approx(math.radians(1.0))
+    assert opened.input[int(1.5 * 100)] == pytest.approx(-math.radians(1.0))
+    for state in ("q", "p"):
+        peak = np.abs(closed.states[state]).max()
+        assert np.abs(closed.states[state][-100:]).max() < 0.01 * peak
+        assert np.abs(opened.states[state][-100:]).max() > 10 * peak
+    assert closed.closed_loop and not opened.closed_loop
+
+
+def test_bad_response_input_is_refused(model):
+    lin, _ = model
+    for kwargs, field in (({"kind": "ramp", "control": "elevon_left"}, "kind"),
+                          ({"kind": "step", "control": "rudder"}, "control"),
+                          ({"kind": "initial"}, "initial"),
+                          ({"kind": "initial", "initial": {"x": 1.0}}, "initial"),
+                          ({"kind": "doublet", "control": "elevon_left", "width": 30.0},
+                           "width")):
+        with pytest.raises(tl.InputError, match=field):
+            tl.linear_response(lin, **kwargs)
