@@ -33,3 +33,16 @@ def ice():
 
 def deg(x):
     return math.radians(x)
+
+
+@pytest.fixture(scope="session")
+def ice101_at_trim():
+    """(linear model, effectors) of the ICE 101 (moments about its c.g.) trimmed by its
+    elevons at M 0.3 in the SARL tunnel's air, by the lattice: its open loop has an unstable
+    short period (split into real roots), Dutch roll and spiral."""
+    ac = tl.ice101().about_cg()
+    fc = tl.FlightCondition(mach=0.3, alpha=math.radians(1.63), density=1.10557,
+                            temperature=287.371)
+    t = tl.trim(ac, fc, pitch={"elevon_left": 1, "elevon_right": 1})
+    der = tl.derivatives(ac, t.condition, "vlm")
+    return tl.linearize(der, ac.mass, t.condition), tl.effectors(der, ac, t.deflections)

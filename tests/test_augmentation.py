@@ -15,18 +15,8 @@ from tailless.flight_control.augmentation import (ACTUATOR_BANDWIDTH, _authority
                                                   _virtual_blocks, design_sas)
 
 
-@pytest.fixture(scope="module")
-def trimmed():
-    ac = tl.ice101().about_cg()
-    fc = tl.FlightCondition(mach=0.3, alpha=math.radians(1.63), density=1.10557,
-                            temperature=287.371)
-    t = tl.trim(ac, fc, pitch={"elevon_left": 1, "elevon_right": 1})
-    der = tl.derivatives(ac, t.condition, "vlm")
-    return tl.linearize(der, ac.mass, t.condition), tl.effectors(der, ac, t.deflections)
-
-
-def test_lqr_closes_the_open_loop_instabilities(trimmed):
-    lin, eff = trimmed
+def test_lqr_closes_the_open_loop_instabilities(ice101_at_trim):
+    lin, eff = ice101_at_trim
     sas = design_sas(lin, eff, "lqr")
     opened = [m.eigenvalue.real for m in sas.open_modes]
     assert max(opened) > 0.2          # the unstable short period's root (+0.305 measured)
@@ -47,11 +37,11 @@ def test_lqr_closes_the_open_loop_instabilities(trimmed):
     assert levels["roll-mode time constant"] == 1 and levels["spiral time to double"] == 1
 
 
-def test_margins_are_of_the_loop_broken_at_each_actuator(trimmed):
+def test_margins_are_of_the_loop_broken_at_each_actuator(ice101_at_trim):
     # closing the broken loop with unit negative feedback must give the poles of the whole
     # closed loop with its actuators (built here directly), so the return ratio is the right
     # one; the LQR's phase margins are positive
-    lin, eff = trimmed
+    lin, eff = ice101_at_trim
     sas = design_sas(lin, eff, "lqr")
     b_lon, b_lat, _ = _virtual_blocks(lin, eff)
     w = ACTUATOR_BANDWIDTH
@@ -69,11 +59,11 @@ def test_margins_are_of_the_loop_broken_at_each_actuator(trimmed):
         assert margin.phase_deg > 20.0, margin
 
 
-def test_dampers_say_what_they_cannot_do(trimmed):
+def test_dampers_say_what_they_cannot_do(ice101_at_trim):
     # a pitch-rate damper cannot stabilize a statically unstable short period, and the
     # lattice's yaw authority (largest pure Cn 6e-4) cannot damp the Dutch roll: both left
     # open, with the reason; the roll mode's time constant meets its target without a damper
-    lin, eff = trimmed
+    lin, eff = ice101_at_trim
     sas = design_sas(lin, eff, "dampers")
     assert sas.loops == ()
     text = " ".join(sas.notes)

@@ -11,20 +11,10 @@ import tailless as tl
 from tailless.flight_control.augmentation import design_sas
 
 
-@pytest.fixture(scope="module")
-def model():
-    ac = tl.ice101().about_cg()
-    fc = tl.FlightCondition(mach=0.3, alpha=math.radians(1.63), density=1.10557,
-                            temperature=287.371)
-    t = tl.trim(ac, fc, pitch={"elevon_left": 1, "elevon_right": 1})
-    der = tl.derivatives(ac, t.condition, "vlm")
-    return tl.linearize(der, ac.mass, t.condition), tl.effectors(der, ac, t.deflections)
-
-
-def test_initial_and_impulse_responses_are_the_matrix_exponential(model):
+def test_initial_and_impulse_responses_are_the_matrix_exponential(ice101_at_trim):
     # x(t) = expm(A t) x0 at t = 1.5 s (to 1e-6 of the largest state): from w = 1 m/s, and
     # an elevon impulse of 0.01 rad s, which leaves x(0+) = B 0.01
-    lin, _ = model
+    lin, _ = ice101_at_trim
     a_lon = lin.longitudinal.A
     run = tl.linear_response(lin, "initial", initial={"w": 1.0}, duration=3.0)
     k = int(np.searchsorted(run.time, 1.5))
@@ -38,11 +28,11 @@ def test_initial_and_impulse_responses_are_the_matrix_exponential(model):
     assert got == pytest.approx(exact, abs=1e-6 * np.abs(exact).max())
 
 
-def test_a_doublet_diverges_open_loop_and_settles_closed(model):
+def test_a_doublet_diverges_open_loop_and_settles_closed(ice101_at_trim):
     # an elevon doublet (1 deg, 1 s each way): the open loop's unstable short period and
     # Dutch roll grow; with the LQR design's loops the motion decays to a hundredth of its
     # peak within 20 s
-    lin, eff = model
+    lin, eff = ice101_at_trim
     opened = tl.linear_response(lin, "doublet", "elevon_left", duration=20.0)
     closed = tl.linear_response(lin, "doublet", "elevon_left", duration=20.0,
                                 sas=design_sas(lin, eff))
@@ -55,8 +45,8 @@ def test_a_doublet_diverges_open_loop_and_settles_closed(model):
     assert closed.closed_loop and not opened.closed_loop
 
 
-def test_bad_response_input_is_refused(model):
-    lin, _ = model
+def test_bad_response_input_is_refused(ice101_at_trim):
+    lin, _ = ice101_at_trim
     for kwargs, field in (({"kind": "ramp", "control": "elevon_left"}, "kind"),
                           ({"kind": "step", "control": "rudder"}, "control"),
                           ({"kind": "initial"}, "initial"),
