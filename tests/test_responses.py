@@ -55,3 +55,26 @@ def test_bad_response_input_is_refused(ice101_at_trim):
                            "width")):
         with pytest.raises(tl.InputError, match=field):
             tl.linear_response(lin, **kwargs)
+
+
+def test_mode_shapes_keep_the_kinematics(ice101_at_trim):
+    # theta' = q and phi' = p + r tan(theta0) (0 in level flight): in each mode's shape
+    # q c/2V / theta = lambda c / 2V and p b/2V / phi = lambda b / 2V, magnitude and phase
+    from tailless.dynamics.modes import mode_shape
+    lin, _ = ice101_at_trim
+    ref = lin.derivatives.reference
+    for mode in lin.modes():
+        shape = mode_shape(mode, lin)
+        assert max(m for m, _ in shape.values()) == pytest.approx(1.0)
+        lam = mode.eigenvalue
+        if mode.motion == "longitudinal":
+            pair, scale = (shape["q c/2V"], shape["theta"]), ref.chord / (2 * lin.speed)
+        elif mode.name != "heading":
+            pair, scale = (shape["p b/2V"], shape["phi"]), ref.span / (2 * lin.speed)
+        else:
+            continue
+        (m_rate, p_rate), (m_angle, p_angle) = pair
+        assert m_rate == pytest.approx(abs(lam) * scale * m_angle, rel=1e-6)
+        if abs(lam.imag) > 1e-9:
+            turn = (p_rate - p_angle - math.degrees(np.angle(lam)) + 180) % 360 - 180
+            assert turn == pytest.approx(0.0, abs=1e-6)

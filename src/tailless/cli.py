@@ -33,6 +33,7 @@ from .derivatives.harmonics import first_harmonic
 from .dynamics.analysis import analyse
 from .dynamics.handling import check_category
 from .dynamics.linear import linearize as tl_linearize
+from .dynamics.modes import mode_shape
 from .dynamics.trim import symmetric_pitch_controls
 from .dynamics.trim import trim as trim_aircraft
 from .conditions import FlightCondition
@@ -599,7 +600,8 @@ def modes(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vlm",
         found = analyse(der, ac.mass, cond, gamma=deg(gamma), category=category)
         static = found.static
         if as_json:
-            print(json.dumps({"modes": [m.row() for m in found.modes],
+            print(json.dumps({"modes": [{**m.row(), "shape": mode_shape(m, found.linear)}
+                                        for m in found.modes],
                               "static": [c.__dict__ for c in static.criteria],
                               "neutral_point_x": static.neutral_point_x,
                               "static_margin": static.static_margin,
@@ -609,6 +611,11 @@ def modes(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vlm",
                              default=str))
             return
         print(found.modes.table())
+        print("\nmode shapes (nondimensional states: magnitude / phase deg, of the largest):")
+        for mode in found.modes:
+            shape = mode_shape(mode, found.linear)
+            print(f"  {mode.name:<30} " + "  ".join(f"{k} {m:.3f}/{ph:+.0f}"
+                                                     for k, (m, ph) in shape.items()))
         print()
         print(static.table())
         print()

@@ -160,10 +160,30 @@ def _nondimensional(vec, scales):
     return v / max(v.max(), 1e-300)
 
 
+def _scales(model, motion: str) -> tuple[tuple[str, ...], tuple[float, ...]]:
+    """The nondimensional states of a block (module docstring) and the factors that make
+    them from the model's states."""
+    v, ref = model.speed, model.derivatives.reference
+    if motion == "longitudinal":
+        return ("u/V", "alpha", "q c/2V", "theta"), (1 / v, 1 / v, ref.chord / (2 * v), 1.0)
+    half = ref.span / (2 * v)
+    return ("beta", "p b/2V", "r b/2V", "phi", "psi"), (1 / v, half, half, 1.0, 1.0)
+
+
+def mode_shape(mode: Mode, model) -> dict[str, tuple[float, float]]:
+    """The mode's eigenvector in nondimensional states: {state: (magnitude, phase [deg])},
+    magnitudes of the largest 1, phases from the largest's (a state leads by a positive
+    phase)."""
+    names, scales = _scales(model, mode.motion)
+    vec = np.asarray(mode.eigenvector) * np.asarray(scales)
+    ref = vec[np.argmax(np.abs(vec))]
+    rotated = vec / ref
+    return {n: (float(abs(x)), float(np.degrees(np.angle(x)))) for n, x in zip(names, rotated)}
+
+
 def longitudinal_modes(model) -> list[Mode]:
     """Short period and phugoid (module docstring)."""
-    v, c = model.speed, model.derivatives.reference.chord
-    scales = (1 / v, 1 / v, c / (2 * v), 1.0)
+    scales = _scales(model, "longitudinal")[1]
     modes = []
     for lam, vec in _pairs(model.longitudinal.A):
         n = _nondimensional(vec, scales)
@@ -176,8 +196,7 @@ def longitudinal_modes(model) -> list[Mode]:
 
 def lateral_modes(model) -> list[Mode]:
     """Dutch roll, roll subsidence, spiral (or coupled roll-spiral), heading."""
-    v, b = model.speed, model.derivatives.reference.span
-    scales = (1 / v, b / (2 * v), b / (2 * v), 1.0, 1.0)
+    scales = _scales(model, "lateral")[1]
     candidates = []
     reals = []
     for lam, vec in _pairs(model.lateral.A):
