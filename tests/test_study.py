@@ -394,6 +394,19 @@ def test_report_sets_the_cheaper_levels_beside_the_study(report, tmp_path):
     assert "amt_right (all-moving tip) yaws the nose" in text
 
 
+def test_report_augments_our_trim(report):
+    # the LQR at our trim closes every open-loop instability there (the heading aside), and
+    # the report lists its loops, both sets of modes and the margins
+    page, result = report
+    sas = result.augmentation.design
+    assert sas is not None and any(m.eigenvalue.real > 0 for m in sas.open_modes)
+    assert all(m.eigenvalue.real < 0 for m in sas.closed_modes if m.name != "heading")
+    out = page.parent
+    assert len((out / "sas_loops.csv").read_text().splitlines()) == 1 + len(sas.loops)
+    assert len((out / "sas_margins.csv").read_text().splitlines()) == 4
+    assert "Stability augmentation at our trim" in (out / "report.md").read_text()
+
+
 def test_eigenvalue_map_frames_every_root_with_the_categorys_bounds():
     # the ICE 101's short period (-4.98, -3.04 1/s at the paper's trim) and roll root (-4.79)
     # had fallen outside a fixed -2.5 frame; the rays were category A's for every category

@@ -305,6 +305,7 @@ def write_study_report(study: StudyResult, out: str | Path) -> Path:
                f"boundaries (short period and Dutch roll damping, Dutch roll zeta wn), "
                f"{mesh_words}")
     _dynamic_section(rep, study)
+    _augmentation_section(rep, study)
     if t2.mesh is not None:
         write_mesh(t2.mesh, out / "surface_cp.vtp", {"Cp": t2.cp})
         path = render_mesh(t2.mesh, out / "fig_cp_tmp.png", t2.cp, "Cp",
@@ -331,6 +332,36 @@ def write_study_report(study: StudyResult, out: str | Path) -> Path:
                  json.dumps(json_safe(summary), indent=1, default=str, allow_nan=False))
     rep.write()
     return out / "index.html"
+
+
+def _augmentation_section(rep: Report, study: StudyResult) -> None:
+    """The LQR stability augmentation at our trim: loops, gains, open against closed modes,
+    levels and margins."""
+    rep.heading("Stability augmentation at our trim")
+    sas = study.augmentation.design
+    if sas is None:
+        rep.text(f"No stability augmentation: {study.augmentation.error}.")
+        return
+    rep.text("Linear-quadratic regulators (Bryson's weights) on the longitudinal and lateral "
+             "models at our trim, commanding Cm, and Cl and Cn, which the weighted "
+             "pseudo-inverse of every control turns into deflections (flight_control/"
+             "augmentation.py). Gains in moment coefficient per state unit (m/s, rad/s, rad); "
+             "the command is minus the gain times the state.")
+    rep.table("sas_loops", "Feedback loops and gains (LQR)", ["state", "to", "gain"],
+              [[loop.state, loop.axis, loop.gain] for loop in sas.loops])
+    rows = [["open", m.name, _eigenvalue(m), m.damping_ratio, m.natural_frequency]
+            for m in sas.open_modes] + [["closed", m.name, _eigenvalue(m), m.damping_ratio,
+                                         m.natural_frequency] for m in sas.closed_modes]
+    rep.table("sas_modes", "Modes without and with the loops", ["loop", "mode",
+              "eigenvalue 1/s", "zeta", "omega_n rad/s"], rows)
+    rep.table("sas_levels", f"Closed-loop MIL-F-8785C Class IV, category {study.category}",
+              ["item", "value", "level", "bound"],
+              [[v.item, v.value, v.level if v.level is not None else "-", v.bound]
+               for v in sas.levels])
+    rep.table("sas_margins", "Stability margins, each loop broken at its actuator (first "
+              "order, 20 rad/s), the others closed", ["channel", "gain margin dB",
+              "phase margin deg", "gain crossover rad/s"],
+              [[m.axis, m.gain_db, m.phase_deg, m.gain_crossover] for m in sas.margins])
 
 
 DYNAMIC_DERIVATIVES = ("CL_alphadot", "Cm_alphadot", "CY_betadot", "Cl_betadot", "Cn_betadot")

@@ -15,6 +15,8 @@ from ..dynamics.analysis import FlightAnalysis, analyse
 from ..dynamics.handling import check_category
 from ..dynamics.trim import symmetric_pitch_controls
 from ..errors import InputError, TaillessError
+from ..flight_control.allocation import effectors
+from ..flight_control.augmentation import SasDesign, design_sas
 from ..geometry.aircraft import Aircraft, MassProperties
 from .cases import CaseId
 from .executor import check_executor, run_cases
@@ -66,6 +68,30 @@ class LevelsResult:
 
 
 @dataclass(frozen=True)
+class AugmentationResult:
+    """The stability augmentation (LQR, :func:`~tailless.flight_control.augmentation.design_sas`)
+    at our trim through every control: the ``design``, or None and the ``error`` saying why
+    (no feasible trim, or the controls cannot command an axis)."""
+
+    design: SasDesign | None
+    error: str = ""
+
+
+def _augmentation(aircraft: Aircraft, trim: TrimRecord, derivative_sets: dict,
+                  analyses: dict, category: str) -> AugmentationResult:
+    """The LQR design at our trim (the aircraft's own mass), where it is feasible."""
+    if "our trim" not in analyses:
+        return AugmentationResult(None, f"no feasible trim ({trim.reason})")
+    der = derivative_sets["our trim"]
+    try:
+        eff = effectors(der, aircraft, dict(trim.deflections))
+        return AugmentationResult(design_sas(analyses["our trim"].linear, eff, "lqr",
+                                             category))
+    except TaillessError as exc:
+        return AugmentationResult(None, str(exc))
+
+
+@dataclass(frozen=True)
 class StudyResult:
     """Everything the study computed: the ``aircraft`` (moments about its c.g.), the
     ``fidelity`` and its solver ``options``; the ``trim`` of its mass; the alpha ``sweep``
@@ -74,7 +100,8 @@ class StudyResult:
     ``effectors`` ((effector, alpha [deg]) -> solve at its 30-deg deflection); the
     ``cross_check``; the cheaper ``levels``; the flight-dynamics ``analyses`` by condition
     name at MIL-F-8785C ``category`` (quasi-steady: no alpha-dot or beta-dot terms) and the ``dynamic``
-    derivatives with the analyses they give; the stored ``records`` of those cases (the trim's
+    derivatives with the analyses they give; the stability ``augmentation`` at our trim; the
+    stored ``records`` of those cases (the trim's
     and the cross-check's apart) by case; its wall time ``elapsed_s``, the number of
     ``cases`` and how many came from the store (``reused``)."""
 
@@ -91,6 +118,7 @@ class StudyResult:
     levels: LevelsResult
     analyses: dict[str, FlightAnalysis]
     dynamic: DynamicResult
+    augmentation: AugmentationResult
     category: str
     records: dict[CaseId, dict]
     elapsed_s: float
@@ -246,6 +274,7 @@ def run_study(aircraft: Aircraft, out: str | Path, fidelity: str = "panel", work
                 dynamic_records[DynamicSet(name)])
             dynamic_analyses[name] = analyse(der.with_unsteady(dynamic_sets[name]), mass, cond,
                                              category=category, cg_x=aircraft.mass.cg[0])
+    augmentation = _augmentation(aircraft, trim, derivative_sets, analyses, category)
     dynamic = DynamicResult(unsteady, dynamic_sets,
                             {k: StabilityDerivatives.from_record(
                                 dynamic_records[DynamicSweepPoint(k)])
@@ -260,7 +289,8 @@ def run_study(aircraft: Aircraft, out: str | Path, fidelity: str = "panel", work
          for a in DERIVATIVE_SWEEP_DEG},
         {(e, a): SolveRecord.from_dict(records[EffectorPoint(e, a)])
          for e in present for a in DERIVATIVE_SWEEP_DEG},
-        cross_check, levels, analyses, dynamic, category, {**records, **dynamic_records},
+        cross_check, levels, analyses, dynamic, augmentation, category,
+        {**records, **dynamic_records},
         time.perf_counter() - t0, len(cases) + (pitch is not None)
         + (cross_check.derivatives is not None) + len(levels.solves) + len(dynamic_records),
         reused)
