@@ -34,6 +34,7 @@ from .dynamics.analysis import analyse
 from .dynamics.handling import check_category
 from .dynamics.linear import linearize as tl_linearize
 from .dynamics.modes import mode_shape
+from .io.avl_st import write_st
 from .dynamics.trim import symmetric_pitch_controls
 from .dynamics.trim import trim as trim_aircraft
 from .conditions import FlightCondition
@@ -463,13 +464,18 @@ def derivatives(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = 
                 mach: MachOption = None, alpha: AlphaOption = 0.0, beta: BetaOption = 0.0,
                 altitude: AltitudeOption = None, density: DensityOption = None,
                 temperature: TemperatureOption = None, method: MethodOption = None,
-                dynamic: DynamicOption = None, as_json: JsonOption = False, **settings):
+                dynamic: DynamicOption = None, as_json: JsonOption = False,
+                st: Annotated[Optional[Path], typer.Option(
+                    help="Also write them as an AVL stability-derivative file (the layout of "
+                         "AVL's ST output; controls per degree).")] = None, **settings):
     """Stability and control derivatives (stability axes, per rad) at one condition."""
     def body():
         ac = load(aircraft)
         cond = condition_from_options(mach, None, alpha, beta, 0.0, 0.0, 0.0, altitude,
                                       density, temperature, {})
         der = _derivatives_at(ac, cond, fidelity, method, settings, dynamic)
+        if st is not None:
+            write_st(der, st, ac.name)
         if as_json:
             print(json.dumps(der.to_dict(), indent=2, default=float))
         else:
