@@ -254,6 +254,33 @@ def test_a_failed_case_is_retried_or_skipped_as_asked(tmp_path):
                        time_limit=0.5)
 
 
+@needs_engine
+def test_cfd_cases_run_on_a_dask_cluster_and_land_in_the_store(tmp_path):
+    # two study cases of the delta (10 and 12 deg, coarse) handed to a Dask cluster's worker:
+    # each its own OpenFOAM folder under the shared cases folder, their records in the store
+    # the same as solved here (a rerun takes them from the store)
+    from distributed import LocalCluster
+
+    from tailless.study.cases import Case
+    from tailless.study.executor import run_cases
+    from tailless.study.paper import SweepPoint
+    from tailless.study.store import ResultsStore
+    options = {"mesh_level": "coarse", "cases": str(tmp_path / "cases")}
+    cases = [Case.make(SweepPoint(a), "solve", tl.FlightCondition(
+        mach=0.3, alpha=math.radians(a), altitude=0.0), "euler", options) for a in (10, 12)]
+    data = delta().to_file_dict()
+    store = ResultsStore(tmp_path / "store.sqlite")
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=True,
+                      dashboard_address=None) as cluster:
+        records = run_cases(data, cases, store, scheduler=cluster.scheduler_address,
+                            show_progress=False)
+    assert len(list((tmp_path / "cases").glob("*/result.json"))) == 2
+    here = tl.solve(delta(), cases[0].flight_condition(), "euler", **options)
+    assert records[cases[0].id]["coefficients"]["CL"] == pytest.approx(here.CL, rel=1e-12)
+    again = run_cases(data, cases, store, workers=1, show_progress=False)
+    assert store.hits == 2 and again == records
+
+
 def test_bad_settings_are_refused():
     for field, value in (("mesh_level", "huge"), ("ranks", 0), ("domain", 1.0),
                          ("iterations", 5), ("time_limit", -1.0), ("failures", "ignore")):
