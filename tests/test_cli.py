@@ -231,3 +231,15 @@ def test_march_command_of_the_panel_method():
     result = runner.invoke(app, ["march", "--fidelity", "panel", "--wake-model", "x",
                                  "--steps", "5"])
     assert result.exit_code == 2 and "'x' for --fidelity panel" in result.output
+
+
+def test_json_outputs_are_strict_json():
+    # a divergent mode's time to half and similar non-finite numbers print as null, not as
+    # 'Infinity' (which JSON parsers refuse)
+    import json as strict
+    result = CliRunner().invoke(app, ["modes", "--alpha", "1.63", "--json"])
+    assert result.exit_code == 0, result.output
+    text = result.output[result.output.index("{"):]
+    assert "Infinity" not in text and "NaN" not in text
+    data = strict.loads(text, parse_constant=lambda name: pytest.fail(name))
+    assert any(m["period [s]"] is None for m in data["modes"])     # a real root's period

@@ -38,6 +38,7 @@ from .io.avl_st import write_st
 from .dynamics.trim import symmetric_pitch_controls
 from .dynamics.trim import trim as trim_aircraft
 from .conditions import FlightCondition
+from .atomic import json_safe
 from .errors import InputError, TaillessError
 from .flight_control.allocation import allocate as tl_allocate
 from .flight_control.allocation import attainable_moments as tl_attainable
@@ -255,7 +256,7 @@ def mesh(aircraft: AircraftOption = "ice101",
             title = f"{ac.name}: {m.n_panels} panels"
             report.setdefault("written", []).append(str(render_mesh(m, picture, title=title)))
         if as_json:
-            print(json.dumps(report, indent=2, default=float))
+            _print_json(report)
         else:
             _print_report(report)
     _run(body)
@@ -357,7 +358,7 @@ def solve(aircraft: AircraftOption = "ice101",
         if written:
             report["written"] = written
         if as_json:
-            print(json.dumps(report, indent=2, default=float))
+            _print_json(report)
             return
         table = Table(title=f"{ac.name}: {fidelity}, {count} {elements}, "
                             f"M {cond.M:.3f}, alpha {alpha:g} deg, beta {beta:g} deg")
@@ -386,6 +387,11 @@ def _progress_bar(what: str):
         def progress(done, total, step):
             bar.update(task, completed=done, total=total, step=step)
         yield progress
+
+
+def _print_json(value, default=float) -> None:
+    """Print ``value`` as JSON: non-finite numbers as null (json_safe), never 'Infinity'."""
+    print(json.dumps(json_safe(value), indent=2, default=default, allow_nan=False))
 
 
 def _derivatives_at(ac, cond, fidelity, method, settings, dynamic=None):
@@ -444,7 +450,7 @@ def trim(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vlm",
                    "CL": result.CL, "Cm": result.Cm, "iterations": result.iterations,
                    "reason": result.reason, "speed": cond.V, "mach": cond.M}
         if as_json:
-            print(json.dumps(summary, indent=2))
+            _print_json(summary)
         elif result.feasible:
             print(f"{ac.name}: trimmed at V {cond.V:.4g} m/s (M {cond.M:.4f}), gamma "
                   f"{gamma:g} deg: alpha {summary['alpha_deg']:+.4f} deg, CL {result.CL:.5f}, "
@@ -477,7 +483,7 @@ def derivatives(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = 
         if st is not None:
             write_st(der, st, ac.name)
         if as_json:
-            print(json.dumps(der.to_dict(), indent=2, default=float))
+            _print_json(der.to_dict())
         else:
             print(der.table())
     _run(body)
@@ -508,13 +514,13 @@ def allocate(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vl
         done = tl_allocate(eff, {"Cl": roll, "Cm": pitch, "Cn": yaw}, allocator)
         reach = tl_attainable(eff)
         if as_json:
-            print(json.dumps({"deflections_deg": {k: math.degrees(v) for k, v in
+            _print_json({"deflections_deg": {k: math.degrees(v) for k, v in
                                                   done.deflections.items()},
                               "commanded": done.commanded, "achieved": done.achieved,
                               "saturated": list(done.saturated),
                               "beyond_limits": list(done.beyond_limits),
                               "method": done.method, "pure_moments": reach.pure,
-                              "attainable_volume": reach.volume}, indent=2))
+                              "attainable_volume": reach.volume})
             return
         print(f"{ac.name}, {fidelity}, alpha {alpha:g} deg: allocation by {done.method}")
         for name, value in done.deflections.items():
@@ -606,15 +612,14 @@ def modes(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vlm",
         found = analyse(der, ac.mass, cond, gamma=deg(gamma), category=category)
         static = found.static
         if as_json:
-            print(json.dumps({"modes": [{**m.row(), "shape": mode_shape(m, found.linear)}
+            _print_json({"modes": [{**m.row(), "shape": mode_shape(m, found.linear)}
                                         for m in found.modes],
                               "static": [c.__dict__ for c in static.criteria],
                               "neutral_point_x": static.neutral_point_x,
                               "static_margin": static.static_margin,
                               "handling_qualities": [v.__dict__ for v in found.handling],
                               "A_longitudinal": found.linear.longitudinal.A.tolist(),
-                              "A_lateral": found.linear.lateral.A.tolist()}, indent=2,
-                             default=str))
+                              "A_lateral": found.linear.lateral.A.tolist()}, default=str)
             return
         print(found.modes.table())
         print("\nmode shapes (nondimensional states: magnitude / phase deg, of the largest):")
@@ -710,7 +715,7 @@ def march(aircraft: AircraftOption = "ice101", mach: MachOption = None,
                                                   math.degrees(cmath.phase(c)),
                                                   "change": change}
         if as_json:
-            print(json.dumps(report, indent=2, default=float))
+            _print_json(report)
             return
         elements = "vortex rings" if fidelity == "vlm" else "panel method"
         table = Table(title=f"{ac.name}: {elements}, {run.settings['panels']} "
@@ -766,9 +771,9 @@ def sweep(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vlm",
         if csv_out is not None:
             write_csv(csv_out, ("alpha_deg",) + keys, rows)
         if as_json:
-            print(json.dumps([{**dict(zip(("alpha_deg",) + keys, r)),
+            _print_json([{**dict(zip(("alpha_deg",) + keys, r)),
                                "warnings": [w.to_dict() for w in res.warnings]}
-                              for r, res in zip(rows, results)], indent=2))
+                              for r, res in zip(rows, results)], default=float)
             return
         table = Table(title=f"{ac.name}: {fidelity}, {results[0].settings['panels']} panels, "
                             f"M {conds[0].M:.3f}, beta {beta:g} deg")
