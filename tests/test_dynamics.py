@@ -265,8 +265,12 @@ def test_trim_level_and_infeasible():
     assert climb.CL == pytest.approx(w_over_qs * math.cos(tl.deg(10)), abs=1e-6)
     slow = tl.trim(ICE, cond.replace(mach=0.12), pitch=pitch, n_chord=8, n_span=10)
     assert not slow.feasible and "outside" in slow.reason
-    with pytest.raises(tl.InputError, match="pitch"):
-        tl.trim(ICE, cond)
+    # without pitch controls the trim takes the elevons, as the command line does
+    default = tl.trim(ICE, cond, n_chord=8, n_span=10)
+    assert set(default.deflections) == set(pitch) and default.CL == pytest.approx(t.CL)
+    bare = ICE.model_copy(update={"controls": ()})
+    with pytest.raises(tl.InputError, match="pitch: got None"):
+        tl.trim(bare, cond)
     with pytest.raises(tl.InputError, match="pitch: got {}; expected at least one control"):
         tl.trim(ICE, cond, pitch={})
     der = tl.derivatives(ICE, t.condition, "vlm", n_chord=8, n_span=10)

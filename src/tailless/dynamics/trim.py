@@ -112,8 +112,9 @@ def trim(aircraft: Aircraft, condition: FlightCondition, mass: MassProperties | 
          alpha_min: float = math.radians(-10.0), alpha_max: float = math.radians(20.0),
          tolerance: float = 1e-7, max_iterations: int = 20, g: float = G0,
          progress=None, **settings) -> TrimResult:
-    """Symmetric trim at the speed and atmosphere of ``condition`` (module docstring);
-    ``options`` and ``settings``: the fidelity's solver options, as :func:`tailless.solve`
+    """Symmetric trim at the speed and atmosphere of ``condition`` (module docstring) by the
+    ``pitch`` controls with their gains (default: :func:`symmetric_pitch_controls`, as the
+    command line picks them); ``options`` and ``settings``: the fidelity's solver options, as :func:`tailless.solve`
     takes them; ``progress(iteration, max_iterations, step)`` is called at each Newton
     iteration."""
     fid = get_fidelity(fidelity)
@@ -122,9 +123,11 @@ def trim(aircraft: Aircraft, condition: FlightCondition, mass: MassProperties | 
     if mass is None:
         raise InputError("mass", None, "MassProperties (the aircraft has none)")
     aircraft = aircraft.about_cg(mass)
+    pitch = symmetric_pitch_controls(aircraft) if pitch is None else pitch
     if pitch is None:
         raise InputError("pitch", None, "the pitch controls and their gains, e.g. "
-                         "{'elevon_left': 1, 'elevon_right': 1}")
+                         "{'elevon_left': 1, 'elevon_right': 1} (the aircraft has no flap "
+                         "to pick by default)")
     for name in pitch:
         aircraft.control_parts(name)
     if not any(pitch.values()):
