@@ -243,3 +243,9 @@ def test_json_outputs_are_strict_json():
     assert "Infinity" not in text and "NaN" not in text
     data = strict.loads(text, parse_constant=lambda name: pytest.fail(name))
     assert any(m["period [s]"] is None for m in data["modes"])     # a real root's period
+
+
+def test_version():
+    from tailless import __version__
+    result = CliRunner().invoke(app, ["--version"])
+    assert result.exit_code == 0 and result.output.strip() == f"tailless {__version__}"

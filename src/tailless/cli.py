@@ -52,11 +52,25 @@ from .geometry.meshing import panel_mesh, vortex_lattice
 from .schema import validation_problems
 from .tables import write_csv
 from .units import deg, to_deg
+from .version import __version__
 
 app = typer.Typer(add_completion=False, no_args_is_help=True, rich_markup_mode=None,
                   help="Stability and control of tailless aircraft at variable fidelity.")
 console = Console()
 err_console = Console(stderr=True)
+
+
+def _show_version(given: bool) -> None:
+    if given:
+        print(f"tailless {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def _main(version: Annotated[bool, typer.Option(
+        "--version", callback=_show_version, is_eager=True,
+        help="Print the version and exit.")] = False) -> None:
+    """Stability and control of tailless aircraft at variable fidelity."""
 BUILT_IN = {"ice101": lambda: ice101(), "ice101-reference": lambda: ice101("reference")}
 
 AircraftOption = Annotated[str, typer.Option(
