@@ -843,8 +843,8 @@ def list_fidelities():
 def convert(source: Annotated[str, typer.Argument(help="Aircraft: built-in name or file "
                                                        "(.avl, .yaml, .toml, .json).")],
             target: Annotated[Path, typer.Argument(help="Output .yaml, .toml, .json or .avl.")]):
-    """Convert an aircraft (e.g. an AVL file, with the .mass file beside it) to a tailless
-    aircraft file, or to an AVL file (and its .mass file)."""
+    """Convert an aircraft (an AVL file, with the .mass file beside it, or a built-in one) to
+    a tailless aircraft file, or to an AVL file (and its .mass file)."""
     def body():
         aircraft = load(source)
         written = save_aircraft(aircraft, target)
