@@ -172,10 +172,12 @@ def test_a_derivative_set_at_euler_on_one_mesh(tmp_path):
     #   rate acts as the same camber on the vortex lift as on the attached flow;
     # - symmetry: the longitudinal derivatives in beta, p, r and the lateral ones in alpha below
     #   0.15 % of CL_alpha (the mesh's asymmetry); tolerance 0.5 %;
-    # - the rotating cases' mean CL is 2.3-4.5 % above the base's (notes["pair_offsets"]; the
-    #   frame's wall velocity on the slip wall, not its far field (an inletOutlet far field
-    #   without rotation moved CL 1e-4) nor its energy equation (a barotropic gas: 2.5 % left
-    #   at q^ = 1e-4)); it cancels in the central difference, as the ratios above show.
+    # - the rotating cases' mean CL is 2.3-4.5 % above the base's (notes["pair_offsets"]), an
+    #   offset of the rotating frame's numerics even in the rate, not of its physics: it stays
+    #   at q^ = 1e-4 (3.0 %), is not the far field (an inletOutlet one without rotation moved
+    #   CL 1e-4) nor the energy equation's density (a barotropic gas: 2.5 % left), and RANS's
+    #   no-slip walls show it too (2.3 % for q); it cancels in the central difference, as the
+    #   ratios above show (RANS, the same mesh: CL_q 4.557, Cm_q -4.725 against 4.572, -4.738).
     fc = tl.FlightCondition(mach=0.3, alpha=math.radians(5.0), altitude=0.0)
     cases = tmp_path / "cases"
     der = tl.derivatives(delta(), fc, "euler", mesh_level="coarse", cases=str(cases),
