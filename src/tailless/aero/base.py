@@ -140,6 +140,7 @@ class Fidelity(ABC):
                                                   # "default" and "quick" (a coarse one)
     fd_steps: ClassVar[dict | None] = None        # its finite-difference derivatives' steps
                                                   # where they are not STEPS (compute.py)
+    trim_tolerance: ClassVar[float] = 1e-7        # the CL and Cm errors a trim converges to
     blas_threads: ClassVar[int | None] = None     # BLAS threads while it computes (None: as
                                                   # the process has them; :meth:`threads`)
 

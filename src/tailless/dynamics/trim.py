@@ -110,14 +110,16 @@ def trim(aircraft: Aircraft, condition: FlightCondition, mass: MassProperties | 
          pitch: dict | None = None, gamma: float = 0.0, fidelity: str | Fidelity = "vlm",
          options: SolverOptions | None = None, *,
          alpha_min: float = math.radians(-10.0), alpha_max: float = math.radians(20.0),
-         tolerance: float = 1e-7, max_iterations: int = 20, g: float = G0,
+         tolerance: float | None = None, max_iterations: int = 20, g: float = G0,
          progress=None, **settings) -> TrimResult:
     """Symmetric trim at the speed and atmosphere of ``condition`` (module docstring) by the
     ``pitch`` controls with their gains (default: :func:`symmetric_pitch_controls`, as the
-    command line picks them); ``options`` and ``settings``: the fidelity's solver options, as :func:`tailless.solve`
-    takes them; ``progress(iteration, max_iterations, step)`` is called at each Newton
-    iteration."""
+    command line picks them), to the CL and Cm errors ``tolerance`` (default: the fidelity's
+    ``trim_tolerance``); ``options`` and ``settings``: the fidelity's solver options, as
+    :func:`tailless.solve` takes them; ``progress(iteration, max_iterations, step)`` is called
+    at each Newton iteration."""
     fid = get_fidelity(fidelity)
+    tolerance = fid.trim_tolerance if tolerance is None else tolerance
     prepared = fid.setup(aircraft, options, **settings)
     mass = mass or aircraft.mass
     if mass is None:

@@ -395,8 +395,7 @@ def _dynamic_section(rep: Report, study: StudyResult) -> None:
     rows = []
     for name, with_terms in dynamic.analyses.items():
         for before, after in _paired(study.analyses[name].modes, with_terms.modes):
-            rows.append([name, before.name, _eigenvalue(before), before.damping_ratio,
-                         after.name, _eigenvalue(after), after.damping_ratio])
+            rows.append([name] + _mode_cells(before) + _mode_cells(after))
     rep.table("modes_dynamic", "Modes without and with the alpha-dot and beta-dot terms (each "
               "mode beside the nearest root of the other model)",
               ["condition", "mode without", "eigenvalue without 1/s", "zeta without",
@@ -423,14 +422,23 @@ def _paired(without: list, with_terms: list) -> list[tuple]:
     """The modes of two models of one aircraft in pairs, each of ``without`` (in its order)
     with the nearest eigenvalue of the same motion (longitudinal, lateral) of ``with_terms``
     not taken yet (the terms can rename a mode: a short period split into real roots can join
-    again)."""
+    again); None on a side that has no mode left to pair."""
     left, pairs = list(with_terms), []
     for mode in without:
-        nearest = min((m for m in left if m.motion == mode.motion),
-                      key=lambda m: abs(m.eigenvalue - mode.eigenvalue))
-        left.remove(nearest)
+        same = [m for m in left if m.motion == mode.motion]
+        nearest = min(same, key=lambda m: abs(m.eigenvalue - mode.eigenvalue)) if same else None
+        if nearest is not None:
+            left.remove(nearest)
         pairs.append((mode, nearest))
-    return pairs
+    return pairs + [(None, m) for m in left]   # a split pair counts as one mode, its joined
+                                               # roots as two: the unmatched stand alone
+
+
+def _mode_cells(mode) -> list:
+    """A mode's name, eigenvalue and damping ratio for a table ("-" where there is none)."""
+    if mode is None:
+        return ["-", "-", "-"]
+    return [mode.name, _eigenvalue(mode), mode.damping_ratio]
 
 
 def _eigenvalue(mode) -> str:

@@ -214,6 +214,7 @@ class Euler(Fidelity):
     Options = EulerOptions
     capabilities = Capabilities(batch=False, exact_sensitivities=False, external=True)
     fd_steps = FD_STEPS
+    trim_tolerance = 1e-4    # ten times the CL and Cm its cases settle to (3e-5 of the force)
     study_resolution = {"default": {"mesh_level": "medium"}, "quick": {"mesh_level": "coarse"}}
 
     def build_solver(self, aircraft: Aircraft, condition: FlightCondition,
