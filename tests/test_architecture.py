@@ -1,6 +1,6 @@
 """The package's structure: no import cycle anywhere in src/ (imports inside functions
 included), and data flowing one way between its layers (geometry -> aero -> derivatives ->
-dynamics -> study -> report -> cli)."""
+dynamics -> flight_control -> study -> report -> cli)."""
 
 import ast
 import functools
@@ -12,7 +12,8 @@ import tailless
 
 ROOT = Path(tailless.__file__).parent
 # Each layer may import its own and earlier layers only; "base" is everything not listed.
-LAYERS = ("base", "geometry", "io", "aero", "derivatives", "dynamics", "study", "report", "cli")
+LAYERS = ("base", "geometry", "io", "aero", "derivatives", "dynamics", "flight_control", "study",
+          "report", "cli")
 
 
 def module_name(path: Path) -> str:

@@ -1,4 +1,4 @@
-"""The AVL stability-derivative file (io/avl_st.py): AVL's names and units read back."""
+"""The AVL stability-derivative file (derivatives/avl_st.py): AVL's names and units read back."""
 
 import math
 import re

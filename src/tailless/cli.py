@@ -34,7 +34,7 @@ from .dynamics.analysis import analyse
 from .dynamics.handling import check_category
 from .dynamics.linear import linearize as tl_linearize
 from .dynamics.modes import mode_shape
-from .io.avl_st import write_st
+from .derivatives.avl_st import write_st
 from .dynamics.trim import symmetric_pitch_controls
 from .dynamics.trim import trim as trim_aircraft
 from .conditions import FlightCondition

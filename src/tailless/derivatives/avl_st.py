@@ -16,7 +16,7 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-from ..derivatives.table import StabilityDerivatives
+from .table import StabilityDerivatives
 
 COEFFICIENTS = (("z' force CL ", "CL"), ("y  force CY ", "CY"), ("x' mom.  Cl'", "Cl"),
                 ("y  mom.  Cm ", "Cm"), ("z' mom.  Cn'", "Cn"))
