@@ -84,3 +84,21 @@ def test_the_sas_command():
     assert "lqr design" in result.output and "q -> Cm: gain" in result.output
     assert result.output.count("margins at the") == 3
     assert "closed Dutch roll" in result.output and "open   Dutch roll" in result.output
+
+
+def test_root_locus_of_one_loop(ice101_at_trim):
+    # gain 0 gives the open loop's roots; the roots' sum is the closed block's trace, which
+    # falls linearly with the gain: trace(A) - g b_q for the pitch-rate loop (exact)
+    from tailless.flight_control.augmentation import root_locus
+    lin, eff = ice101_at_trim
+    gains = np.linspace(0.0, 0.5, 6)
+    locus = root_locus(lin, eff, "q", "Cm", gains)
+    assert locus.shape == (6, 4)
+    assert locus[0] == pytest.approx(np.sort_complex(np.linalg.eigvals(lin.longitudinal.A)))
+    b_lon = _virtual_blocks(lin, eff)[0]
+    q = lin.longitudinal.states.index("q")
+    trace = np.trace(lin.longitudinal.A) - gains * b_lon[q, 0]
+    assert locus.sum(axis=1).real == pytest.approx(trace, rel=1e-9, abs=1e-12)
+    for bad, field in ((("theta", "Cl"), "state"), (("q", "CX"), "axis")):
+        with pytest.raises(tl.InputError, match=field):
+            root_locus(lin, eff, *bad, gains)

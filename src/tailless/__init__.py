@@ -37,7 +37,7 @@ from .dynamics.static import static_stability
 from .dynamics.trim import sideslip_trim, trim
 from .flight_control.allocation import (Allocation, AttainableMoments, Effectors, allocate,
                                         attainable_moments, effectors)
-from .flight_control.augmentation import SasDesign, design_sas
+from .flight_control.augmentation import SasDesign, design_sas, root_locus
 from .flight_control.responses import Response, linear_response
 from .errors import CaseFailed, FileFormatError, InputError, MeshError, SchemaError, TaillessError
 from .frames import body_to_geometry, geometry_to_body, vector_geometry_to_body
@@ -63,7 +63,7 @@ __all__ = [
     "handling_qualities", "linearize", "modes", "sideslip_trim", "static_stability",
     "step_study", "trim",
     "Allocation", "AttainableMoments", "Effectors", "allocate", "attainable_moments",
-    "effectors", "SasDesign", "design_sas", "Response", "linear_response",
+    "effectors", "SasDesign", "design_sas", "Response", "linear_response", "root_locus",
     "Motion", "Oscillation", "SteadyFlight", "UnsteadyHistory", "first_harmonic",
     "harmonic_response", "harmonic_responses", "time_march", "panel_time_march",
     "Aircraft", "Airfoil", "ConstrainedPolynomial", "ControlSurface", "EdgeSet",

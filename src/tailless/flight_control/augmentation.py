@@ -218,6 +218,30 @@ def _margins(lin: LinearModel, k_lon, k_lat, b_lon, b_lat) -> tuple[Margin, ...]
     return tuple(out)
 
 
+def root_locus(lin: LinearModel, eff: Effectors, state: str, axis: str,
+               gains) -> np.ndarray:
+    """(len(gains), n) the eigenvalues of the block of ``state`` closed by the one loop
+    ``axis`` = -gain ``state`` (a moment coefficient per state unit) through the allocated
+    effectors, each row for one of ``gains``; columns sorted by real part then imaginary."""
+    b_lon, b_lat, _ = _virtual_blocks(lin, eff)
+    blocks = {"Cm": (lin.longitudinal, b_lon, 0), "Cl": (lin.lateral, b_lat, 0),
+              "Cn": (lin.lateral, b_lat, 1)}
+    if axis not in blocks:
+        raise InputError("axis", axis, "Cl, Cm or Cn")
+    block, b, column = blocks[axis]
+    if state not in block.states:
+        raise InputError("state", state, f"a state of the {axis} loop's block: "
+                         + ", ".join(block.states))
+    pick = np.zeros(len(block.states))
+    pick[block.states.index(state)] = 1.0
+    gains = np.atleast_1d(np.asarray(gains, dtype=float))
+    if not np.isfinite(gains).all():
+        raise InputError("gains", gains.tolist(), "finite gains")
+    return np.array([np.sort_complex(np.linalg.eigvals(block.A - g * np.outer(b[:, column],
+                                                                             pick)))
+                     for g in gains])
+
+
 def design_sas(lin: LinearModel, eff: Effectors, method: str = "lqr",
                category: str = "A") -> SasDesign:
     """A stability augmentation of ``lin`` through the effectors ``eff`` (their derivatives
