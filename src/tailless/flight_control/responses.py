@@ -2,9 +2,9 @@
 design): a control's step, impulse or doublet, or an initial condition, by python-control's
 simulation of the longitudinal and lateral blocks (``forced_response``: the input linear
 between the time points, 1 / STEPS_PER_SECOND apart, so a doublet's switches take one step; an
-impulse is the response from the state it leaves, x(0+) = B times its area). States as the linear model names them (u, w
-[m/s], q [rad/s], theta [rad]; v [m/s], p, r [rad/s], phi, psi [rad]), small perturbations
-about the reference flight.
+impulse is the response from the state it leaves, x(0+) = B times its area). States as the
+linear model names them (u, w [m/s], q [rad/s], theta [rad]; v [m/s], p, r [rad/s], phi, psi
+[rad]), small perturbations about the reference flight.
 """
 
 from __future__ import annotations
@@ -49,8 +49,9 @@ def linear_response(lin: LinearModel, kind: str = "doublet", control: str | None
                     sas=None) -> Response:
     """The response of ``lin`` (or of ``sas.closed_loop``, a
     :class:`~.augmentation.SasDesign` of it) to a ``kind`` of input on ``control``
-    (``amplitude`` [rad], an impulse's area [rad s]; a doublet's half ``width`` [s]), or from the ``initial`` state
-    perturbations ({state: value}) for ``kind="initial"``, over ``duration`` [s]."""
+    (``amplitude`` [rad], an impulse's area [rad s]; a doublet's half ``width`` [s]), or
+    from the ``initial`` state perturbations ({state: value}) for ``kind="initial"``, over
+    ``duration`` [s]."""
     if kind not in KINDS:
         raise InputError("kind", kind, f"one of {', '.join(KINDS)}")
     model = sas.closed_loop if sas is not None else lin
