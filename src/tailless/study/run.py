@@ -99,10 +99,10 @@ class StudyResult:
     by condition name, the ``derivative_sweep`` (alpha [deg] -> flow derivatives), the
     ``effectors`` ((effector, alpha [deg]) -> solve at its 30-deg deflection); the
     ``cross_check``; the cheaper ``levels``; the flight-dynamics ``analyses`` by condition
-    name at MIL-F-8785C ``category`` (quasi-steady: no alpha-dot or beta-dot terms) and the ``dynamic``
-    derivatives with the analyses they give; the stability ``augmentation`` at our trim; the
-    stored ``records`` of those cases (the trim's
-    and the cross-check's apart) by case; its wall time ``elapsed_s``, the number of
+    name at MIL-F-8785C ``category`` (quasi-steady: no alpha-dot or beta-dot terms) and the
+    ``dynamic`` derivatives with the analyses they give; the stability ``augmentation`` at our
+    trim; the stored ``records`` of those cases (the trim's and the cross-check's apart) by
+    case; its wall time ``elapsed_s``, the number of
     ``cases`` and how many came from the store (``reused``)."""
 
     aircraft: Aircraft
