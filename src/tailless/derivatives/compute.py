@@ -27,10 +27,10 @@ truncation error (1e-4 relative at dM = 0.01 and 0.5 deg) and, in the panel meth
 of the far-field switch between the solves (up to 16 % of a small Cm_M). The speed
 derivative is C_u = V dC/dV at constant alpha = M dC/dM (potential flow depends on speed only
 through the Mach number; rates held at constant p^, q^, r^). The unsteady derivatives
-(alphadot, betadot) come from forced oscillation (:func:`dynamic_derivatives`,
-``dynamic=k``) on fidelities with unsteady solutions; without them they are reported missing. What a solver lays for its condition (the panel method's wake
-along the freestream) stays as laid for the perturbed flows and deflections, as a
-quasi-steady derivative should have it.
+(alphadot, betadot) come from forced oscillation (:func:`dynamic_derivatives`, ``dynamic=k``)
+on fidelities with unsteady solutions; without them they are reported missing. What a solver
+lays for its condition (the panel method's wake along the freestream) stays as laid for the
+perturbed flows and deflections, as a quasi-steady derivative should have it.
 """
 
 from __future__ import annotations

@@ -5,16 +5,17 @@ Cases: an alpha sweep -4 to 30 deg (2-deg steps); the Table 2 condition (alpha 3
 surface kept for the Cp picture and the VTK file); full derivative sets (every control) at the
 paper's trim (alpha 1.63 deg), climb (9.97 deg) and sideslip (3.76 deg, beta 5 deg) conditions
 and at our own trim; flow derivatives (no controls) at the paper's trim by the other fidelity,
-as a cross-check; the Table 2 condition and the effectors' 30-deg deflections at 4 deg by
-every cheaper fidelity, to set the levels side by side; the dynamic (alpha-dot, beta-dot)
-derivatives by forced oscillation at those four conditions (k = DYNAMIC_K) and along reduced
-frequency at the paper's trim, by the study's fidelity where it has unsteady solutions, else by the cheapest one that has; derivatives
-without controls along alpha (0 to 28 deg, 4-deg steps); 30-deg deflections of the right
-AMT, DLEF and SSD along that alpha range (their effect is the difference to the sweep's clean
-solve at the same alpha); and the trim of the aircraft's mass at the paper's speed (symmetric
-elevons). The paper gives no flight-path angle and no mass, so every linear model is
-linearized in level flight (gamma = 0) about the condition's alpha, with the aircraft's mass
-and inertias scaled so that weight equals lift there (our own trim keeps the real mass).
+as a cross-check; the Table 2 condition and the effectors' 30-deg deflections at 4 deg by every
+cheaper fidelity, to set the levels side by side; the dynamic (alpha-dot, beta-dot) derivatives
+by forced oscillation at those four conditions (k = DYNAMIC_K) and along reduced frequency at
+the paper's trim, by the study's fidelity where it has unsteady solutions, else by the cheapest
+one that has; derivatives without controls along alpha (0 to 28 deg, 4-deg steps); 30-deg
+deflections of the right AMT, DLEF and SSD along that alpha range (their effect is the
+difference to the sweep's clean solve at the same alpha); and the trim of the aircraft's mass
+at the paper's speed (symmetric elevons). The paper gives no flight-path angle and no mass, so
+every linear model is linearized in level flight (gamma = 0) about the condition's alpha, with
+the aircraft's mass and inertias scaled so that weight equals lift there (our own trim keeps
+the real mass).
 """
 
 from __future__ import annotations
