@@ -31,9 +31,10 @@ import numpy as np
 import tailless as tl
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+from tests.validation.polhamus import DATA as POLHAMUS  # noqa: E402
+from tests.validation.polhamus import lift_slope_at_5_deg  # noqa: E402
 from tests.validation.wings import delta_wing  # noqa: E402
 
-DATA = Path(__file__).parents[1] / "tests" / "validation" / "data" / "polhamus_1966_fig12.json"
 PAPER_EULER_CN = 0.122184   # Park et al. 2017, Table 2: Euler, M 0.3, alpha 3.76 deg
 SARL = dict(mach=0.3, density=1.10557, temperature=287.371)      # their Table 3
 
@@ -54,7 +55,7 @@ def row(label: str, result: tl.AeroResult, extra: str = "") -> str:
 def rans(folder: str) -> None:
     """4. The delta by RANS (Spalart-Allmaras, 3 prism layers asked) at the coarse and medium
     levels."""
-    points = json.loads(DATA.read_text())["by_aspect_ratio"]["1.0"]
+    points = POLHAMUS["by_aspect_ratio"]["1.0"]
     alphas = np.array([p["alpha_deg"] for p in points])
     order = np.argsort(alphas)
     measured = np.array([p["CL"] for p in points])[order]
@@ -71,10 +72,7 @@ def rans(folder: str) -> None:
 
 def derivative_set(folder: str) -> None:
     """5. The delta's derivative set at 5 deg, coarse, beside the references."""
-    points = json.loads(DATA.read_text())["by_aspect_ratio"]["1.0"]
-    low = [(math.radians(p["alpha_deg"]), p["CL"]) for p in points if p["alpha_deg"] <= 10.1]
-    a, b, _ = np.polyfit(*zip(*low), 2)
-    slope = 2 * a * math.radians(5.0) + b      # Polhamus' points, 0-10 deg, parabola's slope
+    slope = lift_slope_at_5_deg()      # Polhamus' points, 0-10 deg, the parabola's slope
     fc = tl.FlightCondition(mach=0.3, alpha=math.radians(5.0), altitude=0.0)
     t0 = time.perf_counter()
     der = tl.derivatives(delta(), fc, "euler", mesh_level="coarse", cases=folder, controls=())
@@ -104,7 +102,7 @@ def main():
         with tempfile.TemporaryDirectory() as folder:
             derivative_set(folder)
         return
-    points = json.loads(DATA.read_text())["by_aspect_ratio"]["1.0"]
+    points = POLHAMUS["by_aspect_ratio"]["1.0"]
     alphas, measured = np.array([p["alpha_deg"] for p in points]), [p["CL"] for p in points]
     order = np.argsort(alphas)
     header = (f"{'case':26s} {'cells':>7s} {'iters':>6s} {'mesh s':>7s} {'solve s':>7s} "

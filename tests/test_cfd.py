@@ -20,12 +20,12 @@ from tailless.aero.cfd.engine import engine_missing, run_case
 from tailless.aero.cfd.options import EulerOptions, RansOptions
 from tailless.aero.motion import freestream_geometry, rates_geometry
 from tailless.cli import app
+from tests.validation.polhamus import DATA as POLHAMUS
+from tests.validation.polhamus import lift_slope_at_5_deg
 from tests.validation.wings import delta_wing
 
 MISSING = engine_missing()
 needs_engine = pytest.mark.skipif(MISSING is not None, reason=MISSING or "")
-POLHAMUS = json.loads((Path(__file__).parent / "validation" / "data" /
-                       "polhamus_1966_fig12.json").read_text())
 
 
 def delta() -> tl.Aircraft:
@@ -151,21 +151,11 @@ def test_the_rotating_frame_gives_the_quasi_steady_wind():
     assert rotating_frame(ac, fc.replace(p=0.0, q=0.0, r=0.0)) is None
 
 
-def polhamus_slope_at_5_deg() -> float:
-    """dCL/dalpha [1/rad] at 5 deg of the A = 1 delta: the slope of the least-squares parabola
-    through Polhamus' points from 0 to 10 deg (1.735: 11 points; a straight line through those
-    from 2 to 8 deg gives 1.794)."""
-    points = [(math.radians(p["alpha_deg"]), p["CL"]) for p in POLHAMUS["by_aspect_ratio"]["1.0"]
-              if p["alpha_deg"] <= 10.1]
-    a, b, _ = np.polyfit(*zip(*points), 2)
-    return 2 * a * math.radians(5.0) + b
-
-
 @needs_engine
 def test_a_derivative_set_at_euler_on_one_mesh(tmp_path):
     # The delta at 5 deg: base, alpha, beta, p^, q^, r^ +- and Mach +- (13 cases, 139 s on 2
     # ranks), one mesh. Measured against references:
-    # - CL_alpha 1.648 against Polhamus' measured slope 1.735 (-5.0 %; polhamus_slope_at_5_deg);
+    # - CL_alpha 1.648 against Polhamus' measured slope 1.735 (-5.0 %; validation/polhamus.py);
     # - Cl_p -0.0881 against the panel method's -0.0818 (+7.7 %): roll damping, attached flow;
     # - the rotating frame (case.rotating_frame) against the turned freestream: CL_q / CL_alpha
     #   2.774 and Cm_q / Cm_alpha 3.068 against the panel method's 2.772 and 3.078: the pitch
@@ -184,7 +174,7 @@ def test_a_derivative_set_at_euler_on_one_mesh(tmp_path):
                          controls=())
     panel = tl.derivatives(delta(), fc, "panel", controls=()).stability
     st = der.stability
-    assert st["CL_alpha"] == pytest.approx(polhamus_slope_at_5_deg(), rel=0.08)
+    assert st["CL_alpha"] == pytest.approx(lift_slope_at_5_deg(), rel=0.08)
     assert st["Cl_p"] == pytest.approx(panel["Cl_p"], rel=0.12)
     for ratio in (("CL_q", "CL_alpha"), ("Cm_q", "Cm_alpha")):
         assert st[ratio[0]] / st[ratio[1]] == pytest.approx(

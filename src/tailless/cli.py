@@ -28,17 +28,17 @@ from .aero.solve import solve as solve_case
 from .aero.panel.unsteady import WAKES as PANEL_WAKES
 from .aero.panel.unsteady import time_march as panel_time_march
 from .aero.vlm.unsteady import HISTORY, WAKES, time_march
+from .atomic import json_safe
+from .derivatives.avl_st import write_st
 from .derivatives.compute import derivatives as compute_derivatives
 from .derivatives.harmonics import first_harmonic
 from .dynamics.analysis import analyse
 from .dynamics.handling import check_category
 from .dynamics.linear import linearize as tl_linearize
 from .dynamics.modes import mode_shape
-from .derivatives.avl_st import write_st
 from .dynamics.trim import symmetric_pitch_controls
 from .dynamics.trim import trim as trim_aircraft
 from .conditions import FlightCondition
-from .atomic import json_safe
 from .errors import InputError, TaillessError
 from .flight_control.allocation import allocate as tl_allocate
 from .flight_control.allocation import attainable_moments as tl_attainable
@@ -71,6 +71,8 @@ def _main(version: Annotated[bool, typer.Option(
         "--version", callback=_show_version, is_eager=True,
         help="Print the version and exit.")] = False) -> None:
     """Stability and control of tailless aircraft at variable fidelity."""
+
+
 BUILT_IN = {"ice101": lambda: ice101(), "ice101-reference": lambda: ice101("reference")}
 
 AircraftOption = Annotated[str, typer.Option(
@@ -528,13 +530,12 @@ def allocate(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vl
         done = tl_allocate(eff, {"Cl": roll, "Cm": pitch, "Cn": yaw}, allocator)
         reach = tl_attainable(eff)
         if as_json:
-            _print_json({"deflections_deg": {k: math.degrees(v) for k, v in
-                                                  done.deflections.items()},
-                              "commanded": done.commanded, "achieved": done.achieved,
-                              "saturated": list(done.saturated),
-                              "beyond_limits": list(done.beyond_limits),
-                              "method": done.method, "pure_moments": reach.pure,
-                              "attainable_volume": reach.volume})
+            _print_json({"deflections_deg": {k: math.degrees(v)
+                                             for k, v in done.deflections.items()},
+                         "commanded": done.commanded, "achieved": done.achieved,
+                         "saturated": list(done.saturated),
+                         "beyond_limits": list(done.beyond_limits), "method": done.method,
+                         "pure_moments": reach.pure, "attainable_volume": reach.volume})
             return
         print(f"{ac.name}, {fidelity}, alpha {alpha:g} deg: allocation by {done.method}")
         for name, value in done.deflections.items():
@@ -627,13 +628,13 @@ def modes(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vlm",
         static = found.static
         if as_json:
             _print_json({"modes": [{**m.row(), "shape": mode_shape(m, found.linear)}
-                                        for m in found.modes],
-                              "static": [c.__dict__ for c in static.criteria],
-                              "neutral_point_x": static.neutral_point_x,
-                              "static_margin": static.static_margin,
-                              "handling_qualities": [v.__dict__ for v in found.handling],
-                              "A_longitudinal": found.linear.longitudinal.A.tolist(),
-                              "A_lateral": found.linear.lateral.A.tolist()}, default=str)
+                                   for m in found.modes],
+                         "static": [c.__dict__ for c in static.criteria],
+                         "neutral_point_x": static.neutral_point_x,
+                         "static_margin": static.static_margin,
+                         "handling_qualities": [v.__dict__ for v in found.handling],
+                         "A_longitudinal": found.linear.longitudinal.A.tolist(),
+                         "A_lateral": found.linear.lateral.A.tolist()}, default=str)
             return
         print(found.modes.table())
         print("\nmode shapes (nondimensional states: magnitude / phase deg, of the largest):")
@@ -786,8 +787,8 @@ def sweep(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vlm",
             write_csv(csv_out, ("alpha_deg",) + keys, rows)
         if as_json:
             _print_json([{**dict(zip(("alpha_deg",) + keys, r)),
-                               "warnings": [w.to_dict() for w in res.warnings]}
-                              for r, res in zip(rows, results)], default=float)
+                          "warnings": [w.to_dict() for w in res.warnings]}
+                         for r, res in zip(rows, results)])
             return
         table = Table(title=f"{ac.name}: {fidelity}, {results[0].settings['panels']} panels, "
                             f"M {conds[0].M:.3f}, beta {beta:g} deg")

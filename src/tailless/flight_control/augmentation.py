@@ -36,7 +36,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..dynamics.handling import handling_qualities
+from ..dynamics.handling import ROLL_TAU, handling_qualities
 from ..dynamics.linear import LinearModel, StateSpaceBlock
 from ..dynamics.modes import ModeSet, modes
 from ..errors import InputError
@@ -44,7 +44,9 @@ from .allocation import AXES, Effectors, allocate, attainable_moments
 
 ACTUATOR_BANDWIDTH = 20.0       # [rad/s] first-order actuator of every control
 DESIGNS = ("lqr", "dampers")
-TARGETS = {"short period": 0.5, "Dutch roll": 0.4, "roll time constant": 1.0}
+TARGETS = {"short period": 0.5,   # zeta: a margin above MIL-F-8785C Level 1's 0.35 (SP_ZETA)
+           "Dutch roll": 0.4,     # zeta: Table VI's Class IV, Category A, combat and attack
+           "roll time constant": ROLL_TAU["A"][0]}   # [s] Level 1, Category A (Table VII)
 SCAN = np.logspace(-4, 0, 81)   # damper gains tried, of the authority gain (module docstring)
 # Bryson's largest excursions (module docstring): per state, as functions of the speed V
 LONGITUDINAL_SCALE = {"u": lambda v: 0.1 * v, "w": lambda v: v * math.sin(math.radians(5)),
@@ -175,11 +177,13 @@ def _damper_gains(lin: LinearModel, b_lon, b_lat, eff: Effectors):
         return mode is not None and mode.stable and mode.time_constant <= TARGETS[
             "roll time constant"]
 
-    scan(lambda g: k_lon.__setitem__((0, 2), g), short_period_damped, "pitch damper (q to Cm)",
+    q, p, r = (lin.longitudinal.states.index("q"), lin.lateral.states.index("p"),
+               lin.lateral.states.index("r"))
+    scan(lambda g: k_lon.__setitem__((0, q), g), short_period_damped, "pitch damper (q to Cm)",
          "Cm", LONGITUDINAL_SCALE["q"](v))
-    scan(lambda g: k_lat.__setitem__((1, 2), g), dutch_roll_damped, "yaw damper (r to Cn)",
+    scan(lambda g: k_lat.__setitem__((1, r), g), dutch_roll_damped, "yaw damper (r to Cn)",
          "Cn", LATERAL_SCALE["r"](v))
-    scan(lambda g: k_lat.__setitem__((0, 1), g), roll_fast, "roll damper (p to Cl)", "Cl",
+    scan(lambda g: k_lat.__setitem__((0, p), g), roll_fast, "roll damper (p to Cl)", "Cl",
          LATERAL_SCALE["p"](v))
     return k_lon, k_lat, notes
 

@@ -102,8 +102,8 @@ class StudyResult:
     name at MIL-F-8785C ``category`` (quasi-steady: no alpha-dot or beta-dot terms) and the
     ``dynamic`` derivatives with the analyses they give; the stability ``augmentation`` at our
     trim; the stored ``records`` of those cases (the trim's and the cross-check's apart) by
-    case; its wall time ``elapsed_s``, the number of
-    ``cases`` and how many came from the store (``reused``)."""
+    case; its wall time ``elapsed_s``, the number of ``cases`` and how many came from the
+    store (``reused``)."""
 
     aircraft: Aircraft
     fidelity: str

@@ -76,11 +76,13 @@ def write_case(folder: Path, aircraft: Aircraft, condition: FlightCondition,
     length = float(np.max(high - low))
     centre = 0.5 * (low + high)
     _write_mesh_dictionaries(folder, centre, length, options)
-    _write_flow(folder, aircraft, condition, options, relaxation)
-    rotating = _write_rotation(folder, aircraft, condition)
+    frame = rotating_frame(aircraft, condition)
+    _write_flow(folder, aircraft, condition, options, relaxation, frame)
+    if frame is not None:
+        _write_rotation(folder, *frame[:2])
     if start_from is not None:
         restart_fields(start_from, folder)
-    (folder / "Allrun").write_text(_allrun(options.rank_count, rotating))
+    (folder / "Allrun").write_text(_allrun(options.rank_count, frame is not None))
     (folder / "Allrun").chmod(0o755)
     return folder
 
@@ -145,10 +147,11 @@ def _write_mesh_dictionaries(folder: Path, centre, length: float, options: Euler
 
 
 def _write_flow(folder: Path, aircraft: Aircraft, condition: FlightCondition,
-                options: EulerOptions, relaxation: float):
+                options: EulerOptions, relaxation: float, frame):
+    """The flow's dictionaries and starting fields; ``frame``: the :func:`rotating_frame`
+    (None: at rest)."""
     system, constant, start = folder / "system", folder / "constant", folder / "0"
     density, temperature, pressure = condition.atmosphere
-    frame = rotating_frame(aircraft, condition)
     far = freestream_geometry(condition) if frame is None else frame[2]
     wind = "uniform (%r %r %r)" % tuple(map(float, far))
     rans = options.model == "rans"
@@ -254,16 +257,11 @@ def rotating_frame(aircraft: Aircraft, condition: FlightCondition):
     return origin, omega, along
 
 
-def _write_rotation(folder: Path, aircraft: Aircraft, condition: FlightCondition) -> bool:
-    """Where the condition has body rates: the whole mesh as one rotating frame
+def _write_rotation(folder: Path, origin: np.ndarray, omega: np.ndarray) -> None:
+    """The whole mesh as one frame turning at ``omega`` [rad/s] about ``origin`` [m]
     (:func:`rotating_frame`; OpenFOAM's MRF, ``constant/MRFProperties``, absolute velocities,
     its cell zone ``all`` made by topoSet), the far field not turning (its velocity the
-    stream along the axis), the body's faces turning with the frame (no flux through them).
-    Whether it wrote one."""
-    frame = rotating_frame(aircraft, condition)
-    if frame is None:
-        return False
-    origin, omega, _ = frame
+    stream along the axis), the body's faces turning with the frame (no flux through them)."""
     speed = float(np.linalg.norm(omega))
     write_dictionary(folder / "system" / "topoSetDict", "dictionary", {"actions": (
         {"name": "all", "type": "cellSet", "action": "new", "source": "boxToCell",
@@ -274,7 +272,6 @@ def _write_rotation(folder: Path, aircraft: Aircraft, condition: FlightCondition
         "cellZone": "all", "active": True, "nonRotatingPatches": ("farfield",),
         "origin": tuple(map(float, origin)), "axis": tuple(map(float, omega / speed)),
         "omega": speed}})
-    return True
 
 
 def restart_fields(source: Path, folder: Path) -> None:

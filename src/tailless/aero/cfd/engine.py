@@ -206,13 +206,12 @@ def _tool(folder: Path, command: list[str], deadline: float, log: str | None = N
             if process.poll() is None:
                 process.kill()
                 process.wait()
-    done = process
-    if done.returncode != 0:
+    if process.returncode != 0:
         text = path.read_text(errors="replace")
         reason = ("diverged (floating-point exception)" if re.search(
                       r"sigFpe::sigHandler|on signal 8 \(Floating point exception\)", text)
-                  or done.returncode in (-8, 136) else
-                  f"{command[0]} exited with code {done.returncode}")
+                  or process.returncode in (-8, 136) else
+                  f"{command[0]} exited with code {process.returncode}")
         raise CaseFailed(folder, reason, _tail(path))
 
 

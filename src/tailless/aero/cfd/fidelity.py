@@ -96,9 +96,11 @@ class CfdSolver(Solver):
         """The condition's flow in units of the derivatives' steps (FD_STEPS): how near
         another case's flow is to it."""
         ref, v = self.aircraft.reference, condition.V
-        rates = (condition.p * ref.span, condition.q * ref.chord, condition.r * ref.span)
+        rates = {"p": condition.p * ref.span, "q": condition.q * ref.chord,
+                 "r": condition.r * ref.span}
         return [condition.alpha / FD_STEPS["alpha"], condition.beta / FD_STEPS["beta"],
-                condition.M / FD_STEPS["mach"]] + [w / (2 * v) / FD_STEPS["p"] for w in rates]
+                condition.M / FD_STEPS["mach"]] + [w / (2 * v) / FD_STEPS[k]
+                                                    for k, w in rates.items()]
 
     def finished_cases(self) -> list[tuple[Path, list[float]]]:
         """The finished cases on this solver's mesh: (folder, flow point)."""
@@ -157,7 +159,6 @@ class CfdSolver(Solver):
                                    "total": time.perf_counter() - t0},
                           diagnostics=Diagnostics(converged=True, iterations=case.iterations,
                                                   checks={"converged_by_" + case.converged: 1.0}))
-
 
     def _write(self, folder: Path, condition: FlightCondition, point: list[float],
                mesh_from: Path | None, start_from: Path | None, relaxation: float = 1.0,
