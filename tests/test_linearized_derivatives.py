@@ -152,6 +152,7 @@ def test_updated_system_and_the_mirror_halves():
     system = InfluenceSystem((a + b, a - b), mirror)
     assert np.allclose(system.dense(), whole, atol=1e-14)
     index = np.array([3, 0, 17, 22, 39])
+    assert np.allclose(system.columns(index), whole[:, index], atol=1e-14)
     for size, method in ((1e-3, "LU of a near system, refined"), (3.0, "LU")):
         new_rows = whole[index] + size * rng.normal(size=(len(index), 2 * h))
         new_columns = whole[:, index] + size * rng.normal(size=(2 * h, len(index)))

@@ -51,6 +51,17 @@ class InfluenceSystem:
         """C x for x (n,) or (K, n)."""
         return self._whole([(b @ p.T).T for p, b in zip(self._parts(x), self.blocks)])
 
+    def columns(self, index) -> np.ndarray:
+        """The columns ``index`` (S,) of the whole matrix C, (n, S)."""
+        m = self.mirror
+        if not m:
+            return self.blocks[0][:, index]
+        pair, side = m.halves(index)
+        even, odd = self.blocks[0][:, pair], self.blocks[1][:, pair] * side
+        out = np.empty((self.n, len(pair)))
+        out[m.right], out[m.left] = 0.5 * (even + odd), 0.5 * (even - odd)
+        return out
+
     def dense(self) -> np.ndarray:
         """The whole matrix C (n, n)."""
         m = self.mirror
@@ -175,14 +186,13 @@ def updated(base: InfluenceSystem, rows, new_rows: np.ndarray, columns,
             new_columns: np.ndarray) -> RefinedSystem:
     """The system whose matrix is ``base``'s with the columns ``columns`` (S,) replaced by
     ``new_columns`` (n, S) and then the rows ``rows`` (R,) by ``new_rows`` (R, n) (the elements
-    a deflection moved), solved on ``base``'s factorization: its product is base's less base's
-    own columns S plus the new ones, the rows R taken anew."""
+    a deflection moved), solved on ``base``'s factorization: its product is base's plus the
+    change of the columns S, the rows R taken anew."""
     rows, columns = np.asarray(rows, dtype=int), np.asarray(columns, dtype=int)
+    change = (new_columns - base.columns(columns)).T
 
     def matvec(x: np.ndarray) -> np.ndarray:
-        only = np.zeros_like(x)
-        only[..., columns] = x[..., columns]
-        y = base.matvec(x) - base.matvec(only) + x[..., columns] @ new_columns.T
+        y = base.matvec(x) + x[..., columns] @ change
         y[..., rows] = x @ new_rows.T
         return y
 
