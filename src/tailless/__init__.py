@@ -27,6 +27,7 @@ from .aero.panel.unsteady import time_march as panel_time_march
 from .aero.vlm.unsteady import harmonic_response, harmonic_responses, time_march
 from .conditions import FlightCondition, isa
 from .derivatives.compute import derivatives, step_study
+from .derivatives.database import AeroDatabase, OutsideDatabase, database
 from .derivatives.harmonics import first_harmonic
 from .derivatives.table import StabilityDerivatives
 from .dynamics.analysis import FlightAnalysis, analyse
@@ -39,6 +40,7 @@ from .flight_control.allocation import (Allocation, AttainableMoments, Effectors
                                         attainable_moments, effectors)
 from .flight_control.augmentation import SasDesign, design_sas, root_locus
 from .flight_control.responses import Response, linear_response
+from .flight_control.simulation import SimulationError, nonlinear_response
 from .errors import CaseFailed, FileFormatError, InputError, MeshError, SchemaError, TaillessError
 from .frames import body_to_geometry, geometry_to_body, vector_geometry_to_body
 from .geometry.aircraft import (Aircraft, ControlSurface, LiftingSurface, MassProperties,
@@ -59,11 +61,12 @@ __all__ = [
     "PanelOptions", "Solver", "SolverOptions", "SolverWarning", "VortexLatticeOptions",
     "fidelities", "get_fidelity", "isa", "register_fidelity", "solve",
     "FlightAnalysis", "LinearModel", "Mode", "ModeSet", "StabilityDerivatives", "analyse",
-    "derivatives",
+    "derivatives", "AeroDatabase", "OutsideDatabase", "database",
     "handling_qualities", "linearize", "modes", "sideslip_trim", "static_stability",
     "step_study", "trim",
     "Allocation", "AttainableMoments", "Effectors", "allocate", "attainable_moments",
     "effectors", "SasDesign", "design_sas", "Response", "linear_response", "root_locus",
+    "SimulationError", "nonlinear_response",
     "Motion", "Oscillation", "SteadyFlight", "UnsteadyHistory", "first_harmonic",
     "harmonic_response", "harmonic_responses", "time_march", "panel_time_march",
     "Aircraft", "Airfoil", "ConstrainedPolynomial", "ControlSurface", "EdgeSet",

@@ -36,7 +36,6 @@ from .dynamics.analysis import analyse
 from .dynamics.handling import check_category
 from .dynamics.linear import linearize as tl_linearize
 from .dynamics.modes import mode_shape
-from .dynamics.trim import symmetric_pitch_controls
 from .dynamics.trim import trim as trim_aircraft
 from .conditions import FlightCondition
 from .errors import InputError, TaillessError
@@ -44,7 +43,7 @@ from .flight_control.allocation import allocate as tl_allocate
 from .flight_control.allocation import attainable_moments as tl_attainable
 from .flight_control.allocation import effectors as tl_effectors
 from .flight_control.augmentation import design_sas as tl_design_sas
-from .geometry.aircraft import Aircraft
+from .geometry.aircraft import Aircraft, symmetric_pitch_controls
 from .geometry.ice101 import ice101
 from .io.mesh_files import write_mesh
 from .io.files import aircraft_schema, load_aircraft, save_aircraft

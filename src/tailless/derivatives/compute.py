@@ -315,8 +315,7 @@ def _control_derivative(aircraft, condition, name, solver, solver_for, base: dic
     """d(body coefficients)/d(deflection of ``name``) [1/rad] at the condition's deflection:
     forward on the base factorization (``linear``), or the central (one-sided second-order at
     a limit) difference of geometric solves."""
-    parts = aircraft.control_parts(name)
-    lo, hi = max(p.limits[0] for p in parts), min(p.limits[1] for p in parts)
+    lo, hi = aircraft.control_limits(name)
     d0 = condition.deflections.get(name, 0.0)
     h = steps["control"]
 

@@ -33,7 +33,7 @@ import numpy as np
 
 from ..conditions import G0, FlightCondition
 from ..errors import InputError
-from ..geometry.aircraft import MassProperties
+from ..geometry.aircraft import MassProperties, Reference
 from ..derivatives.table import StabilityDerivatives
 
 
@@ -94,13 +94,12 @@ def _lift_balance(d: StabilityDerivatives, needed: float, mass: float, q: float)
     return [text]
 
 
-def check_moments_about_cg(derivatives: StabilityDerivatives, mass: MassProperties) -> None:
-    """Refuse derivatives whose moments are not about the c.g. of ``mass`` (within 1e-6
-    reference chords): the equations of motion balance moments there."""
-    ref = derivatives.reference
+def check_moments_about_cg(ref: Reference, mass: MassProperties) -> None:
+    """Refuse coefficients whose moment reference point (``ref``) is not the c.g. of ``mass``
+    (within 1e-6 reference chords): the equations of motion balance moments there."""
     gap = float(np.linalg.norm(np.subtract(ref.point, mass.cg)))
     if gap > 1e-6 * ref.chord:
-        raise InputError("mass.cg", tuple(mass.cg), f"the derivatives' moment reference point "
+        raise InputError("mass.cg", tuple(mass.cg), f"the coefficients' moment reference point "
                          f"{tuple(ref.point)} ({gap:.4g} m apart): the equations of motion "
                          "take moments about the c.g.; compute the derivatives on "
                          "aircraft.about_cg()")
@@ -128,7 +127,7 @@ def linearize(derivatives: StabilityDerivatives, mass: MassProperties,
         raise InputError("thrust", thrust, " or ".join(f"'{t}'" for t in THRUST_MODELS))
     if not abs(gamma) < math.pi / 2:
         raise InputError("gamma", gamma, "a flight-path angle within +-90 deg (rad)")
-    check_moments_about_cg(derivatives, mass)
+    check_moments_about_cg(derivatives.reference, mass)
     d, ref = derivatives, derivatives.reference
     v, rho = condition.V, condition.rho
     m = mass.mass

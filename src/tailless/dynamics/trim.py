@@ -40,7 +40,7 @@ from ..conditions import G0, FlightCondition
 from ..derivatives.compute import LINEAR_STEPS, STEPS, perturbed
 from ..derivatives.table import StabilityDerivatives
 from ..errors import InputError
-from ..geometry.aircraft import Aircraft, MassProperties
+from ..geometry.aircraft import Aircraft, MassProperties, symmetric_pitch_controls
 from ..units import to_deg
 from .linear import check_moments_about_cg
 
@@ -50,17 +50,6 @@ ALPHA_MARGIN = ALPHA_STEP          # how far beyond [alpha_min, alpha_max] an it
 REBASE = math.radians(2.0)         # command change from the base beyond which an iterate gets
                                    # a base of its own (a choice: the refinement on the base's
                                    # factorization then takes ~10 steps)
-
-
-def symmetric_pitch_controls(aircraft: Aircraft) -> dict[str, float] | None:
-    """The pitch controls a trim uses by default, with gain 1: every trailing-edge flap that
-    deflects symmetrically (``side`` both with duplicate sign +1), else every left/right
-    one-sided flap (elevons: the ICE 101's elevon_left and elevon_right); None if none."""
-    flaps = [c for c in aircraft.controls if c.kind == "flap"]
-    symmetric = {c.name: 1.0 for c in flaps if c.side == "both" and c.duplicate_sign == 1}
-    if symmetric:
-        return symmetric
-    return {c.name: 1.0 for c in flaps if c.side in ("left", "right")} or None
 
 
 @dataclass(frozen=True)
@@ -255,7 +244,7 @@ def sideslip_trim(aircraft: Aircraft, derivatives: StabilityDerivatives, beta: f
     if mass is None or condition is None:
         raise InputError("mass/condition", None, "the mass properties and the reference "
                          "condition (speed, density)")
-    check_moments_about_cg(derivatives, mass)
+    check_moments_about_cg(derivatives.reference, mass)
     d = derivatives.stability
 
     def column(coef, allocation):

@@ -77,8 +77,7 @@ def effectors(derivatives: StabilityDerivatives, aircraft: Aircraft,
     for name in deflections:
         aircraft.control_parts(name)
     reference = np.array([float(deflections.get(n, 0.0)) for n in names])
-    limits = np.array([(max(p.limits[0] for p in aircraft.control_parts(n)),
-                        min(p.limits[1] for p in aircraft.control_parts(n))) for n in names])
+    limits = np.array([aircraft.control_limits(n) for n in names])
     outside = [n for n, d, (lo, hi) in zip(names, reference, limits)
                if not lo - TOLERANCE <= d <= hi + TOLERANCE]
     if outside:

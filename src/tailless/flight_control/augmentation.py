@@ -85,7 +85,8 @@ class SasDesign:
     gain matrices ``K_longitudinal`` (1, 4: Cm from u, w, q, theta) and ``K_lateral`` (2, 5:
     Cl, Cn from v, p, r, phi, psi), the ``allocation`` map P (m, 3) [rad per moment
     coefficient], the ``open_loop`` and ``closed_loop`` linear models and modes, the closed
-    loop's MIL-F-8785C ``levels``, the ``margins`` per virtual channel, and ``notes``."""
+    loop's MIL-F-8785C ``levels``, the ``margins`` per virtual channel, the ``effectors``
+    (the rows of P), and ``notes``."""
 
     method: str
     loops: tuple[Loop, ...]
@@ -98,6 +99,7 @@ class SasDesign:
     closed_modes: ModeSet
     levels: list
     margins: tuple[Margin, ...]
+    effectors: tuple[str, ...] = ()
     notes: tuple[str, ...] = ()
 
 
@@ -271,4 +273,4 @@ def design_sas(lin: LinearModel, eff: Effectors, method: str = "lqr",
     closed_modes = modes(closed)
     return SasDesign(method, loops, k_lon, k_lat, p, lin, closed, modes(lin), closed_modes,
                      handling_qualities(closed_modes, category),
-                     _margins(lin, k_lon, k_lat, b_lon, b_lat), tuple(notes))
+                     _margins(lin, k_lon, k_lat, b_lon, b_lat), tuple(eff.names), tuple(notes))

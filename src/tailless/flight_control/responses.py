@@ -23,8 +23,8 @@ STEPS_PER_SECOND = 100
 @dataclass(frozen=True)
 class Response:
     """A time response: ``time`` (n,) [s], ``states`` {name: (n,)} of both blocks, the
-    ``input`` (n,) [rad] of ``control`` (zero for an initial-condition response), and what
-    it was (``kind``, ``closed_loop``)."""
+    ``input`` (n,) [rad] of ``control`` (zero for an initial-condition response), what it
+    was (``kind``, ``closed_loop``) and ``notes`` (a nonlinear run's saturated actuators)."""
 
     time: np.ndarray
     states: dict[str, np.ndarray]
@@ -32,9 +32,11 @@ class Response:
     control: str | None
     kind: str
     closed_loop: bool
+    notes: tuple[str, ...] = ()
 
 
-def _signal(kind: str, time: np.ndarray, amplitude: float, width: float) -> np.ndarray:
+def input_signal(kind: str, time: np.ndarray, amplitude: float, width: float) -> np.ndarray:
+    """The input [rad] of a step or doublet at ``time`` (n,) [s] (zero otherwise)."""
     if kind == "step":
         return np.full_like(time, amplitude)
     if kind == "doublet":      # +amplitude for ``width`` seconds, then -amplitude as long
@@ -52,21 +54,10 @@ def linear_response(lin: LinearModel, kind: str = "doublet", control: str | None
     (``amplitude`` [rad], an impulse's area [rad s]; a doublet's half ``width`` [s]), or
     from the ``initial`` state perturbations ({state: value}) for ``kind="initial"``, over
     ``duration`` [s]."""
-    if kind not in KINDS:
-        raise InputError("kind", kind, f"one of {', '.join(KINDS)}")
     model = sas.closed_loop if sas is not None else lin
-    if kind == "initial":
-        if not initial:
-            raise InputError("initial", initial, "state perturbations, e.g. {'w': 1.0}")
-    elif control not in model.longitudinal.inputs:
-        raise InputError("control", control, "one of the model's controls: "
-                         + ", ".join(model.longitudinal.inputs))
-    if not (np.isfinite(duration) and 0 < duration <= 3600):
-        raise InputError("duration", duration, "a time from 0 to 3600 s")
-    if kind == "doublet" and not (np.isfinite(width) and 0 < 2 * width <= duration):
-        raise InputError("width", width, f"a half width up to half the duration ({duration} s)")
+    check_response_input(kind, control, duration, width, initial, model.longitudinal.inputs)
     time = np.linspace(0.0, duration, int(round(duration * STEPS_PER_SECOND)) + 1)
-    signal = _signal(kind, time, float(amplitude), width)
+    signal = input_signal(kind, time, float(amplitude), width)
     states = {}
     for block in (model.longitudinal, model.lateral):
         kick = float(amplitude) if kind == "impulse" else 0.0
@@ -75,6 +66,25 @@ def linear_response(lin: LinearModel, kind: str = "doublet", control: str | None
     if unknown:
         raise InputError("initial", unknown[0], "a state among " + ", ".join(states))
     return Response(time, states, signal, control, kind, sas is not None)
+
+
+def check_response_input(kind: str, control: str | None, duration: float, width: float,
+                         initial: dict | None, controls) -> None:
+    """Refuse an unknown ``kind``, a ``control`` not among ``controls``, an initial-condition
+    response without ``initial``, a ``duration`` [s] not from 0 to 3600 s or a doublet wider
+    than half of it."""
+    if kind not in KINDS:
+        raise InputError("kind", kind, f"one of {', '.join(KINDS)}")
+    if kind == "initial":
+        if not initial:
+            raise InputError("initial", initial, "state perturbations, e.g. {'w': 1.0}")
+    elif control not in controls:
+        raise InputError("control", control, "one of the model's controls: "
+                         + ", ".join(controls))
+    if not (np.isfinite(duration) and 0 < duration <= 3600):
+        raise InputError("duration", duration, "a time from 0 to 3600 s")
+    if kind == "doublet" and not (np.isfinite(width) and 0 < 2 * width <= duration):
+        raise InputError("width", width, f"a half width up to half the duration ({duration} s)")
 
 
 def _simulate(block: StateSpaceBlock, control: str | None, signal: np.ndarray,

@@ -310,6 +310,11 @@ class Aircraft(FrozenModel):
             raise InputError("control", name, f"one of this aircraft's controls ({known})")
         return parts
 
+    def control_limits(self, name: str) -> tuple[float, float]:
+        """(lower, upper) [rad]: the deflections of control ``name`` every part allows."""
+        parts = self.control_parts(name)
+        return max(p.limits[0] for p in parts), min(p.limits[1] for p in parts)
+
     def mirror_control(self, name: str) -> str | None:
         """The control whose parts are the mirror images in y = 0 of the parts of ``name``
         (the left elevon of the right one: the same surface, kind, span, hinge, gain, extent
@@ -409,3 +414,14 @@ class Aircraft(FrozenModel):
     def control_names(self) -> tuple[str, ...]:
         """Distinct control names, in order of first appearance."""
         return tuple(dict.fromkeys(c.name for c in self.controls))
+
+
+def symmetric_pitch_controls(aircraft: Aircraft) -> dict[str, float] | None:
+    """The pitch controls a trim uses by default, with gain 1: every trailing-edge flap that
+    deflects symmetrically (``side`` both with duplicate sign +1), else every left/right
+    one-sided flap (elevons: the ICE 101's elevon_left and elevon_right); None if none."""
+    flaps = [c for c in aircraft.controls if c.kind == "flap"]
+    symmetric = {c.name: 1.0 for c in flaps if c.side == "both" and c.duplicate_sign == 1}
+    if symmetric:
+        return symmetric
+    return {c.name: 1.0 for c in flaps if c.side in ("left", "right")} or None

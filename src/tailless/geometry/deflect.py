@@ -33,13 +33,11 @@ def check_deflections(aircraft: Aircraft, deflections: Mapping[str, float] | Non
     """Validate deflections [rad] by control name against the aircraft's controls and limits."""
     out = {}
     for name, angle in (deflections or {}).items():
-        parts = aircraft.control_parts(name)  # raises InputError naming the known controls
+        lo, hi = aircraft.control_limits(name)  # raises InputError naming the known controls
         try:
             angle = float(angle)
         except (TypeError, ValueError):
             raise InputError(f"deflection of '{name}'", angle, "a number (rad)") from None
-        lo = max(p.limits[0] for p in parts)
-        hi = min(p.limits[1] for p in parts)
         if not (np.isfinite(angle) and lo - 1e-12 <= angle <= hi + 1e-12):
             raise InputError(f"deflection of '{name}'", f"{to_deg(angle):.4g} deg",
                              f"a value within its limits [{to_deg(lo):.4g}, {to_deg(hi):.4g}] deg")

@@ -13,11 +13,10 @@ from ..conditions import G0
 from ..derivatives.table import StabilityDerivatives
 from ..dynamics.analysis import FlightAnalysis, analyse
 from ..dynamics.handling import check_category
-from ..dynamics.trim import symmetric_pitch_controls
 from ..errors import InputError, TaillessError
 from ..flight_control.allocation import effectors
 from ..flight_control.augmentation import SasDesign, design_sas
-from ..geometry.aircraft import Aircraft, MassProperties
+from ..geometry.aircraft import Aircraft, MassProperties, symmetric_pitch_controls
 from .cases import CaseId
 from .executor import check_executor, run_cases
 from .paper import (DERIVATIVE_SWEEP_DEG, DYNAMIC_SWEEP_K, EFFECTORS, SWEEP_DEG, DerivativeSet,

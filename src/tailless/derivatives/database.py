@@ -1,0 +1,254 @@
+"""A tabulated aerodynamic model of an aircraft at one Mach number, for simulation: the body-axis
+coefficients over alpha and beta, each control's increment over alpha and its deflection, and
+the rate and Mach derivatives over alpha, all at one fidelity.
+
+    C(alpha, beta, p^, q^, r^, M, delta) = C_0(alpha, beta) + sum_c dC_c(alpha, delta_c)
+        + C_p(alpha) p^ + C_q(alpha) q^ + C_r(alpha) r^ + C_M(alpha) (M - M_0)
+
+C_0 at the base condition's deflections (a trim's, say), dC_c the change when control c alone
+moves from its base deflection (the others at theirs), rates about body axes (p^ = p b / 2V,
+q^ = q c / 2V, r^ = r b / 2V, docs/conventions.md), moments about the aircraft's reference
+point. Tables are interpolated linearly (as JSBSim does), so the database reproduces its own
+grid points exactly and the slopes of the fidelity's solution to the grid's resolution: within
+a cell the secant's, at a node the one-sided secants' of the cells beside it (so small motions
+about a reference match the linear model best with the reference mid-cell in alpha and beta,
+and with fine cells beside the base deflection, which is always a node: the default offsets
+have cells of 1 deg there). The superposition of controls and rates is the linear model's,
+exact at the base condition. Outside the tables it refuses (:class:`OutsideDatabase`) rather
+than extrapolating.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from ..aero.base import SolverOptions
+from ..aero.registry import get_fidelity
+from ..aero.solve import solve
+from ..conditions import FlightCondition
+from ..errors import InputError, TaillessError
+from ..geometry.aircraft import Aircraft, Reference, symmetric_pitch_controls
+from .compute import derivatives
+from .table import COEFFICIENTS
+
+RATES = ("p", "q", "r", "mach")
+DEFAULT_ALPHA_DEG = tuple(range(-4, 17, 2))        # [deg]
+DEFAULT_BETA_DEG = (-6.0, -3.0, 0.0, 3.0, 6.0)      # [deg]
+DEFAULT_DEFLECTION_OFFSETS_DEG = (-10.0, -5.0, -1.0, 0.0, 1.0, 5.0, 10.0)  # about the base
+FORMAT = "tailless-aero-database-1"
+
+
+class OutsideDatabase(TaillessError):
+    """A state outside the database's tables (the variable, its value, the table's range)."""
+
+
+@dataclass(frozen=True)
+class AeroDatabase:
+    """The tables (module docstring): ``alpha`` (na,), ``beta`` (nb,) [rad]; ``static``
+    {coefficient: (na, nb)}; ``rates`` {"p", "q", "r", "mach": {coefficient: (na,)}} (per
+    unit nondimensional body rate, per unit Mach); ``controls`` {name: (deflections (nd,)
+    [rad], {coefficient: (na, nd)} increments)}; the ``base_deflections`` [rad], the
+    ``mach`` number, the ``reference`` and the ``fidelity`` that computed them, and the
+    ``pitch_controls`` {name: gain} that trim it (a simulation's own trim) and each
+    tabulated control's position ``limits`` {name: (lower, upper)} [rad]."""
+
+    reference: Reference
+    mach: float
+    alpha: np.ndarray
+    beta: np.ndarray
+    static: dict
+    rates: dict
+    controls: dict
+    base_deflections: dict
+    fidelity: str
+    pitch_controls: dict = field(default_factory=dict)
+    limits: dict = field(default_factory=dict)
+    notes: dict = field(default_factory=dict)
+
+    def coefficients(self, alpha: float, beta: float = 0.0, p: float = 0.0, q: float = 0.0,
+                     r: float = 0.0, mach: float | None = None,
+                     deflections: dict | None = None) -> dict[str, float]:
+        """Body-axis CX, CY, CZ, Cl, Cm, Cn at the flow angles [rad], nondimensional body
+        rates, Mach number (None: the database's) and deflections [rad] ({control: angle};
+        those not given at their base)."""
+        a = _check("alpha", alpha, self.alpha)
+        b = _check("beta", beta, self.beta)
+        ia, ta = _cell(self.alpha, a)
+        ib, tb = _cell(self.beta, b)
+        out = {}
+        for k in COEFFICIENTS:
+            t = self.static[k]
+            out[k] = ((1 - ta) * ((1 - tb) * t[ia, ib] + tb * t[ia, ib + 1])
+                      + ta * ((1 - tb) * t[ia + 1, ib] + tb * t[ia + 1, ib + 1]))
+        dm = 0.0 if mach is None else mach - self.mach
+        for name, value in (("p", p), ("q", q), ("r", r), ("mach", dm)):
+            if value:
+                for k in COEFFICIENTS:
+                    column = self.rates[name][k]
+                    out[k] += value * ((1 - ta) * column[ia] + ta * column[ia + 1])
+        for name, angle in (deflections or {}).items():
+            if name not in self.controls:
+                raise InputError("deflections", name, "a control of the database: "
+                                 + ", ".join(self.controls))
+            grid, table = self.controls[name]
+            idx, td = _cell(grid, _check(f"deflection of {name}", angle, grid))
+            for k in COEFFICIENTS:
+                t = table[k]
+                out[k] += ((1 - ta) * ((1 - td) * t[ia, idx] + td * t[ia, idx + 1])
+                           + ta * ((1 - td) * t[ia + 1, idx] + td * t[ia + 1, idx + 1]))
+        return out
+
+    def to_dict(self) -> dict:
+        """Plain data (angles in rad), as :meth:`from_dict` reads it."""
+        return {"format": FORMAT, "reference": self.reference.model_dump(), "mach": self.mach,
+                "alpha": self.alpha.tolist(), "beta": self.beta.tolist(),
+                "static": {k: v.tolist() for k, v in self.static.items()},
+                "rates": {n: {k: v.tolist() for k, v in d.items()} for n, d in self.rates.items()},
+                "controls": {n: {"deflections": g.tolist(),
+                                 "increments": {k: v.tolist() for k, v in t.items()}}
+                             for n, (g, t) in self.controls.items()},
+                "base_deflections": dict(self.base_deflections), "fidelity": self.fidelity,
+                "pitch_controls": dict(self.pitch_controls),
+                "limits": {n: list(v) for n, v in self.limits.items()}, "notes": self.notes}
+
+    @classmethod
+    def from_dict(cls, data: dict) -> "AeroDatabase":
+        if data.get("format") != FORMAT:
+            raise InputError("format", data.get("format"), f"'{FORMAT}'")
+        arr = np.asarray
+        return cls(Reference(**data["reference"]), float(data["mach"]), arr(data["alpha"]),
+                   arr(data["beta"]), {k: arr(v) for k, v in data["static"].items()},
+                   {n: {k: arr(v) for k, v in d.items()} for n, d in data["rates"].items()},
+                   {n: (arr(c["deflections"]), {k: arr(v) for k, v in c["increments"].items()})
+                    for n, c in data["controls"].items()},
+                   dict(data["base_deflections"]), data["fidelity"],
+                   dict(data["pitch_controls"]),
+                   {n: tuple(v) for n, v in data["limits"].items()}, dict(data["notes"]))
+
+    def save(self, path: str | Path) -> Path:
+        """Write the database as JSON to ``path``."""
+        path = Path(path)
+        path.write_text(json.dumps(self.to_dict(), indent=1))
+        return path
+
+    @classmethod
+    def load(cls, path: str | Path) -> "AeroDatabase":
+        return cls.from_dict(json.loads(Path(path).read_text()))
+
+
+def _check(name: str, value: float, grid: np.ndarray) -> float:
+    """``value`` where the table ``grid`` covers it (a grid of one point covers only it)."""
+    value = float(value)
+    span = 1e-9 * max(1.0, float(np.ptp(grid)))
+    if not (grid[0] - span <= value <= grid[-1] + span):
+        raise OutsideDatabase(f"{name} {math.degrees(value):.4g} deg is outside the aerodynamic "
+                              f"database ({math.degrees(grid[0]):.4g} to "
+                              f"{math.degrees(grid[-1]):.4g} deg)")
+    return min(max(value, float(grid[0])), float(grid[-1]))
+
+
+def _cell(grid: np.ndarray, value: float) -> tuple[int, float]:
+    """(i, t): value = (1 - t) grid[i] + t grid[i + 1] (i 0 and t 0 on a one-point grid)."""
+    if len(grid) == 1:
+        return 0, 0.0
+    i = int(np.clip(np.searchsorted(grid, value, side="right") - 1, 0, len(grid) - 2))
+    return i, (value - grid[i]) / (grid[i + 1] - grid[i])
+
+
+def _grid(name: str, values, default_deg) -> np.ndarray:
+    """An increasing grid [rad] from ``values`` (rad) or the default (deg)."""
+    grid = np.radians(default_deg) if values is None else np.asarray(values, dtype=float)
+    if grid.ndim != 1 or not len(grid) or not np.all(np.isfinite(grid)):
+        raise InputError(name, values, "a sequence of angles [rad]")
+    if np.any(np.diff(grid) <= 0):
+        raise InputError(name, values, "increasing angles [rad]")
+    return grid
+
+
+def _deflection_grid(aircraft: Aircraft, name: str, base: float, values) -> np.ndarray:
+    """The deflections [rad] tabulated for ``name``: ``values``, or the base deflection plus
+    DEFAULT_DEFLECTION_OFFSETS_DEG within the control's limits; always with the base."""
+    lo, hi = aircraft.control_limits(name)
+    if values is None:
+        values = np.clip(base + np.radians(DEFAULT_DEFLECTION_OFFSETS_DEG), lo, hi)
+    grid = np.unique(np.append(np.asarray(values, dtype=float), base))
+    if grid[0] < lo - 1e-12 or grid[-1] > hi + 1e-12:
+        raise InputError(f"controls[{name!r}]", values, f"deflections within the control's "
+                         f"limits {math.degrees(lo):.4g} to {math.degrees(hi):.4g} deg [rad]")
+    return grid
+
+
+def database(aircraft: Aircraft, condition: FlightCondition, fidelity: str = "vlm",
+             alpha=None, beta=None, controls: dict | None = None,
+             pitch: dict | None = None, options: SolverOptions | None = None,
+             progress: Callable[[int, int, str], None] | None = None,
+             **settings) -> AeroDatabase:
+    """The aerodynamic database of ``aircraft`` at ``condition``'s Mach number, air and
+    deflections (the base), at ``fidelity``: ``alpha`` and ``beta`` grids [rad] (default
+    DEFAULT_ALPHA_DEG, DEFAULT_BETA_DEG), ``controls`` {name: deflections [rad] or None for
+    the default offsets} (default: every control); ``pitch`` {name: gain}: the tabulated
+    controls that trim it (default: the aircraft's symmetric pitch controls,
+    :func:`~tailless.geometry.aircraft.symmetric_pitch_controls`). One derivative set (no
+    controls) per alpha gives the rate and Mach columns, one solve per (alpha, beta) the
+    static table and one per (alpha, deflection) each control's increments. ``progress(done, total, step)``
+    before each step; ``options`` and ``settings`` as :func:`tailless.solve` takes them."""
+    fid = get_fidelity(fidelity)
+    alphas = _grid("alpha", alpha, DEFAULT_ALPHA_DEG)
+    betas = _grid("beta", beta, DEFAULT_BETA_DEG)
+    if controls is None:
+        controls = {name: None for name in aircraft.control_names}
+    base = dict(condition.deflections)
+    grids = {name: _deflection_grid(aircraft, name, base.get(name, 0.0), values)
+             for name, values in controls.items()}
+    if pitch is None:
+        pitch = {n: g for n, g in (symmetric_pitch_controls(aircraft) or {}).items()
+                 if n in grids}
+    untabulated = [n for n in pitch if n not in grids]
+    if untabulated:
+        raise InputError("pitch", untabulated[0], "a tabulated control: " + ", ".join(grids))
+    flat = condition.replace(beta=0.0, p=0.0, q=0.0, r=0.0)
+    total = len(alphas) + 1 + len(grids)
+    step = [0]
+
+    def tick(label: str) -> None:
+        if progress:
+            progress(step[0], total, label)
+        step[0] += 1
+
+    rates = {n: {k: np.zeros(len(alphas)) for k in COEFFICIENTS} for n in RATES}
+    for i, a in enumerate(alphas):
+        tick(f"derivatives at alpha {math.degrees(a):.4g} deg")
+        body = derivatives(aircraft, flat.replace(alpha=float(a)), fid, options=options,
+                           controls=(), **settings).body
+        for n in RATES:
+            for k in COEFFICIENTS:
+                rates[n][k][i] = body[f"{k}_{n}"]
+    tick("static table")
+    points = [flat.replace(alpha=float(a), beta=float(b)) for a in alphas for b in betas]
+    solved = solve(aircraft, points, fid, options, **settings)
+    static = {k: np.array([getattr(r.coefficients, k) for r in solved]).reshape(
+        len(alphas), len(betas)) for k in COEFFICIENTS}
+    tables = {}
+    for name, grid in grids.items():
+        tick(f"control {name}")
+        cases = [flat.replace(alpha=float(a), deflections={**base, name: float(d)})
+                 for a in alphas for d in grid]
+        res = solve(aircraft, cases, fid, options, **settings)
+        values = {k: np.array([getattr(r.coefficients, k) for r in res]).reshape(
+            len(alphas), len(grid)) for k in COEFFICIENTS}
+        own = int(np.flatnonzero(grid == base.get(name, 0.0))[0])
+        tables[name] = (grid, {k: v - v[:, own:own + 1] for k, v in values.items()})
+    if progress:
+        progress(total, total, "done")
+    notes = {"settings": {k: v for k, v in settings.items()
+                          if isinstance(v, (int, float, str, bool))}}
+    return AeroDatabase(aircraft.reference, condition.M, alphas, betas, static, rates, tables,
+                        base, fid.name, dict(pitch),
+                        {n: aircraft.control_limits(n) for n in grids}, notes)
+

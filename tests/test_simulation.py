@@ -1,0 +1,240 @@
+"""The aerodynamic database and the nonlinear six-degree-of-freedom simulation on it, checked
+on a user's flying wing written as AVL files are (winglets as a surface of their own, washout,
+cosine spacing, elevon and aileron mixed on one hinge to the tip), whose open loop is stable
+but for a spiral doubling in 860 s: small doublets of the nonlinear simulation against
+tailless's own linear model of the same aircraft (Etkin & Reid's small-perturbation equations;
+the difference shrinks with the amplitude, as a nonlinearity's does)."""
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+import tailless as tl
+
+WING_AVL = """Swept flying wing with winglets
+0.0                      ! Mach
+0  0  0.0                ! iYsym iZsym Zsym
+0.60  0.30  2.0          ! Sref Cref Bref
+0.17  0.0  0.0           ! Xref Yref Zref (the c.g.)
+0.02                     ! CDp
+SURFACE
+Wing
+12  1.0  20  -2.0        ! Nchord Cspace Nspan Sspace
+COMPONENT
+1
+YDUPLICATE
+0.0
+ANGLE
+2.0
+SECTION
+0.0  0.0  0.0  0.40  0.0
+NACA
+2410
+CONTROL
+elevon  1.0  0.75  0.0 0.0 0.0  1.0
+CONTROL
+aileron  1.0  0.75  0.0 0.0 0.0  -1.0
+SECTION
+0.40 1.0  0.05  0.20  -4.0
+NACA
+2410
+CONTROL
+elevon  1.0  0.75  0.0 0.0 0.0  1.0
+CONTROL
+aileron  1.0  0.75  0.0 0.0 0.0  -1.0
+SURFACE
+Winglet
+6  1.0  6  1.0
+COMPONENT
+1
+YDUPLICATE
+0.0
+SECTION
+0.40 1.0  0.05  0.20  0.0
+NACA
+0010
+SECTION
+0.55 1.05 0.25  0.10  0.0
+NACA
+0010
+"""
+
+WING_MASS = """Lunit = 1.0 m
+Munit = 1.0 kg
+Tunit = 1.0 s
+#  mass   x     y     z    Ixx   Iyy   Izz  Ixy  Ixz  Iyz
+   2.0   0.17  0.0   0.0   0.20  0.05  0.24  0.0  0.0  0.0
+"""
+
+
+@pytest.fixture(scope="module")
+def wing_at_trim(tmp_path_factory):
+    """(aircraft, trim, linear model, database): the wing trimmed by its elevon at 18 m/s
+    by the lattice, and its database with the trim in the middle of a cell (so that the
+    tables' slopes there are central differences of the solution)."""
+    folder = tmp_path_factory.mktemp("wing")
+    (folder / "wing.avl").write_text(WING_AVL)
+    (folder / "wing.mass").write_text(WING_MASS)
+    ac = tl.load_aircraft(folder / "wing.avl", mass=folder / "wing.mass").about_cg()
+    fc = tl.FlightCondition(speed=18.0, alpha=math.radians(4.0), density=1.225,
+                            temperature=288.15)
+    trim = tl.trim(ac, fc)
+    lin = tl.linearize(tl.derivatives(ac, trim.condition, "vlm"), ac.mass, trim.condition)
+    a0, d0 = trim.condition.alpha, trim.deflections["elevon"]
+    db = tl.database(ac, trim.condition, "vlm", alpha=a0 + np.radians(np.arange(-3.5, 3.6)),
+                     beta=np.radians(np.arange(-2.5, 2.6)),
+                     controls={"elevon": d0 + np.radians([-3.0, -1.0, 1.0, 3.0]),
+                               "aileron": np.radians([-3.0, -1.0, 1.0, 3.0])})
+    return ac, trim, lin, db
+
+
+def test_the_database_holds_the_solves_at_its_nodes(wing_at_trim, tmp_path):
+    # at a node the tables give the solve there (static, and a control's increment);
+    # rates and Mach add the derivative set's slopes; a JSON round trip changes nothing
+    ac, trim, _, db = wing_at_trim
+    a, b, d = db.alpha[2], db.beta[1], db.controls["elevon"][0][3]
+    solved = tl.solve(ac, trim.condition.replace(alpha=float(a), beta=float(b)), "vlm")
+    got = db.coefficients(a, b)
+    for k in ("CX", "CY", "CZ", "Cl", "Cm", "Cn"):
+        assert got[k] == pytest.approx(getattr(solved.coefficients, k), abs=1e-12)
+    flat = trim.condition.replace(alpha=float(a))
+    moved = tl.solve(ac, flat.replace(deflections={"elevon": float(d)}), "vlm").coefficients
+    base = tl.solve(ac, flat, "vlm").coefficients
+    increment = db.coefficients(a, 0.0, deflections={"elevon": d})["Cm"] - db.coefficients(a)["Cm"]
+    assert increment == pytest.approx(moved.Cm - base.Cm, rel=1e-9)
+    body = tl.derivatives(ac, flat, "vlm", controls=()).body
+    assert (db.coefficients(a, q=0.01)["Cm"] - db.coefficients(a)["Cm"]) / 0.01 == \
+        pytest.approx(body["Cm_q"], rel=1e-9)
+    again = tl.AeroDatabase.load(db.save(tmp_path / "wing.json"))
+    assert again.coefficients(a + 0.001, b, 0.01, 0.02, 0.03, db.mach + 0.01,
+                              {"elevon": d, "aileron": 0.01}) == \
+        db.coefficients(a + 0.001, b, 0.01, 0.02, 0.03, db.mach + 0.01,
+                        {"elevon": d, "aileron": 0.01})
+    assert again.pitch_controls == {"elevon": 1.0}
+
+
+def test_the_database_refuses_what_it_does_not_hold(wing_at_trim):
+    ac, trim, _, db = wing_at_trim
+    with pytest.raises(tl.OutsideDatabase, match="alpha 30 deg is outside"):
+        db.coefficients(math.radians(30.0))
+    with pytest.raises(tl.OutsideDatabase, match="deflection of aileron 10 deg"):
+        db.coefficients(db.alpha[0], deflections={"aileron": math.radians(10.0)})
+    with pytest.raises(tl.InputError, match="deflections.*flap"):
+        db.coefficients(db.alpha[0], deflections={"flap": 0.0})
+    with pytest.raises(tl.InputError, match="alpha.*increasing"):
+        tl.database(ac, trim.condition, alpha=[0.1, 0.0])
+    with pytest.raises(tl.InputError, match="controls\\['elevon'\\].*limits"):
+        tl.database(ac, trim.condition, controls={"elevon": [math.radians(100.0)]})
+
+
+def _worst(nonlinear, linear, states) -> dict:
+    """{state: the largest difference over the response / the linear response's largest}."""
+    return {s: float(np.abs(nonlinear.states[s] - linear.states[s]).max()
+                     / np.abs(linear.states[s]).max()) for s in states}
+
+
+LONGITUDINAL, LATERAL = ("u", "w", "q", "theta"), ("v", "p", "r", "phi")
+
+
+@pytest.mark.parametrize("control, amplitude_deg, width, duration, states", [
+    ("elevon", 0.1, 1.0, 20.0, LONGITUDINAL), ("aileron", 0.2, 0.5, 10.0, LATERAL)])
+def test_a_small_doublet_flies_as_the_linear_model(wing_at_trim, control, amplitude_deg,
+                                                   width, duration, states):
+    # issue 19: within 2 % of each state's largest excursion (measured: elevon 0.1 deg,
+    # width 1 s: u 1.6 %, w 0.40 %, q 0.27 %, theta 0.85 %; aileron 0.2 deg: v 0.22 %,
+    # p 0.11 %, r 0.15 %, phi 0.06 %); the symmetric elevon leaves the lateral axis at rest
+    # (a roll disturbs the longitudinal one to second order: 1.2e-3 m/s here)
+    _, trim, lin, db = wing_at_trim
+    args = ("doublet", control, math.radians(amplitude_deg), width, duration)
+    nonlinear = tl.nonlinear_response(db, lin.mass, trim.condition, *args)
+    linear = tl.linear_response(lin, *args)
+    assert max(_worst(nonlinear, linear, states).values()) < 0.02
+    if control == "elevon":
+        assert max(np.abs(nonlinear.states[s]).max() for s in LATERAL) < 1e-9
+    assert nonlinear.time == pytest.approx(linear.time)
+
+
+def test_the_difference_is_the_nonlinearity(wing_at_trim):
+    # halving the elevon doublet shrinks the worst relative difference (what is left of it at
+    # zero amplitude is the tables' resolution: 1 deg cells; measured 1.6 % -> 1.0 %)
+    _, trim, lin, db = wing_at_trim
+    worst = []
+    for amplitude in (0.2, 0.1):
+        args = ("doublet", "elevon", math.radians(amplitude), 1.0, 20.0)
+        worst.append(max(_worst(tl.nonlinear_response(db, lin.mass, trim.condition, *args),
+                                tl.linear_response(lin, *args), LONGITUDINAL).values()))
+    assert worst[1] < 0.7 * worst[0]
+
+
+def test_a_simulation_refuses_bad_input(wing_at_trim):
+    _, trim, lin, db = wing_at_trim
+    with pytest.raises(tl.InputError, match="kind.*nonlinear"):
+        tl.nonlinear_response(db, lin.mass, trim.condition, "impulse", "elevon")
+    with pytest.raises(tl.InputError, match="control.*elevon, aileron"):
+        tl.nonlinear_response(db, lin.mass, trim.condition, "doublet", "rudder")
+    with pytest.raises(tl.InputError, match="mass.cg"):
+        moved = lin.mass.model_copy(update={"cg": (0.2, 0.0, 0.0)})
+        tl.nonlinear_response(db, moved, trim.condition, "doublet", "elevon")
+    with pytest.raises(tl.OutsideDatabase, match="at t = 0 s: deflection of elevon"):
+        tl.nonlinear_response(db, lin.mass, trim.condition, "doublet", "elevon",
+                              math.radians(5.0), 1.0, 20.0)      # beyond the tables
+
+
+@pytest.fixture(scope="module")
+def ice101_cracked():
+    """(trim, linear model, LQR design, database) of the ICE 101 (moments about its c.g.) at M
+    0.3 in the SARL tunnel's air with its split drag rudders cracked 8 deg and its tips 5
+    deg open, so that these one-sided yaw effectors move both ways, trimmed by its elevons, by
+    the lattice; the database's cells 0.25 deg beside the base deflections."""
+    ac = tl.ice101().about_cg()
+    crack = {"ssd_left": math.radians(8.0), "ssd_right": math.radians(8.0),
+             "amt_left": math.radians(5.0), "amt_right": math.radians(5.0)}
+    fc = tl.FlightCondition(mach=0.3, alpha=math.radians(8.0), density=1.10557,
+                            temperature=287.371, deflections=crack)
+    pitch = {"elevon_left": 1.0, "elevon_right": 1.0}
+    trim = tl.trim(ac, fc, pitch=pitch)
+    der = tl.derivatives(ac, trim.condition, "vlm")
+    lin = tl.linearize(der, ac.mass, trim.condition)
+    sas = tl.design_sas(lin, tl.effectors(der, ac, trim.condition.deflections), "lqr")
+    offsets = np.radians([-3.0, -1.0, -0.25, 0.25, 1.0, 3.0])
+    controls = {n: np.clip(trim.condition.deflections.get(n, 0.0) + offsets,
+                           *ac.control_limits(n)) for n in ac.control_names}
+    a0 = trim.condition.alpha
+    db = tl.database(ac, trim.condition, "vlm", alpha=a0 + np.radians(np.arange(-3.5, 3.6)),
+                     beta=np.radians(np.arange(-2.5, 2.6)), controls=controls, pitch=pitch)
+    return trim, lin, sas, db
+
+
+def test_the_augmented_ice101_flies_as_its_closed_loop_linear_model(ice101_cracked):
+    # the LQR design closes the split short period and the Dutch roll; a 0.1 deg left-elevon
+    # doublet (both axes excited) of the nonlinear closed loop within 2 % of each state's
+    # largest excursion in the linear closed loop (measured: u 1.6 %, v 0.43 %, r 0.27 %,
+    # phi 0.17 %, the others below 0.1 %), no actuator at a limit
+    trim, lin, sas, db = ice101_cracked
+    assert all(m.eigenvalue.real < 0 for m in sas.closed_modes if m.name != "heading")
+    args = ("doublet", "elevon_left", math.radians(0.1), 0.5, 5.0)
+    nonlinear = tl.nonlinear_response(db, lin.mass, trim.condition, *args, sas=sas)
+    linear = tl.linear_response(lin, *args, sas=sas)
+    assert nonlinear.closed_loop and not nonlinear.notes
+    assert max(_worst(nonlinear, linear, LONGITUDINAL + LATERAL).values()) < 0.02
+
+
+YAW_EFFECTORS = ("ssd_left", "ssd_right", "amt_left", "amt_right")
+
+
+def test_an_actuator_at_its_limit_is_held_there(ice101_cracked):
+    # the same design with the yaw effectors' lower limits at their base deflections (as shut
+    # split drag rudders and tips at 0 deg are): the allocation's commands below them are held
+    # there, the notes say so, and the closed loop is no longer the linear one (measured: phi
+    # 17 % off where both are held, 0.16 % where only the rudders are)
+    trim, lin, sas, db = ice101_cracked
+    limits = {**db.limits, **{n: (db.base_deflections[n], db.limits[n][1])
+                              for n in YAW_EFFECTORS}}
+    held = dataclasses.replace(db, limits=limits)
+    args = ("doublet", "elevon_left", math.radians(0.1), 0.5, 5.0)
+    response = tl.nonlinear_response(held, lin.mass, trim.condition, *args, sas=sas)
+    assert {note.split(" held")[0] for note in response.notes} == set(YAW_EFFECTORS)
+    linear = tl.linear_response(lin, *args, sas=sas)
+    assert max(_worst(response, linear, LATERAL).values()) > 0.05
