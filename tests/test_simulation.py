@@ -156,6 +156,22 @@ def test_a_small_doublet_flies_as_the_linear_model(wing_at_trim, control, amplit
     assert nonlinear.time == pytest.approx(linear.time)
 
 
+@pytest.mark.parametrize("initial, duration, states", [
+    ({"w": 0.05, "q": 0.02}, 10.0, LONGITUDINAL), ({"theta": 0.005, "u": 0.2}, 20.0, LONGITUDINAL),
+    ({"p": 0.02, "phi": 0.01, "v": 0.05, "r": 0.01}, 10.0, LATERAL)])
+def test_a_small_initial_disturbance_dies_out_as_in_the_linear_model(wing_at_trim, initial,
+                                                                      duration, states):
+    # perturbations of the stability-axis states (measured: within 0.93 % for the phugoid's
+    # start, 0.53 % for the short period's, 0.02 % laterally)
+    _, trim, lin, db = wing_at_trim
+    nonlinear = tl.nonlinear_response(db, lin.mass, trim.condition, "initial", initial=initial,
+                                      duration=duration)
+    linear = tl.linear_response(lin, "initial", initial=initial, duration=duration)
+    assert max(_worst(nonlinear, linear, states).values()) < 0.015
+    for state, value in initial.items():
+        assert nonlinear.states[state][0] == pytest.approx(value, rel=1e-9)
+
+
 def test_the_difference_is_the_nonlinearity(wing_at_trim):
     # halving the elevon doublet shrinks the worst relative difference (what is left of it at
     # zero amplitude is the tables' resolution: 1 deg cells; measured 1.6 % -> 1.0 %)
@@ -238,3 +254,54 @@ def test_an_actuator_at_its_limit_is_held_there(ice101_cracked):
     assert {note.split(" held")[0] for note in response.notes} == set(YAW_EFFECTORS)
     linear = tl.linear_response(lin, *args, sas=sas)
     assert max(_worst(response, linear, LATERAL).values()) > 0.05
+
+
+def test_jsbsim_trims_and_flies_the_exported_wing_as_the_linear_model(wing_at_trim, tmp_path):
+    # issue 19 point 5: JSBSim 1.3 (the jsbsim package) loads the exported model, trims it
+    # itself (alpha 0.0067 deg from tailless's trim), and flies elevon and aileron doublets
+    # within 5 % of each state's largest excursion in tailless's linear model (measured: u
+    # 2.2 %, w 1.1 %, q 1.3 %, theta 0.84 %; v 1.2 %, p 0.83 %, r 1.5 %, phi 0.26 %; against
+    # tailless's nonlinear flight on the same tables 0.24-1.5 %), with a product of inertia
+    # whose sign changes the linear yaw-rate response by 117 % (Ixz +-0.03 kg m^2)
+    pytest.importorskip("jsbsim")
+    from tailless.flight_control.jsbsim_export import export_jsbsim
+    from tailless.flight_control.jsbsim_flight import jsbsim_response
+    _, trim, lin, db = wing_at_trim
+    mass = lin.mass.model_copy(update={"Ixz": 0.03})
+    lin = tl.linearize(lin.derivatives, mass, trim.condition)
+    path = export_jsbsim(db, mass, trim.condition, tmp_path, "wing")
+    assert path == tmp_path / "aircraft" / "wing" / "wing.xml"
+    for control, amplitude, width, duration, states in (
+            ("elevon", 0.1, 1.0, 20.0, LONGITUDINAL), ("aileron", 0.2, 0.5, 10.0, LATERAL)):
+        args = ("doublet", control, math.radians(amplitude), width, duration)
+        flown = jsbsim_response(tmp_path, "wing", *args)
+        trimmed = float(flown.notes[0].split("alpha ")[1].split(" deg")[0])
+        assert trimmed == pytest.approx(math.degrees(trim.condition.alpha), abs=0.01)
+        assert max(_worst(flown, tl.linear_response(lin, *args), states).values()) < 0.05
+
+
+def test_the_jsbsim_command_exports_a_model_at_the_trim(tmp_path):
+    # `tailless jsbsim` on the user's AVL files: trims, tabulates (11 x 5 alpha-beta points
+    # and both controls by default), writes the JSBSim root and the database, and the
+    # model's reset00 is the trimmed flight that JSBSim trims again to within 0.01 deg
+    from typer.testing import CliRunner
+
+    from tailless.cli import app
+    from tailless.flight_control.jsbsim_flight import jsbsim_response
+    (tmp_path / "wing.avl").write_text(WING_AVL)
+    (tmp_path / "wing.mass").write_text(WING_MASS)
+    out = tmp_path / "jsbsim"
+    result = CliRunner().invoke(app, ["jsbsim", "--aircraft", str(tmp_path / "wing.avl"),
+                                      "--speed", "18", "--altitude", "0", "--out", str(out),
+                                      "--name", "wing"])
+    assert result.exit_code == 0, result.output
+    assert "trimmed at alpha +3.741 deg, 11 x 5 alpha-beta points, 2 controls" in result.output
+    db = tl.AeroDatabase.load(out / "wing-database.json")
+    assert set(db.controls) == {"elevon", "aileron"} and db.pitch_controls == {"elevon": 1.0}
+    pytest.importorskip("jsbsim")
+    flown = jsbsim_response(out, "wing", "step", "elevon", math.radians(0.1), 1.0, 1.0, 2)
+    assert float(flown.notes[0].split("alpha ")[1].split(" deg")[0]) == pytest.approx(3.741,
+                                                                                      abs=0.01)
+    bad = CliRunner().invoke(app, ["jsbsim", "--aircraft", str(tmp_path / "wing.avl"),
+                                   "--speed", "18", "--alpha", "6:10:1", "--out", str(out)])
+    assert bad.exit_code != 0 and "outside the grid" in bad.output

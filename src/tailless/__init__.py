@@ -40,6 +40,7 @@ from .flight_control.allocation import (Allocation, AttainableMoments, Effectors
                                         attainable_moments, effectors)
 from .flight_control.augmentation import SasDesign, design_sas, root_locus
 from .flight_control.responses import Response, linear_response
+from .flight_control.jsbsim_export import export_jsbsim
 from .flight_control.simulation import SimulationError, nonlinear_response
 from .errors import CaseFailed, FileFormatError, InputError, MeshError, SchemaError, TaillessError
 from .frames import body_to_geometry, geometry_to_body, vector_geometry_to_body
@@ -66,7 +67,7 @@ __all__ = [
     "step_study", "trim",
     "Allocation", "AttainableMoments", "Effectors", "allocate", "attainable_moments",
     "effectors", "SasDesign", "design_sas", "Response", "linear_response", "root_locus",
-    "SimulationError", "nonlinear_response",
+    "SimulationError", "nonlinear_response", "export_jsbsim",
     "Motion", "Oscillation", "SteadyFlight", "UnsteadyHistory", "first_harmonic",
     "harmonic_response", "harmonic_responses", "time_march", "panel_time_march",
     "Aircraft", "Airfoil", "ConstrainedPolynomial", "ControlSurface", "EdgeSet",

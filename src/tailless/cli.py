@@ -16,6 +16,7 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Annotated, Literal, Optional
 
+import numpy as np
 import typer
 from pydantic import ValidationError
 from rich.console import Console
@@ -31,6 +32,7 @@ from .aero.vlm.unsteady import HISTORY, WAKES, time_march
 from .atomic import json_safe
 from .derivatives.avl_st import write_st
 from .derivatives.compute import derivatives as compute_derivatives
+from .derivatives.database import database as tl_database
 from .derivatives.harmonics import first_harmonic
 from .dynamics.analysis import analyse
 from .dynamics.handling import check_category
@@ -43,6 +45,7 @@ from .flight_control.allocation import allocate as tl_allocate
 from .flight_control.allocation import attainable_moments as tl_attainable
 from .flight_control.allocation import effectors as tl_effectors
 from .flight_control.augmentation import design_sas as tl_design_sas
+from .flight_control.jsbsim_export import export_jsbsim
 from .geometry.aircraft import Aircraft, symmetric_pitch_controls
 from .geometry.ice101 import ice101
 from .io.mesh_files import write_mesh
@@ -589,6 +592,50 @@ def sas(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vlm",
     _run(body)
 
 
+@app.command()
+@solver_options
+def jsbsim(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vlm",
+           mach: MachOption = None, speed: SpeedOption = None, altitude: AltitudeOption = None,
+           density: DensityOption = None, temperature: TemperatureOption = None,
+           pitch: PitchOption = [],
+           alphas: Annotated[str, typer.Option(
+               "--alpha", help="The database's alpha grid, START:STOP:STEP in degrees (stop "
+                               "included).")] = "-4:16:2",
+           betas: Annotated[str, typer.Option(
+               "--beta", help="Its beta grid, START:STOP:STEP in degrees.")] = "-6:6:3",
+           out: Annotated[Path, typer.Option(help="The JSBSim root folder to write.")
+                          ] = Path("jsbsim"),
+           name: Annotated[str, typer.Option(help="The model's name (letters, digits, _).")
+                           ] = "tailless", **settings):
+    """Export the aircraft trimmed at the speed and atmosphere given as a JSBSim model: the
+    aerodynamic database at the fidelity (the grids, every control about its trimmed
+    deflection, rate and Mach slopes), its mass, a constant thrust, the controls as flight
+    controls; under OUT: aircraft/NAME/NAME.xml, its reset00.xml (the trimmed flight), engine/
+    and the database as NAME-database.json. Fly it with the jsbsim package:
+    jsbsim.FGFDMExec(root_dir=OUT).load_model(NAME)."""
+    def body():
+        ac = _with_mass(aircraft)
+        grid_alpha = np.radians(_angles(alphas, "--alpha"))
+        grid_beta = np.radians(_angles(betas, "--beta"))
+        cond = condition_from_options(mach, speed, 0.0, 0.0, 0.0, 0.0, 0.0, altitude,
+                                      density, temperature, {})
+        trimmed = _trimmed(ac, cond, fidelity, pitch, 0.0, settings)
+        if not trimmed.feasible:
+            raise InputError("trim", "infeasible", f"a trimmed flight ({trimmed.reason})")
+        if not grid_alpha[0] <= trimmed.alpha <= grid_alpha[-1]:
+            raise typer.BadParameter(f"the trim's alpha {to_deg(trimmed.alpha):.3f} deg is "
+                                     "outside the grid", param_hint="--alpha")
+        with _progress_bar("database") as progress:
+            db = tl_database(ac, trimmed.condition, fidelity, grid_alpha, grid_beta,
+                             pitch=_pitch(ac, pitch), progress=progress, **_given(settings))
+        path = export_jsbsim(db, ac.mass, trimmed.condition, out, name)
+        db.save(out / f"{name}-database.json")
+        print(f"{ac.name}: trimmed at alpha {to_deg(trimmed.alpha):+.3f} deg, "
+              f"{len(db.alpha)} x {len(db.beta)} alpha-beta points, {len(db.controls)} "
+              f"controls -> {path}")
+    _run(body)
+
+
 def _eigen(value: complex) -> str:
     return f"{value.real:+.4f} {'+-' if value.imag else '  '} {abs(value.imag):.4f}i"
 
@@ -749,6 +796,22 @@ def march(aircraft: AircraftOption = "ice101", mach: MachOption = None,
     _run(body)
 
 
+def _angles(text: str, option: str) -> list[float]:
+    """The angles [deg] of 'START:STOP:STEP' (stop included), at most MAX_SWEEP of them."""
+    try:
+        start, stop, step = (float(v) for v in text.split(":"))
+        if not all(map(math.isfinite, (start, stop, step))) or step <= 0 or stop < start:
+            raise ValueError
+    except ValueError:
+        raise typer.BadParameter(f"got '{text[:80]}'; expected START:STOP:STEP with STEP > 0 "
+                                 "and STOP >= START (degrees)", param_hint=option) from None
+    count = round((stop - start) / step) + 1
+    if count > MAX_SWEEP:
+        raise typer.BadParameter(f"got '{text}': {count:,.0f} angles; at most {MAX_SWEEP:,}",
+                                 param_hint=option)
+    return [start + k * step for k in range(int(count))]
+
+
 @app.command()
 @solver_options
 def sweep(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vlm",
@@ -762,19 +825,7 @@ def sweep(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vlm",
     """An alpha sweep: CL, CD, CN, CA, Cm, Cl, Cn per alpha (on one factorization for the VLM
     and for the panel method with --wake x)."""
     def body():
-        try:
-            start, stop, step = (float(v) for v in alphas.split(":"))
-            if not all(map(math.isfinite, (start, stop, step))) or step <= 0 or stop < start:
-                raise ValueError
-        except ValueError:
-            raise typer.BadParameter(f"got '{alphas[:80]}'; expected START:STOP:STEP with "
-                                     "STEP > 0 and STOP >= START (degrees)",
-                                     param_hint="--alpha") from None
-        count = round((stop - start) / step) + 1
-        if count > MAX_SWEEP:
-            raise typer.BadParameter(f"got '{alphas}': {count:,.0f} angles; a sweep takes at "
-                                     f"most {MAX_SWEEP:,}", param_hint="--alpha")
-        values = [start + k * step for k in range(int(count))]
+        values = _angles(alphas, "--alpha")
         ac = load(aircraft)
         conds = [condition_from_options(mach, None, a, beta, 0.0, 0.0, 0.0, altitude, density,
                                         temperature, {}) for a in values]

@@ -187,7 +187,7 @@ def nonlinear_response(database: AeroDatabase, mass: MassProperties,
         if control is not None:
             out[control] = out.get(control, 0.0) + float(np.interp(t, time, signal))
         if sas is not None:
-            for name, extra in _feedback(sas, _perturbations(model, x, to_stability)).items():
+            for name, extra in _feedback(sas, perturbations(x, model.state0, model.alpha0)).items():
                 out[name] = out.get(name, 0.0) + extra
         for name, (lo, hi) in database.limits.items():
             if name in out and not lo <= out[name] <= hi:
@@ -213,7 +213,7 @@ def nonlinear_response(database: AeroDatabase, mass: MassProperties,
             raise OutsideDatabase(f"at t = {t:.4g} s: {outside}") from None
         state = state + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
         history[n + 1] = state
-    rows = [_perturbations(model, x, to_stability) for x in history]
+    rows = [perturbations(x, model.state0, model.alpha0) for x in history]
     states = {name: np.array([row[name] for row in rows]) for name in rows[0]}
     notes = tuple(f"{name} held at its position limit for {n * dt:.3g} s of {duration:.4g} s"
                   for name, n in saturated.items())
@@ -221,11 +221,13 @@ def nonlinear_response(database: AeroDatabase, mass: MassProperties,
                     sas is not None, notes)
 
 
-def _perturbations(model: SixDof, x: np.ndarray, to_stability: np.ndarray) -> dict:
-    """The linear model's perturbation states of the body state ``x``."""
-    x0 = model.state0
-    vel = to_stability @ x[:3] - to_stability @ x0[:3]
-    rates = to_stability @ x[3:6]
+def perturbations(x: np.ndarray, x0: np.ndarray, alpha0: float) -> dict:
+    """The linear model's perturbation states (module docstring) of the body state ``x`` (u,
+    v, w [m/s], p, q, r [rad/s], phi, theta, psi [rad]) from the reference flight's ``x0`` at
+    angle of attack ``alpha0`` [rad]."""
+    to_stability = _rotation_y(alpha0)
+    vel = to_stability @ (np.asarray(x[:3]) - np.asarray(x0[:3]))
+    rates = to_stability @ np.asarray(x[3:6])
     phi, theta, psi = _euler(to_stability @ _body_from_earth(*x[6:9]))
     _, theta0, _ = _euler(to_stability @ _body_from_earth(*x0[6:9]))
     return {"u": vel[0], "w": vel[2], "q": rates[1], "theta": theta - theta0, "v": vel[1],
