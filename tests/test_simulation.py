@@ -305,3 +305,25 @@ def test_the_jsbsim_command_exports_a_model_at_the_trim(tmp_path):
     bad = CliRunner().invoke(app, ["jsbsim", "--aircraft", str(tmp_path / "wing.avl"),
                                    "--speed", "18", "--alpha", "6:10:1", "--out", str(out)])
     assert bad.exit_code != 0 and "outside the grid" in bad.output
+
+
+def test_controls_moved_together_are_one_input(ice101_cracked):
+    # {name: gain}: the elevons together (pitch) and apart (roll), linear and nonlinear; the
+    # linear response to the pair is the sum of the two (superposition), and the nonlinear
+    # one follows it (the symmetric pair leaves the lateral axis at rest)
+    trim, lin, _, db = ice101_cracked
+    args = (math.radians(0.1), 0.5, 5.0)
+    pitch = {"elevon_left": 1.0, "elevon_right": 1.0}
+    pair = tl.linear_response(lin, "doublet", pitch, *args)
+    left, right = (tl.linear_response(lin, "doublet", n, *args) for n in pitch)
+    for s in LONGITUDINAL:
+        assert pair.states[s] == pytest.approx(left.states[s] + right.states[s], abs=1e-12)
+    nonlinear = tl.nonlinear_response(db, lin.mass, trim.condition, "doublet", pitch, *args)
+    assert max(_worst(nonlinear, pair, LONGITUDINAL).values()) < 0.02
+    assert max(np.abs(nonlinear.states[s]).max() for s in LATERAL) < 1e-6
+    roll = {"elevon_left": -1.0, "elevon_right": 1.0}
+    nonlinear = tl.nonlinear_response(db, lin.mass, trim.condition, "doublet", roll, *args)
+    assert max(_worst(nonlinear, tl.linear_response(lin, "doublet", roll, *args),
+                      LATERAL).values()) < 0.02
+    with pytest.raises(tl.InputError, match="control.*rudder"):
+        tl.linear_response(lin, "doublet", {"rudder": 1.0})

@@ -405,6 +405,20 @@ def test_report_augments_our_trim(report):
     assert len((out / "sas_loops.csv").read_text().splitlines()) == 1 + len(sas.loops)
     assert len((out / "sas_margins.csv").read_text().splitlines()) == 4
     assert "Stability augmentation at our trim" in (out / "report.md").read_text()
+    # issue 19: pitch (elevons together) and roll (apart) doublets, open and closed loop: the
+    # open loop's divergence grows, the closed loop's response is back near trim at 5 s
+    runs = result.augmentation.responses
+    assert set(runs) == {(i, loop) for i in ("pitch", "roll") for loop in ("open", "closed")}
+    assert runs["roll", "open"].control == {"elevon_left": -1.0, "elevon_right": 1.0}
+    for name, state in (("pitch", "q"), ("roll", "p")):
+        closed = np.abs(runs[name, "closed"].states[state])
+        assert closed[-1] < 0.05 * closed.max()
+    assert (out / "fig_doublets.png").stat().st_size > 1000
+    # mode shapes at our trim: a table (four states a mode) and the phasors
+    shapes = (out / "mode_shapes.csv").read_text().splitlines()
+    modes = [m for m in result.analyses["our trim"].modes if not m.neutral]
+    assert len(shapes) == 1 + sum(4 if m.motion == "longitudinal" else 5 for m in modes)
+    assert (out / "fig_mode_shapes.png").stat().st_size > 1000
 
 
 def test_eigenvalue_map_frames_every_root_with_the_categorys_bounds():

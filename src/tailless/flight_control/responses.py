@@ -9,6 +9,7 @@ linear model names them (u, w [m/s], q [rad/s], theta [rad]; v [m/s], p, r [rad/
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -45,14 +46,26 @@ def input_signal(kind: str, time: np.ndarray, amplitude: float, width: float) ->
     return np.zeros_like(time)     # an impulse acts through the initial state (_simulate)
 
 
-def linear_response(lin: LinearModel, kind: str = "doublet", control: str | None = None,
+def input_gains(control: str | dict | None) -> dict[str, float]:
+    """{control: gain} of an input on ``control``: one control (gain 1), or several moved
+    together ({"elevon_left": 1, "elevon_right": 1} a pitch input, -1 and 1 a roll input)."""
+    if control is None:
+        return {}
+    if isinstance(control, str):
+        return {control: 1.0}
+    return {str(name): float(gain) for name, gain in dict(control).items()}
+
+
+def linear_response(lin: LinearModel, kind: str = "doublet",
+                    control: str | dict | None = None,
                     amplitude: float = np.radians(1.0), width: float = 1.0,
                     duration: float = 20.0, initial: dict[str, float] | None = None,
                     sas=None) -> Response:
     """The response of ``lin`` (or of ``sas.closed_loop``, a
     :class:`~.augmentation.SasDesign` of it) to a ``kind`` of input on ``control``
-    (``amplitude`` [rad], an impulse's area [rad s]; a doublet's half ``width`` [s]), or
-    from the ``initial`` state perturbations ({state: value}) for ``kind="initial"``, over
+    (a control's name, or {name: gain} for several moved together, :func:`input_gains`;
+    ``amplitude`` [rad], an impulse's area [rad s]; a doublet's half ``width`` [s]), or from
+    the ``initial`` state perturbations ({state: value}) for ``kind="initial"``, over
     ``duration`` [s]."""
     model = sas.closed_loop if sas is not None else lin
     check_response_input(kind, control, duration, width, initial, model.longitudinal.inputs)
@@ -61,16 +74,18 @@ def linear_response(lin: LinearModel, kind: str = "doublet", control: str | None
     states = {}
     for block in (model.longitudinal, model.lateral):
         kick = float(amplitude) if kind == "impulse" else 0.0
-        states.update(_simulate(block, control, signal, time, initial or {}, kick))
+        states.update(_simulate(block, input_gains(control), signal, time, initial or {},
+                                kick))
     unknown = [k for k in (initial or {}) if k not in states]
     if unknown:
         raise InputError("initial", unknown[0], "a state among " + ", ".join(states))
     return Response(time, states, signal, control, kind, sas is not None)
 
 
-def check_response_input(kind: str, control: str | None, duration: float, width: float,
-                         initial: dict | None, controls) -> None:
-    """Refuse an unknown ``kind``, a ``control`` not among ``controls``, an initial-condition
+def check_response_input(kind: str, control: str | dict | None, duration: float,
+                         width: float, initial: dict | None, controls) -> None:
+    """Refuse an unknown ``kind``, a ``control`` (or one of several) not among ``controls``,
+    a gain that is not finite, an initial-condition
     response without ``initial``, a ``duration`` [s] not from 0 to 3600 s or a doublet wider
     than half of it."""
     if kind not in KINDS:
@@ -78,21 +93,27 @@ def check_response_input(kind: str, control: str | None, duration: float, width:
     if kind == "initial":
         if not initial:
             raise InputError("initial", initial, "state perturbations, e.g. {'w': 1.0}")
-    elif control not in controls:
-        raise InputError("control", control, "one of the model's controls: "
-                         + ", ".join(controls))
+    else:
+        gains = input_gains(control) if control is not None else {None: 1.0}
+        for name, gain in gains.items():
+            if name not in controls:
+                raise InputError("control", name, "one of the model's controls: "
+                                 + ", ".join(controls))
+            if not math.isfinite(gain):
+                raise InputError(f"control[{name!r}]", gain, "a finite gain")
     if not (np.isfinite(duration) and 0 < duration <= 3600):
         raise InputError("duration", duration, "a time from 0 to 3600 s")
     if kind == "doublet" and not (np.isfinite(width) and 0 < 2 * width <= duration):
         raise InputError("width", width, f"a half width up to half the duration ({duration} s)")
 
 
-def _simulate(block: StateSpaceBlock, control: str | None, signal: np.ndarray,
+def _simulate(block: StateSpaceBlock, gains: dict[str, float], signal: np.ndarray,
               time: np.ndarray, initial: dict[str, float], kick: float
               ) -> dict[str, np.ndarray]:
     import control as ct
-    column = (block.B[:, [block.inputs.index(control)]] if control is not None
-              else np.zeros((len(block.states), 1)))
+    column = np.zeros((len(block.states), 1))
+    for name, gain in gains.items():
+        column[:, 0] += gain * block.B[:, block.inputs.index(name)]
     system = ct.ss(block.A, column, np.eye(len(block.states)),
                    np.zeros((len(block.states), 1)))
     x0 = np.array([float(initial.get(s, 0.0)) for s in block.states]) + kick * column[:, 0]

@@ -28,7 +28,8 @@ from ..derivatives.database import AeroDatabase, OutsideDatabase
 from ..dynamics.linear import check_moments_about_cg
 from ..errors import InputError, TaillessError
 from ..geometry.aircraft import MassProperties
-from .responses import STEPS_PER_SECOND, Response, check_response_input, input_signal
+from .responses import (STEPS_PER_SECOND, Response, check_response_input, input_gains,
+                        input_signal)
 
 
 class SimulationError(TaillessError):
@@ -153,7 +154,8 @@ class SixDof:
 
 def nonlinear_response(database: AeroDatabase, mass: MassProperties,
                        condition: FlightCondition, kind: str = "doublet",
-                       control: str | None = None, amplitude: float = math.radians(1.0),
+                       control: str | dict | None = None,
+                       amplitude: float = math.radians(1.0),
                        width: float = 1.0, duration: float = 20.0,
                        initial: dict[str, float] | None = None, gamma: float = 0.0,
                        sas=None, g: float = G0) -> Response:
@@ -173,6 +175,7 @@ def nonlinear_response(database: AeroDatabase, mass: MassProperties,
     model = SixDof(database, mass, condition, gamma, g)
     time = np.linspace(0.0, duration, int(round(duration * STEPS_PER_SECOND)) + 1)
     signal = input_signal(kind, time, float(amplitude), width)
+    gains = input_gains(control)
     to_stability = _rotation_y(model.alpha0)
     state = model.state0.copy()
     if initial:
@@ -184,8 +187,9 @@ def nonlinear_response(database: AeroDatabase, mass: MassProperties,
         """The deflections at time t and state x, each held within its position limits
         (time points where one is held counted for the notes when ``count``)."""
         out = dict(model.deflections0)
-        if control is not None:
-            out[control] = out.get(control, 0.0) + float(np.interp(t, time, signal))
+        command = float(np.interp(t, time, signal))
+        for name, gain in gains.items():
+            out[name] = out.get(name, 0.0) + gain * command
         if sas is not None:
             for name, extra in _feedback(sas, perturbations(x, model.state0, model.alpha0)).items():
                 out[name] = out.get(name, 0.0) + extra

@@ -425,3 +425,16 @@ def symmetric_pitch_controls(aircraft: Aircraft) -> dict[str, float] | None:
     if symmetric:
         return symmetric
     return {c.name: 1.0 for c in flaps if c.side in ("left", "right")} or None
+
+
+def antisymmetric_roll_controls(aircraft: Aircraft) -> dict[str, float] | None:
+    """A roll input's controls with their gains: every trailing-edge flap deflecting
+    antisymmetrically (``side`` both, duplicate sign -1: AVL's ailerons) with gain 1, else
+    the left/right one-sided flaps, right +1 and left -1 (the ICE 101's elevons apart); None
+    if none."""
+    flaps = [c for c in aircraft.controls if c.kind == "flap"]
+    both = {c.name: 1.0 for c in flaps if c.side == "both" and c.duplicate_sign == -1}
+    if both:
+        return both
+    return {c.name: (1.0 if c.side == "right" else -1.0) for c in flaps
+            if c.side in ("left", "right")} or None

@@ -20,6 +20,7 @@ from ..aero.potential.lift_check import LIFT_GAP  # noqa: E402
 from ..aero.registry import get_fidelity  # noqa: E402
 from ..derivatives.compute import control_caveats  # noqa: E402
 from ..dynamics.handling import DUTCH_ROLL, SP_ZETA  # noqa: E402
+from ..dynamics.modes import mode_shape  # noqa: E402
 from ..atomic import json_safe, write_atomic  # noqa: E402
 from ..io.mesh_files import write_mesh  # noqa: E402
 from ..study.paper import (CROSS_CHECK, DERIVATIVE_SWEEP_DEG, DYNAMIC_K,  # noqa: E402
@@ -292,6 +293,8 @@ def write_study_report(study: StudyResult, out: str | Path) -> Path:
     rep.table("modes", "Modes at each condition (level flight)",
               ["condition", "mode", "eigenvalue 1/s", "zeta", "omega_n rad/s", "period s",
                "t_half or t_double s", "stable", "note"], rows)
+    if "our trim" in dyn:
+        _mode_shapes(rep, dyn["our trim"])
     if paper:
         rep.table("paper_modes", "Modes reported by Park et al. (RANS derivatives; no mass "
                   "given)", ["condition", "reported"], [[k, v] for k, v in PAPER["modes"].items()])
@@ -334,6 +337,38 @@ def write_study_report(study: StudyResult, out: str | Path) -> Path:
     return out / "index.html"
 
 
+SHAPE_LABELLED = 0.1   # the smallest magnitude a phasor figure draws (of the largest, 1)
+
+
+def _mode_shapes(rep: Report, analysis) -> None:
+    """The eigenvectors of the modes at our trim: a table and a phasor figure (nondimensional
+    states, each mode's largest 1 at phase 0)."""
+    modes = [m for m in analysis.modes if not m.neutral]
+    shapes = {m.name + (f" {k}" if [x.name for x in modes].count(m.name) > 1 else ""):
+              (m, mode_shape(m, analysis.linear)) for k, m in enumerate(modes)}
+    rep.table("mode_shapes", "Mode shapes at our trim: each nondimensional state's magnitude "
+              "(the largest 1) and phase (deg, a state leading by a positive one)",
+              ["mode", "state", "magnitude", "phase deg"],
+              [[label, state, mag, phase] for label, (_, shape) in shapes.items()
+               for state, (mag, phase) in shape.items()])
+    fig, axes = plt.subplots(1, len(shapes), figsize=(3.2 * len(shapes), 3.6),
+                             subplot_kw={"projection": "polar"}, squeeze=False)
+    for ax, (label, (mode, shape)) in zip(axes[0], shapes.items()):
+        for state, (mag, phase) in shape.items():
+            if mag < SHAPE_LABELLED:     # too short to draw apart (the table has it)
+                continue
+            ax.annotate("", xy=(math.radians(phase), mag), xytext=(0.0, 0.0),
+                        arrowprops={"arrowstyle": "->", "lw": 1.2})
+            ax.text(math.radians(phase), mag + 0.12, state, fontsize=8, ha="center")
+        ax.set_rmax(1.3)
+        ax.set_rticks([0.5, 1.0])
+        ax.set_title(f"{label}\n{_eigenvalue(mode)} 1/s", fontsize=8)
+    fig.tight_layout()
+    rep.figure(fig, "fig_mode_shapes", "Phasors of the mode shapes at our trim (magnitude "
+               "radially, phase as the angle from the largest state, counter-clockwise leading; "
+               f"states below {SHAPE_LABELLED} of the largest not drawn)")
+
+
 def _augmentation_section(rep: Report, study: StudyResult) -> None:
     """The LQR stability augmentation at our trim: loops, gains, open against closed modes,
     levels and margins."""
@@ -362,6 +397,33 @@ def _augmentation_section(rep: Report, study: StudyResult) -> None:
               "order, 20 rad/s), the others closed", ["channel", "gain margin dB",
               "phase margin deg", "gain crossover rad/s"],
               [[m.axis, m.gain_db, m.phase_deg, m.gain_crossover] for m in sas.margins])
+    if study.augmentation.responses:
+        _responses_figure(rep, study.augmentation.responses)
+
+
+RESPONSE_PLOTS = {"pitch": (("q", "pitch rate q [deg/s]"), ("theta", "pitch angle theta [deg]")),
+                  "roll": (("p", "roll rate p [deg/s]"), ("phi", "bank angle phi [deg]"))}
+
+
+def _responses_figure(rep: Report, responses: dict) -> None:
+    """Pitch and roll doublets of the linear model, open against closed loop."""
+    inputs = [name for name in RESPONSE_PLOTS if (name, "open") in responses]
+    fig, axes = plt.subplots(len(inputs), 2, figsize=(12, 3.6 * len(inputs)), squeeze=False)
+    for row, name in zip(axes, inputs):
+        for ax, (state, label) in zip(row, RESPONSE_PLOTS[name]):
+            for loop, style in (("open", "--"), ("closed", "-")):
+                run = responses[name, loop]
+                ax.plot(run.time, np.degrees(run.states[state]), style, label=f"{loop} loop")
+            gains = ", ".join(f"{g:+g} {n}" for n, g in responses[name, "open"].control.items())
+            ax.set_title(f"{name} doublet ({gains})", fontsize=9)
+            ax.set_xlabel("time [s]")
+            ax.set_ylabel(label)
+            ax.grid(alpha=0.3)
+            ax.legend(fontsize=8)
+    fig.tight_layout()
+    rep.figure(fig, "fig_doublets", "Doublets of 1 deg, 0.5 s each way, on the linear model at "
+               "our trim without and with the LQR loops (python-control; small perturbations "
+               "about the trimmed flight)")
 
 
 DYNAMIC_DERIVATIVES = ("CL_alphadot", "Cm_alphadot", "CY_betadot", "Cl_betadot", "Cn_betadot")

@@ -4,8 +4,9 @@ dynamics at each condition (:func:`~tailless.dynamics.analysis.analyse`), gather
 
 from __future__ import annotations
 
+import math
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..aero.registry import fidelities, get_fidelity
@@ -16,7 +17,9 @@ from ..dynamics.handling import check_category
 from ..errors import InputError, TaillessError
 from ..flight_control.allocation import effectors
 from ..flight_control.augmentation import SasDesign, design_sas
-from ..geometry.aircraft import Aircraft, MassProperties, symmetric_pitch_controls
+from ..flight_control.responses import linear_response
+from ..geometry.aircraft import (Aircraft, MassProperties, antisymmetric_roll_controls,
+                                 symmetric_pitch_controls)
 from .cases import CaseId
 from .executor import check_executor, run_cases
 from .paper import (DERIVATIVE_SWEEP_DEG, DYNAMIC_SWEEP_K, EFFECTORS, SWEEP_DEG, DerivativeSet,
@@ -70,10 +73,15 @@ class LevelsResult:
 class AugmentationResult:
     """The stability augmentation (LQR, :func:`~tailless.flight_control.augmentation.design_sas`)
     at our trim through every control: the ``design``, or None and the ``error`` saying why
-    (no feasible trim, or the controls cannot command an axis)."""
+    (no feasible trim, or the controls cannot command an axis); the linear ``responses``
+    {(input, "open" | "closed"): Response} to a pitch and a roll doublet (DOUBLET)."""
 
     design: SasDesign | None
     error: str = ""
+    responses: dict = field(default_factory=dict)
+
+
+DOUBLET = (math.radians(1.0), 0.5, 5.0)   # the responses' doublet: 1 deg, 0.5 s each way, 5 s
 
 
 def _augmentation(aircraft: Aircraft, trim: TrimRecord, derivative_sets: dict,
@@ -82,12 +90,20 @@ def _augmentation(aircraft: Aircraft, trim: TrimRecord, derivative_sets: dict,
     if "our trim" not in analyses:
         return AugmentationResult(None, f"no feasible trim ({trim.reason})")
     der = derivative_sets["our trim"]
+    lin = analyses["our trim"].linear
     try:
-        eff = effectors(der, aircraft, dict(trim.deflections))
-        return AugmentationResult(design_sas(analyses["our trim"].linear, eff, "lqr",
-                                             category))
+        design = design_sas(lin, effectors(der, aircraft, dict(trim.deflections)), "lqr",
+                            category)
     except TaillessError as exc:
         return AugmentationResult(None, str(exc))
+    responses = {}
+    for name, gains in (("pitch", symmetric_pitch_controls(aircraft)),
+                        ("roll", antisymmetric_roll_controls(aircraft))):
+        if gains:
+            for loop, sas in (("open", None), ("closed", design)):
+                responses[name, loop] = linear_response(lin, "doublet", gains, *DOUBLET,
+                                                        sas=sas)
+    return AugmentationResult(design, "", responses)
 
 
 @dataclass(frozen=True)
