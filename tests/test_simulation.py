@@ -6,12 +6,14 @@ tailless's own linear model of the same aircraft (Etkin & Reid's small-perturbat
 the difference shrinks with the amplitude, as a nonlinearity's does)."""
 
 import dataclasses
+import json
 import math
 
 import numpy as np
 import pytest
 
 import tailless as tl
+from tailless.conditions import G0
 
 WING_AVL = """Swept flying wing with winglets
 0.0                      ! Mach
@@ -327,3 +329,52 @@ def test_controls_moved_together_are_one_input(ice101_cracked):
                       LATERAL).values()) < 0.02
     with pytest.raises(tl.InputError, match="control.*rudder"):
         tl.linear_response(lin, "doublet", {"rudder": 1.0})
+
+
+def test_root_loci_against_speed_and_cg_are_trimmed_at_every_point(tmp_path):
+    # each point its own trim: the short period's frequency grows as the speed (omega / V
+    # 1.926-1.976 rad/m from 12 to 30 m/s: within 3 % of its mean), the phugoid's follows
+    # Lanchester's sqrt(2) g / V (omega V 13.13-13.19 m/s^2, 5 % below 13.87), and moving
+    # the c.g. aft lowers the short period's frequency until, behind the neutral point (0.27
+    # m, static margin 0.33 c at 0.17 m), a root diverges
+    from tailless.dynamics.loci import root_locus_of
+    (tmp_path / "wing.avl").write_text(WING_AVL)
+    (tmp_path / "wing.mass").write_text(WING_MASS)
+    ac = tl.load_aircraft(tmp_path / "wing.avl", mass=tmp_path / "wing.mass")
+    fc = tl.FlightCondition(speed=18.0, alpha=math.radians(4.0), density=1.225,
+                            temperature=288.15)
+    speeds = root_locus_of(ac, fc, "speed", [12.0, 18.0, 30.0])
+    ratio = [p.modes.by_name("short period").natural_frequency / p.value for p in speeds]
+    assert max(ratio) / min(ratio) < 1.03
+    assert [math.degrees(p.alpha) for p in speeds] == sorted(
+        (math.degrees(p.alpha) for p in speeds), reverse=True)
+    for p in speeds:
+        lanchester = math.sqrt(2.0) * G0 / p.value
+        assert p.modes.by_name("phugoid").natural_frequency == pytest.approx(lanchester,
+                                                                             rel=0.07)
+    aft = root_locus_of(ac, fc, "cg_x", [0.12, 0.17, 0.21, 0.30])
+    frequencies = [p.modes.by_name("short period").natural_frequency for p in aft[:3]]
+    assert frequencies == sorted(frequencies, reverse=True)
+    behind = aft[3]
+    assert behind.modes is not None and max(m.eigenvalue.real for m in behind.modes
+                                            if m.motion == "longitudinal") > 0
+    with pytest.raises(tl.InputError, match="variable"):
+        root_locus_of(ac, fc, "mass", [1.0])
+
+
+def test_the_loci_command_prints_plots_and_refuses(tmp_path):
+    from typer.testing import CliRunner
+
+    from tailless.cli import app
+    (tmp_path / "wing.avl").write_text(WING_AVL)
+    (tmp_path / "wing.mass").write_text(WING_MASS)
+    base = ["loci", "--aircraft", str(tmp_path / "wing.avl"), "--speed", "18", "--altitude",
+            "0"]
+    result = CliRunner().invoke(app, base + ["--vary", "speed", "--values", "12:30:9",
+                                             "--plot", str(tmp_path / "loci.png"), "--json"])
+    assert result.exit_code == 0, result.output
+    points = json.loads(result.stdout)
+    assert [p["value"] for p in points] == [12.0, 21.0, 30.0]
+    assert (tmp_path / "loci.png").stat().st_size > 1000
+    bad = CliRunner().invoke(app, base + ["--vary", "cg_x", "--values", "0.3:0.1:0.1"])
+    assert bad.exit_code != 0 and "START:STOP:STEP" in bad.output

@@ -615,8 +615,8 @@ def jsbsim(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vlm"
     jsbsim.FGFDMExec(root_dir=OUT).load_model(NAME)."""
     def body():
         ac = _with_mass(aircraft)
-        grid_alpha = np.radians(_angles(alphas, "--alpha"))
-        grid_beta = np.radians(_angles(betas, "--beta"))
+        grid_alpha = np.radians(_grid(alphas, "--alpha"))
+        grid_beta = np.radians(_grid(betas, "--beta"))
         cond = condition_from_options(mach, speed, 0.0, 0.0, 0.0, 0.0, 0.0, altitude,
                                       density, temperature, {})
         trimmed = _trimmed(ac, cond, fidelity, pitch, 0.0, settings)
@@ -633,6 +633,54 @@ def jsbsim(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vlm"
         print(f"{ac.name}: trimmed at alpha {to_deg(trimmed.alpha):+.3f} deg, "
               f"{len(db.alpha)} x {len(db.beta)} alpha-beta points, {len(db.controls)} "
               f"controls -> {path}")
+    _run(body)
+
+
+@app.command()
+@solver_options
+def loci(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vlm",
+         mach: MachOption = None, speed: SpeedOption = None, altitude: AltitudeOption = None,
+         density: DensityOption = None, temperature: TemperatureOption = None,
+         vary: Annotated[Literal["speed", "cg_x"], typer.Option(
+             help="What varies: the speed [m/s] or the c.g.'s x [m] (geometry axes, aft).")
+                         ] = "speed",
+         values: Annotated[str, typer.Option(
+             help="Its values, START:STOP:STEP (stop included).")] = "",
+         pitch: PitchOption = [],
+         plot: Annotated[Optional[Path], typer.Option(help="Write the locus as a PNG.")
+                         ] = None, as_json: JsonOption = False, **settings):
+    """Root loci of the modes against the speed or the c.g. position, the aircraft trimmed at
+    every value (its mass, its symmetric pitch controls)."""
+    def body():
+        from .dynamics.loci import root_locus_of
+        from .report.loci_figure import locus_figure
+        from .report.render import check_picture_path
+        ac = _with_mass(aircraft)
+        if not values:
+            raise typer.BadParameter("give the values, START:STOP:STEP", param_hint="--values")
+        grid = _grid(values, "--values", "m/s or m")
+        if plot is not None:
+            check_picture_path(plot)
+        cond = condition_from_options(mach, speed, 0.0, 0.0, 0.0, 0.0, 0.0, altitude,
+                                      density, temperature, {})
+        with _progress_bar("loci") as progress:
+            points = root_locus_of(ac, cond, vary, grid, fidelity,
+                                   pitch=_pitch(ac, pitch), progress=progress,
+                                   **_given(settings))
+        if plot is not None:
+            locus_figure(points, vary, plot, f"{ac.name}, {fidelity}")
+        if as_json:
+            _print_json([{"value": p.value, "alpha_deg": to_deg(p.alpha), "reason": p.reason,
+                          "modes": [m.row() for m in p.modes] if p.modes else None}
+                         for p in points], default=str)
+            return
+        for p in points:
+            head = f"{vary} {p.value:g}: "
+            if p.modes is None:
+                print(head + f"no trim ({p.reason})")
+                continue
+            print(head + f"alpha {to_deg(p.alpha):+.3f} deg; " + "; ".join(
+                f"{m.name} {_eigen(m.eigenvalue)}" for m in p.modes if m.name != "heading"))
     _run(body)
 
 
@@ -796,18 +844,18 @@ def march(aircraft: AircraftOption = "ice101", mach: MachOption = None,
     _run(body)
 
 
-def _angles(text: str, option: str) -> list[float]:
-    """The angles [deg] of 'START:STOP:STEP' (stop included), at most MAX_SWEEP of them."""
+def _grid(text: str, option: str, unit: str = "degrees") -> list[float]:
+    """The values of 'START:STOP:STEP' (stop included), at most MAX_SWEEP of them."""
     try:
         start, stop, step = (float(v) for v in text.split(":"))
         if not all(map(math.isfinite, (start, stop, step))) or step <= 0 or stop < start:
             raise ValueError
     except ValueError:
         raise typer.BadParameter(f"got '{text[:80]}'; expected START:STOP:STEP with STEP > 0 "
-                                 "and STOP >= START (degrees)", param_hint=option) from None
+                                 f"and STOP >= START ({unit})", param_hint=option) from None
     count = round((stop - start) / step) + 1
     if count > MAX_SWEEP:
-        raise typer.BadParameter(f"got '{text}': {count:,.0f} angles; at most {MAX_SWEEP:,}",
+        raise typer.BadParameter(f"got '{text}': {count:,.0f} values; at most {MAX_SWEEP:,}",
                                  param_hint=option)
     return [start + k * step for k in range(int(count))]
 
@@ -825,7 +873,7 @@ def sweep(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vlm",
     """An alpha sweep: CL, CD, CN, CA, Cm, Cl, Cn per alpha (on one factorization for the VLM
     and for the panel method with --wake x)."""
     def body():
-        values = _angles(alphas, "--alpha")
+        values = _grid(alphas, "--alpha")
         ac = load(aircraft)
         conds = [condition_from_options(mach, None, a, beta, 0.0, 0.0, 0.0, altitude, density,
                                         temperature, {}) for a in values]
