@@ -81,7 +81,7 @@ def test_executor_bounds(workers, scheduler, message):
 
 
 @pytest.mark.parametrize("args, message", [
-    (["sweep", "--alpha", "0:30:1e-9"], "30,000,000,001 angles; a sweep takes at most 1,000"),
+    (["sweep", "--alpha", "0:30:1e-9"], "30,000,000,001 values; a sweep takes at most 1,000"),
     (["sweep", "--alpha", "0:nan:1"], "expected START:STOP:STEP"),
     (["solve", "--speed", "50", "--mach", "0.5"], "give one of the two"),
     (["mesh", "--n-chord", "100000"], "n_chord: got 100000; expected a whole number from 1 to"),

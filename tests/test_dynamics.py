@@ -350,3 +350,39 @@ def test_dataframe_or_clear_error():
         frame = der.to_dataframe()
         assert frame.loc["Cm", "q"] == pytest.approx(-23.92)
     assert der.to_dict()["stability"]["Cm_q"] == pytest.approx(-23.92)
+
+
+def test_every_root_is_named_where_feedback_turns_the_content(ice101_at_trim):
+    # issue 20 point 2: the ICE 101's LQR closed loop at its trim, whose u and theta feedback
+    # turns the eigenvectors (the slow pair's speed fraction 0.44: by content it was a second
+    # "short period?"): named by frequency, the over-damped short period with both roots
+    # (-23.46, -2.30: zeta 1.75 of lambda^2 + 2 zeta wn lambda + wn^2, MIL-F-8785C Table IV
+    # Level 2: 0.25-2.00 for category A)
+    lin, eff = ice101_at_trim
+    closed = tl.design_sas(lin, eff, "lqr").closed_modes
+    assert not [m for m in closed if "unclassified" in m.name]
+    sp, ph = closed.by_name("short period"), closed.by_name("phugoid")
+    assert not sp.oscillatory and sp.note.startswith("real roots, over-damped")
+    assert sp.eigenvalue.real == pytest.approx(-23.459, abs=0.01)
+    assert sp.partner.real == pytest.approx(-2.302, abs=0.01)
+    assert sp.damping_ratio == pytest.approx(1.753, abs=0.01)
+    assert ph.oscillatory and "named by frequency" in ph.note
+    verdict = next(v for v in tl.handling_qualities(closed, "A")
+                   if v.item == "short-period damping")
+    assert verdict.level == 2 and verdict.level_text == "Level 2"
+
+
+def test_a_directional_divergence_is_the_dutch_roll_split():
+    # the 747 with Cn_beta -0.2 (Etkin's +0.1946 reversed): four real lateral roots, the
+    # fastest with roll the roll subsidence, the slowest other the spiral, the two between
+    # the Dutch roll as a divergence (+0.607, -0.350 1/s), worse than Level 3
+    der = tl.StabilityDerivatives.from_dict(dict(B747, Cn_beta=-0.2), reference=B747_REF,
+                                            axes="stability")
+    found = tl.linearize(der, B747_MASS, B747_COND, g=9.81, thrust="in_derivatives").modes()
+    dr = found.by_name("Dutch roll")
+    assert dr.divergence and dr.note.startswith("real roots, a divergence")
+    assert (dr.eigenvalue.real, dr.partner.real) == pytest.approx((0.6067, -0.3495), abs=1e-3)
+    assert found.by_name("roll subsidence").eigenvalue.real == pytest.approx(-1.027, abs=1e-3)
+    assert found.by_name("spiral").eigenvalue.real == pytest.approx(0.1334, abs=1e-3)
+    verdict = next(v for v in tl.handling_qualities(found, "A") if v.item == "Dutch roll")
+    assert verdict.level_text == "worse than Level 3"

@@ -855,7 +855,7 @@ def _grid(text: str, option: str, unit: str = "degrees") -> list[float]:
                                  f"and STOP >= START ({unit})", param_hint=option) from None
     count = round((stop - start) / step) + 1
     if count > MAX_SWEEP:
-        raise typer.BadParameter(f"got '{text}': {count:,.0f} values; at most {MAX_SWEEP:,}",
+        raise typer.BadParameter(f"got '{text}': {count:,.0f} values; a sweep takes at most {MAX_SWEEP:,}",
                                  param_hint=option)
     return [start + k * step for k in range(int(count))]
 

@@ -55,10 +55,16 @@ class Verdict:
     level: int | None
     bound: str
 
+    @property
+    def level_text(self) -> str:
+        """The level in words, the same everywhere: "Level 1" to "Level 3", "worse than Level
+        3", or "-" (not assessed)."""
+        if self.level is None:
+            return "-"
+        return f"Level {self.level}" if self.level < 4 else "worse than Level 3"
+
     def __str__(self) -> str:
-        lvl = "-" if self.level is None else (f"Level {self.level}" if self.level < 4
-                                              else "worse than Level 3")
-        return f"{self.item:<26}{self.value:<40}{lvl:<20}{self.bound}"
+        return f"{self.item:<26}{self.value:<40}{self.level_text:<20}{self.bound}"
 
 
 def _first(levels):

@@ -5,18 +5,22 @@ damped frequency, period, time to half (stable) or double (unstable) amplitude. 
 the eigenvector content in nondimensional form (u/V, alpha = w/V, q c/2V, theta; beta = v/V,
 p b/2V, r b/2V, phi):
 
-* longitudinal: the speed fraction |u/V| / (|u/V| + |alpha|) separates the phugoid (speed and
-  attitude at nearly constant alpha, fraction > 0.5) from the short period (alpha and pitch
-  rate). Real roots (an over-damped short period, an aperiodic phugoid) are named the same way;
-  a pair of them of opposite sign is a divergence (no damping ratio: zeta -1, as its unstable
-  root).
-* lateral: psi gives a zero root ("heading", neutral). An oscillatory pair with sideslip
-  |beta| > 0.15 |phi| is the Dutch roll; an oscillatory pair with little sideslip is the
-  coupled roll-spiral mode; real roots: the larger |lambda| with roll content is the roll
-  subsidence, the smaller the spiral.
+* longitudinal: the four roots make two modes, each a complex pair or two real roots (the
+  real roots paired in order of |lambda|); the faster mode (|lambda|, or sqrt(|l1 l2|) of two
+  real roots) is the short period, the slower the phugoid. Feedback and an aft c.g. turn the
+  eigenvector content (the speed fraction |u/V| / (|u/V| + |alpha|), large in a phugoid) where
+  the frequencies still part the modes; a mode whose content disagrees with its name says so,
+  and the phugoid says when the two frequencies are within a factor COUPLED. A pair of real
+  roots of opposite sign is a divergence (no damping ratio: zeta -1, as its unstable root).
+* lateral: psi gives a zero root ("heading", neutral). The oscillatory pair with the most
+  sideslip, |beta| > 0.15 |phi|, is the Dutch roll, an oscillatory pair with little sideslip
+  the coupled roll-spiral mode; of two real roots the faster (with roll content) is the roll
+  subsidence, the slower the spiral; of four real roots (the Dutch roll split: a directional
+  divergence where one is unstable) the fastest with roll content is the roll subsidence, the
+  slowest of the others the spiral, the two between the Dutch roll.
 
-When the content does not settle a name (two candidates for one name, or fractions near the
-boundary), the name says "unclassified" and ``note`` says why: a mode is never given a wrong
+Where the roots do not fit these patterns (a block with other states, more oscillatory
+modes than two) a root is "unclassified" and ``note`` says why: a mode is never given a wrong
 name silently.
 """
 
@@ -182,72 +186,108 @@ def mode_shape(mode: Mode, model) -> dict[str, tuple[float, float]]:
 
 
 def longitudinal_modes(model) -> list[Mode]:
-    """Short period and phugoid (module docstring)."""
+    """Short period and phugoid (module docstring): the four roots in two modes, each a
+    complex pair or two real roots (the real roots paired in order of |lambda|), the faster
+    mode the short period."""
     scales = _scales(model, "longitudinal")[1]
-    modes = []
-    for lam, vec in _pairs(model.longitudinal.A):
-        n = _nondimensional(vec, scales)
-        fraction = n[0] / (n[0] + n[1] + 1e-300)
-        name = "phugoid" if fraction > 0.5 else "short period"
-        note = "" if abs(fraction - 0.5) > 0.2 else f"speed fraction {fraction:.2f}, near 0.5"
-        modes.append([name, lam, vec, note, fraction])
-    return _settle(modes, "longitudinal", ("short period", "phugoid"))
+    roots = _pairs(model.longitudinal.A)
+    groups = [[r] for r in roots if abs(r[0].imag) > 1e-12]
+    reals = sorted((r for r in roots if abs(r[0].imag) <= 1e-12), key=lambda r: -abs(r[0]))
+    groups += [reals[k:k + 2] for k in range(0, len(reals), 2)]
+    groups.sort(key=lambda g: -_frequency(g))
+    out = []
+    for k, group in enumerate(groups):
+        name = ("short period", "phugoid")[k] if k < 2 else "unclassified"
+        fraction = _speed_fraction(group, scales)
+        notes = [] if k < 2 else [f"{len(roots)} longitudinal roots, expected 4"]
+        if (name == "short period") == (fraction > 0.5):
+            notes.append(f"speed fraction {fraction:.2f}: named by frequency")
+        if k == 1 and _frequency(groups[0]) < COUPLED * _frequency(group):
+            notes.append(f"within a factor {_frequency(groups[0]) / _frequency(group):.2g} of "
+                         "the short period's frequency: the modes are coupled")
+        out.append(_mode(name, group, "longitudinal", notes))
+    return out
+
+
+COUPLED = 3.0   # frequency ratio below which the short period and phugoid are said coupled
+
+
+def _frequency(group) -> float:
+    """|lambda| of a complex pair; sqrt(|l1 l2|) of two real roots, |l| of one."""
+    return float(np.prod([abs(lam) for lam, _ in group]) ** (1.0 / len(group)))
+
+
+def _speed_fraction(group, scales) -> float:
+    """|u/V| / (|u/V| + |alpha|) of the mode's eigenvectors, summed over its roots."""
+    n = sum(_nondimensional(vec, scales) for _, vec in group)
+    return float(n[0] / (n[0] + n[1] + 1e-300))
+
+
+def _mode(name: str, group, motion: str, notes: list[str]) -> Mode:
+    """The Mode of a complex root or of two real roots (the unstable root first where there
+    is one, it governs; else the faster), its note saying how it split."""
+    if len(group) == 2:
+        (l1, v1), (l2, _) = sorted(group, key=lambda r: r[0].real <= 0)
+        kind = "real roots" + (", over-damped" if max(l1.real, l2.real) < 0 else
+                               ", a divergence" if l1.real * l2.real < 0 else "")
+        notes = [f"{kind}: {l1.real:+.5f}, {l2.real:+.5f}"] + notes
+        return Mode(name, l1, v1, motion, "; ".join(notes), partner=l2)
+    (lam, vec), = group
+    return Mode(name, lam, vec, motion, "; ".join(notes))
 
 
 def lateral_modes(model) -> list[Mode]:
-    """Dutch roll, roll subsidence, spiral (or coupled roll-spiral), heading."""
+    """Heading, Dutch roll, roll subsidence, spiral, or a coupled roll-spiral (module
+    docstring): the oscillatory pair with the most sideslip is the Dutch roll (another the
+    coupled roll-spiral); of two real roots the faster is the roll subsidence, the slower the
+    spiral; of four, the fastest with roll content is the roll subsidence, the slowest left
+    the spiral and the two between the Dutch roll split into real roots."""
     scales = _scales(model, "lateral")[1]
-    candidates = []
-    reals = []
+    out, oscillatory, reals = [], [], []
     for lam, vec in _pairs(model.lateral.A):
         n = _nondimensional(vec, scales)
-        if abs(lam) < 1e-9 and n[4] > 0.99:
-            candidates.append(["heading", lam, vec, "neutral: the heading does not matter", 0])
-            continue
-        if abs(lam.imag) > 1e-12:
-            beta_phi = n[0] / max(n[3], 1e-300)
-            name = "Dutch roll" if beta_phi > 0.15 else "coupled roll-spiral"
-            note = "" if abs(beta_phi - 0.15) > 0.05 else f"|beta/phi| {beta_phi:.2f}"
-            candidates.append([name, lam, vec, note, beta_phi])
+        if abs(lam) < 1e-9 and n[4] > 0.99 and not out:
+            out.append(Mode("heading", lam, vec, "lateral", "neutral: the heading does not "
+                                                            "matter"))
+        elif abs(lam.imag) > 1e-12:
+            oscillatory.append((lam, vec, n[0] / max(n[3], 1e-300)))
         else:
-            reals.append([lam, vec])
+            reals.append((lam, vec))
+    oscillatory.sort(key=lambda o: -o[2])
+    for k, (lam, vec, beta_phi) in enumerate(oscillatory):
+        note = "" if abs(beta_phi - 0.15) > 0.05 else f"|beta/phi| {beta_phi:.2f}"
+        name = ("Dutch roll" if k == 0 and beta_phi > 0.15 else
+                "coupled roll-spiral" if k == len(oscillatory) - 1 else "unclassified")
+        if name == "unclassified":
+            note = f"{len(oscillatory)} oscillatory lateral modes, expected at most 2"
+        out.append(Mode(name, lam, vec, "lateral", note))
     reals.sort(key=lambda r: -abs(r[0]))
-    for k, (lam, vec) in enumerate(reals):
-        n = _nondimensional(vec, scales)
-        if len(reals) == 2:
-            name, note = ("roll subsidence", "spiral")[k], ""
-            if k == 0 and n[1] < 0.05 and n[3] < 0.05:
-                name, note = "unclassified", "fastest real root without roll content"
+    has_dutch_roll = any(m.name == "Dutch roll" for m in out)
+    if len(reals) == 4 and not has_dutch_roll:
+        with_roll = [r for r in reals if _rolls(r[1], scales)]
+        roll = with_roll[0] if with_roll else reals[0]
+        left = [r for r in reals if r is not roll]
+        out.append(_mode("Dutch roll", left[:2], "lateral", []))
+        reals = [roll, left[2]]
+    if len(reals) == 2:
+        (fast, fast_vec), (slow, slow_vec) = reals
+        if _rolls(fast_vec, scales):
+            out.append(Mode("roll subsidence", fast, fast_vec, "lateral"))
         else:
-            name, note = "unclassified", f"{len(reals)} real lateral roots, expected 2"
-        candidates.append([name, lam, vec, note, 0])
-    return _settle(candidates, "lateral", ("Dutch roll", "roll subsidence", "spiral",
-                                           "coupled roll-spiral"))
-
-
-def _settle(candidates, motion, unique_names) -> list[Mode]:
-    """Build modes. A name claimed by exactly two real roots is one mode split into two real
-    roots (an over-damped short period, an aperiodic phugoid, a divergence); any other name
-    claimed twice is given to neither, silently or not."""
-    out, done = [], set()
-    for name, lam, vec, note, _ in candidates:
-        claims = [c for c in candidates if c[0] == name]
-        if name in unique_names and len(claims) > 1:
-            if name in done:
-                continue
-            if len(claims) == 2 and all(abs(c[1].imag) <= 1e-12 for c in claims):
-                done.add(name)
-                # the unstable root first where there is one (it governs), else the faster
-                (_, l1, v1, _, _), (_, l2, _, _, _) = sorted(claims, key=lambda c: c[1].real <= 0)
-                kind = "real roots" + (", over-damped" if max(l1.real, l2.real) < 0 else
-                                       ", a divergence" if l1.real * l2.real < 0 else "")
-                out.append(Mode(name, l1, v1, motion, f"{kind}: {l1.real:+.5f}, {l2.real:+.5f}",
-                                partner=l2))
-                continue
-            note = f"two modes look like the {name}" + (f"; {note}" if note else "")
-            name = f"unclassified ({name}?)"
-        out.append(Mode(name, lam, vec, motion, note))
+            out.append(Mode("unclassified", fast, fast_vec, "lateral",
+                            "fastest real root without roll content"))
+        out.append(Mode("spiral", slow, slow_vec, "lateral"))
+    else:
+        out.extend(Mode("unclassified", lam, vec, "lateral",
+                        f"{len(reals)} real lateral roots, expected 2 or 4") for lam, vec in reals)
     return out
+
+
+def _rolls(vec, scales) -> bool:
+    """Whether a lateral eigenvector has roll content (p b/2V or phi at least 5 % of its
+    largest state)."""
+    n = _nondimensional(vec, scales)
+    return n[1] >= 0.05 or n[3] >= 0.05
 
 
 def modes(model) -> ModeSet:

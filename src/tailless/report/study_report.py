@@ -300,7 +300,7 @@ def write_study_report(study: StudyResult, out: str | Path) -> Path:
                   "given)", ["condition", "reported"], [[k, v] for k, v in PAPER["modes"].items()])
     rep.table("handling", f"MIL-F-8785C Class IV, category {study.category}",
               ["condition", "item", "value", "level", "bound"],
-              [[n, v.item, v.value, v.level if v.level is not None else "-", v.bound]
+              [[n, v.item, v.value, v.level_text, v.bound]
                for n, d in dyn.items() for v in d.handling])
     rep.figure(_eigenvalue_map({n: d.modes for n, d in dyn.items()}, study.category),
                "fig_eigenvalues",
@@ -391,7 +391,7 @@ def _augmentation_section(rep: Report, study: StudyResult) -> None:
               "eigenvalue 1/s", "zeta", "omega_n rad/s"], rows)
     rep.table("sas_levels", f"Closed-loop MIL-F-8785C Class IV, category {study.category}",
               ["item", "value", "level", "bound"],
-              [[v.item, v.value, v.level if v.level is not None else "-", v.bound]
+              [[v.item, v.value, v.level_text, v.bound]
                for v in sas.levels])
     rep.table("sas_margins", "Stability margins, each loop broken at its actuator (first "
               "order, 20 rad/s), the others closed", ["channel", "gain margin dB",
