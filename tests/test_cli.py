@@ -249,3 +249,38 @@ def test_version():
     from tailless import __version__
     result = CliRunner().invoke(app, ["--version"])
     assert result.exit_code == 0 and result.output.strip() == f"tailless {__version__}"
+
+
+def test_derivatives_and_modes_write_csv(tmp_path):
+    # issue 20 point 5: CSV from `derivatives` (one row a derivative: axes, name, value) and
+    # `modes` (one row a mode), the same numbers as their JSON
+    import csv
+    result = runner.invoke(app, ["derivatives", "--alpha", "3.76", "--csv",
+                                 str(tmp_path / "d.csv"), "--json"])
+    assert result.exit_code == 0, result.output
+    rows = list(csv.DictReader((tmp_path / "d.csv").open()))
+    data = json.loads(result.stdout)
+    got = {(r["axes"], r["derivative"]): float(r["value"]) for r in rows}
+    assert got["stability", "Cm_alpha"] == pytest.approx(data["stability"]["Cm_alpha"], rel=1e-12)
+    assert got["body", "CN_alpha"] == pytest.approx(data["body"]["CN_alpha"], rel=1e-12)
+    assert got["base", "CL"] == pytest.approx(data["base"]["CL"], rel=1e-12)
+    result = runner.invoke(app, ["modes", "--trim", "--csv", str(tmp_path / "m.csv")])
+    assert result.exit_code == 0, result.output
+    modes = list(csv.DictReader((tmp_path / "m.csv").open()))
+    assert {m["mode"] for m in modes} >= {"short period", "phugoid", "Dutch roll"}
+    assert all(m["eigenvalue"].endswith("j") for m in modes)
+
+
+def test_derivatives_and_sweep_take_every_condition_option():
+    # issue 20 point 6: --speed, --deflect and the rates on `derivatives` and `sweep` as on
+    # `solve`: the same base coefficients as `solve` at that condition
+    options = ["--speed", "100", "--alpha", "4", "--deflect", "elevon_left=2", "--json"]
+    der = json.loads(runner.invoke(app, ["derivatives", *options, "--q", "3"]).stdout)
+    solved = json.loads(runner.invoke(app, ["solve", *options, "--q", "3"]).stdout)
+    assert der["base"]["CL"] == pytest.approx(solved["coefficients"]["CL"], rel=1e-9)
+    assert der["notes"]["mach"] == pytest.approx(100 / 340.294, rel=1e-4)   # ISA sea level
+    rows = json.loads(runner.invoke(app, ["sweep", "--alpha", "4:4:1", *options[:2],
+                                          *options[4:]]).stdout)
+    assert rows[0]["CL"] == pytest.approx(
+        json.loads(runner.invoke(app, ["solve", *options]).stdout)["coefficients"]["CL"],
+        rel=1e-9)

@@ -378,3 +378,22 @@ def test_the_loci_command_prints_plots_and_refuses(tmp_path):
     assert (tmp_path / "loci.png").stat().st_size > 1000
     bad = CliRunner().invoke(app, base + ["--vary", "cg_x", "--values", "0.3:0.1:0.1"])
     assert bad.exit_code != 0 and "START:STOP:STEP" in bad.output
+
+
+def test_a_mass_file_of_another_name_is_given_with_mass(tmp_path):
+    # issue 20 point 6: --mass FILE (the .mass beside the .avl need not share its stem); the
+    # heavier wing trims at a higher alpha; a missing file is named
+    from typer.testing import CliRunner
+
+    from tailless.cli import app
+    (tmp_path / "wing.avl").write_text(WING_AVL)
+    (tmp_path / "heavy.mass").write_text(WING_MASS.replace("   2.0   0.17", "   2.5   0.17"))
+    base = ["trim", "--aircraft", str(tmp_path / "wing.avl"), "--speed", "18", "--altitude",
+            "0", "--json"]
+    alone = CliRunner().invoke(app, base)
+    assert alone.exit_code != 0 and "no mass properties" in alone.output
+    heavy = CliRunner().invoke(app, base + ["--mass", str(tmp_path / "heavy.mass")])
+    assert heavy.exit_code == 0, heavy.output
+    assert json.loads(heavy.stdout)["alpha_deg"] > 3.741 + 0.5
+    missing = CliRunner().invoke(app, base + ["--mass", str(tmp_path / "none.mass")])
+    assert missing.exit_code != 0 and "none.mass" in missing.output

@@ -49,6 +49,7 @@ from .flight_control.jsbsim_export import export_jsbsim
 from .geometry.aircraft import Aircraft, symmetric_pitch_controls
 from .geometry.ice101 import ice101
 from .io.mesh_files import write_mesh
+from .io.avl_mass import read_avl_mass
 from .io.files import aircraft_schema, load_aircraft, save_aircraft
 from .geometry.meshing import panel_mesh, vortex_lattice
 from .schema import validation_problems
@@ -80,6 +81,14 @@ BUILT_IN = {"ice101": lambda: ice101(), "ice101-reference": lambda: ice101("refe
 AircraftOption = Annotated[str, typer.Option(
     "--aircraft", "-a", help="'ice101', 'ice101-reference' (the triangle), or an aircraft file "
     "(.yaml, .toml, .json, .avl).")]
+
+RollRateOption = Annotated[float, typer.Option("--p", help="Roll rate [deg/s].")]
+PitchRateOption = Annotated[float, typer.Option("--q", help="Pitch rate [deg/s].")]
+YawRateOption = Annotated[float, typer.Option("--r", help="Yaw rate [deg/s].")]
+CsvOption = Annotated[Optional[Path], typer.Option("--csv", help="Also write a CSV table.")]
+MassOption = Annotated[Optional[Path], typer.Option(
+    "--mass", help="An AVL mass file whose mass, c.g. and inertia replace the aircraft's (for "
+    "an .avl aircraft its Lunit also scales the lengths, as AVL reads it).")]
 
 FIDELITY_HELP = "; ".join(f"{f.name}: {f.title}" for f in fidelities())
 FidelityName = Literal[tuple(f.name for f in fidelities())]   # the registered ones
@@ -173,16 +182,20 @@ def _given(settings: dict) -> dict:
     return {k: v for k, v in settings.items() if v is not None}
 
 
-def load(spec: str) -> Aircraft:
-    """A built-in aircraft by name, or one read from a file."""
+def load(spec: str, mass: Path | None = None) -> Aircraft:
+    """A built-in aircraft by name, or one read from a file; ``mass``: an AVL mass file whose
+    mass properties replace its own."""
+    if mass is not None and not mass.is_file():
+        raise typer.BadParameter(f"'{mass}' is not a file", param_hint="--mass")
     if spec.lower() in BUILT_IN:
-        return BUILT_IN[spec.lower()]()
+        ac = BUILT_IN[spec.lower()]()
+        return ac if mass is None else ac.model_copy(update={"mass": read_avl_mass(mass)[0]})
     path = Path(spec)
     if not path.exists():
         raise typer.BadParameter(f"'{spec}' is neither a built-in aircraft "
                                  f"({', '.join(BUILT_IN)}) nor an existing file",
                                  param_hint="--aircraft")
-    return load_aircraft(path)
+    return load_aircraft(path, mass)
 
 
 def named_values(items: list[str], option: str, form: str, default: float | None = None
@@ -326,9 +339,7 @@ def solve(aircraft: AircraftOption = "ice101",
           fidelity: FidelityOption = "vlm", mach: MachOption = None,
           speed: SpeedOption = None,
           alpha: AlphaOption = 0.0, beta: BetaOption = 0.0,
-          p: Annotated[float, typer.Option(help="Roll rate [deg/s].")] = 0.0,
-          q: Annotated[float, typer.Option(help="Pitch rate [deg/s].")] = 0.0,
-          r: Annotated[float, typer.Option(help="Yaw rate [deg/s].")] = 0.0,
+          p: RollRateOption = 0.0, q: PitchRateOption = 0.0, r: YawRateOption = 0.0,
           altitude: AltitudeOption = None, density: DensityOption = None,
           temperature: TemperatureOption = None, deflect: DeflectOption = [],
           out: Annotated[Optional[Path], typer.Option(
@@ -420,9 +431,10 @@ def _derivatives_at(ac, cond, fidelity, method, settings, dynamic=None):
                                    dynamic=dynamic, **_given(settings))
 
 
-def _with_mass(aircraft: str) -> Aircraft:
-    """The aircraft with its moments about its c.g.; refused at once without mass properties."""
-    ac = load(aircraft)
+def _with_mass(aircraft: str, mass: Path | None = None) -> Aircraft:
+    """The aircraft (with the mass file ``mass`` where given) with its moments about its
+    c.g.; refused at once without mass properties."""
+    ac = load(aircraft, mass)
     if ac.mass is None:
         raise typer.BadParameter("the aircraft has no mass properties (give them in its file, "
                                  "or an AVL .mass file beside its .avl)", param_hint="--aircraft")
@@ -450,7 +462,8 @@ def _trimmed(ac, cond, fidelity, pitch_items, gamma, settings):
 
 @app.command()
 @solver_options
-def trim(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vlm",
+def trim(aircraft: AircraftOption = "ice101", mass: MassOption = None,
+         fidelity: FidelityOption = "vlm",
          mach: MachOption = None, speed: SpeedOption = None, altitude: AltitudeOption = None,
          density: DensityOption = None, temperature: TemperatureOption = None,
          gamma: GammaOption = 0.0, pitch: PitchOption = [], as_json: JsonOption = False,
@@ -459,7 +472,7 @@ def trim(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vlm",
     the speed and atmosphere given: alpha and the pitch command for lift = weight cos(gamma)
     and zero pitching moment about the c.g. Exit status 1 where no trim exists."""
     def body():
-        ac = _with_mass(aircraft)
+        ac = _with_mass(aircraft, mass)
         cond = condition_from_options(mach, speed, 0.0, 0.0, 0.0, 0.0, 0.0, altitude, density,
                                       temperature, {})
         result = _trimmed(ac, cond, fidelity, pitch, gamma, settings)
@@ -485,21 +498,30 @@ def trim(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vlm",
 @app.command()
 @solver_options
 def derivatives(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vlm",
-                mach: MachOption = None, alpha: AlphaOption = 0.0, beta: BetaOption = 0.0,
-                altitude: AltitudeOption = None, density: DensityOption = None,
-                temperature: TemperatureOption = None, method: MethodOption = None,
+                mach: MachOption = None, speed: SpeedOption = None, alpha: AlphaOption = 0.0,
+                beta: BetaOption = 0.0, p: RollRateOption = 0.0, q: PitchRateOption = 0.0,
+                r: YawRateOption = 0.0, altitude: AltitudeOption = None,
+                density: DensityOption = None, temperature: TemperatureOption = None,
+                deflect: DeflectOption = [], method: MethodOption = None,
                 dynamic: DynamicOption = None, as_json: JsonOption = False,
                 st: Annotated[Optional[Path], typer.Option(
                     help="Also write them as an AVL stability-derivative file (the layout of "
-                         "AVL's ST output; controls per degree).")] = None, **settings):
+                         "AVL's ST output; controls per degree).")] = None,
+                csv_out: CsvOption = None, **settings):
     """Stability and control derivatives (stability axes, per rad) at one condition."""
     def body():
         ac = load(aircraft)
-        cond = condition_from_options(mach, None, alpha, beta, 0.0, 0.0, 0.0, altitude,
-                                      density, temperature, {})
+        cond = condition_from_options(mach, speed, alpha, beta, p, q, r, altitude,
+                                      density, temperature, parse_deflections(deflect))
         der = _derivatives_at(ac, cond, fidelity, method, settings, dynamic)
         if st is not None:
             write_st(der, st, ac.name)
+        if csv_out is not None:    # one row a derivative: its axes, name and value (per rad)
+            write_csv(csv_out, ("axes", "derivative", "value"),
+                      [("base", k, v) for k, v in der.base.items()] +
+                      [(axes, k, v) for axes, table in (("stability", der.stability),
+                                                        ("body", der.body))
+                       for k, v in table.items()])
         if as_json:
             _print_json(der.to_dict())
         else:
@@ -554,7 +576,8 @@ def allocate(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vl
 
 @app.command()
 @solver_options
-def sas(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vlm",
+def sas(aircraft: AircraftOption = "ice101", mass: MassOption = None,
+        fidelity: FidelityOption = "vlm",
         mach: MachOption = None, speed: SpeedOption = None, altitude: AltitudeOption = None,
         density: DensityOption = None, temperature: TemperatureOption = None,
         design: Annotated[str, typer.Option(help="lqr (Bryson-weighted regulators) or dampers "
@@ -564,7 +587,7 @@ def sas(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vlm",
     controls, the open- and closed-loop modes, MIL-F-8785C levels and the margins at the
     actuators."""
     def body():
-        ac = _with_mass(aircraft)
+        ac = _with_mass(aircraft, mass)
         cond = condition_from_options(mach, speed, 0.0, 0.0, 0.0, 0.0, 0.0, altitude,
                                       density, temperature, {})
         trimmed = _trimmed(ac, cond, fidelity, pitch, 0.0, settings)
@@ -594,7 +617,8 @@ def sas(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vlm",
 
 @app.command()
 @solver_options
-def jsbsim(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vlm",
+def jsbsim(aircraft: AircraftOption = "ice101", mass: MassOption = None,
+           fidelity: FidelityOption = "vlm",
            mach: MachOption = None, speed: SpeedOption = None, altitude: AltitudeOption = None,
            density: DensityOption = None, temperature: TemperatureOption = None,
            pitch: PitchOption = [],
@@ -614,7 +638,7 @@ def jsbsim(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vlm"
     and the database as NAME-database.json. Fly it with the jsbsim package:
     jsbsim.FGFDMExec(root_dir=OUT).load_model(NAME)."""
     def body():
-        ac = _with_mass(aircraft)
+        ac = _with_mass(aircraft, mass)
         grid_alpha = np.radians(_grid(alphas, "--alpha"))
         grid_beta = np.radians(_grid(betas, "--beta"))
         cond = condition_from_options(mach, speed, 0.0, 0.0, 0.0, 0.0, 0.0, altitude,
@@ -638,7 +662,8 @@ def jsbsim(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vlm"
 
 @app.command()
 @solver_options
-def loci(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vlm",
+def loci(aircraft: AircraftOption = "ice101", mass: MassOption = None,
+         fidelity: FidelityOption = "vlm",
          mach: MachOption = None, speed: SpeedOption = None, altitude: AltitudeOption = None,
          density: DensityOption = None, temperature: TemperatureOption = None,
          vary: Annotated[Literal["speed", "cg_x"], typer.Option(
@@ -655,7 +680,7 @@ def loci(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vlm",
         from .dynamics.loci import root_locus_of
         from .report.loci_figure import locus_figure
         from .report.render import check_picture_path
-        ac = _with_mass(aircraft)
+        ac = _with_mass(aircraft, mass)
         if not values:
             raise typer.BadParameter("give the values, START:STOP:STEP", param_hint="--values")
         grid = _grid(values, "--values", "m/s or m")
@@ -690,7 +715,8 @@ def _eigen(value: complex) -> str:
 
 @app.command()
 @solver_options
-def modes(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vlm",
+def modes(aircraft: AircraftOption = "ice101", mass: MassOption = None,
+          fidelity: FidelityOption = "vlm",
           mach: MachOption = None, speed: SpeedOption = None, alpha: AlphaOption = 0.0,
           beta: BetaOption = 0.0, altitude: AltitudeOption = None,
           density: DensityOption = None, temperature: TemperatureOption = None,
@@ -699,12 +725,12 @@ def modes(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vlm",
               "--trim", help="Trim first (as 'tailless trim'; --alpha is then its result).")
           ] = False,
           pitch: PitchOption = [], category: CategoryOption = "A", dynamic: DynamicOption = None,
-          as_json: JsonOption = False, **settings):
+          as_json: JsonOption = False, csv_out: CsvOption = None, **settings):
     """Linear model, modes, static criteria and handling qualities at one condition (the
     aircraft's mass properties, moments about its c.g.): the trimmed one with --trim, else
     give the trimmed alpha (a condition out of trim is warned of)."""
     def body():
-        ac = _with_mass(aircraft)
+        ac = _with_mass(aircraft, mass)
         cond = condition_from_options(mach, speed, alpha, beta, 0.0, 0.0, 0.0, altitude,
                                       density, temperature, {})
         if trim_first:
@@ -720,6 +746,10 @@ def modes(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vlm",
         der = _derivatives_at(ac, cond, fidelity, method, settings, dynamic)
         found = analyse(der, ac.mass, cond, gamma=deg(gamma), category=category)
         static = found.static
+        if csv_out is not None:    # one row a mode, the columns of Mode.row()
+            rows = [m.row() for m in found.modes]
+            header = list(dict.fromkeys(k for r in rows for k in r))
+            write_csv(csv_out, header, [[r.get(k, "") for k in header] for r in rows])
         if as_json:
             _print_json({"modes": [{**m.row(), "shape": mode_shape(m, found.linear)}
                                    for m in found.modes],
@@ -855,28 +885,29 @@ def _grid(text: str, option: str, unit: str = "degrees") -> list[float]:
                                  f"and STOP >= START ({unit})", param_hint=option) from None
     count = round((stop - start) / step) + 1
     if count > MAX_SWEEP:
-        raise typer.BadParameter(f"got '{text}': {count:,.0f} values; a sweep takes at most {MAX_SWEEP:,}",
-                                 param_hint=option)
+        raise typer.BadParameter(f"got '{text}': {count:,.0f} values; a sweep takes at "
+                                 f"most {MAX_SWEEP:,}", param_hint=option)
     return [start + k * step for k in range(int(count))]
 
 
 @app.command()
 @solver_options
 def sweep(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vlm",
-          mach: MachOption = None,
+          mach: MachOption = None, speed: SpeedOption = None,
           alphas: Annotated[str, typer.Option(
               "--alpha", help="START:STOP:STEP in degrees, stop included.")] = "-4:30:2",
           beta: BetaOption = 0.0, altitude: AltitudeOption = None,
           density: DensityOption = None, temperature: TemperatureOption = None,
-          csv_out: Annotated[Optional[Path], typer.Option("--csv", help="Write a CSV.")] = None,
+          deflect: DeflectOption = [], csv_out: CsvOption = None,
           as_json: JsonOption = False, **settings):
     """An alpha sweep: CL, CD, CN, CA, Cm, Cl, Cn per alpha (on one factorization for the VLM
     and for the panel method with --wake x)."""
     def body():
         values = _grid(alphas, "--alpha")
         ac = load(aircraft)
-        conds = [condition_from_options(mach, None, a, beta, 0.0, 0.0, 0.0, altitude, density,
-                                        temperature, {}) for a in values]
+        deflections = parse_deflections(deflect)
+        conds = [condition_from_options(mach, speed, a, beta, 0.0, 0.0, 0.0, altitude,
+                                        density, temperature, deflections) for a in values]
         with _progress_bar("sweep") as progress:
             results = solve_case(ac, conds, fidelity, progress=progress, **_given(settings))
         keys = ("CL", "CD", "CN", "CA", "Cm", "Cl", "Cn")

@@ -30,6 +30,7 @@ from ..study.paper import (CROSS_CHECK, DERIVATIVE_SWEEP_DEG, DYNAMIC_K,  # noqa
                            LevelPoint, SweepPoint, Table2Point, is_paper_aircraft)
 from ..study.run import StudyResult  # noqa: E402
 from ..tables import write_csv  # noqa: E402
+from .planform import main_surface, mean_chord, planform_figure  # noqa: E402
 from .render import render_mesh  # noqa: E402
 
 
@@ -175,6 +176,7 @@ def write_study_report(study: StudyResult, out: str | Path) -> Path:
                   "sections differ): refine it before trusting those numbers."
                   if flagged else "."))
     _solver_warnings(rep, _case_warnings(study))
+    _aircraft_section(rep, study)
 
     rep.heading("Forces and moments")
     c = t2.coefficients
@@ -338,6 +340,45 @@ def write_study_report(study: StudyResult, out: str | Path) -> Path:
 
 
 SHAPE_LABELLED = 0.1   # the smallest magnitude a phasor figure draws (of the largest, 1)
+
+
+def _aircraft_section(rep: Report, study: StudyResult) -> None:
+    """The aircraft: reference data, mass, surfaces and controls in tables, and its planform
+    with the controls, c.g., neutral point (at our trim, else the paper's trim) and MAC."""
+    ac = study.aircraft
+    rep.heading("The aircraft")
+    ref, mass = ac.reference, ac.mass
+    mac = mean_chord(main_surface(ac))
+    rows = [["reference area S", ref.area, "m^2"], ["reference span b", ref.span, "m"],
+            ["reference chord c", ref.chord, "m"],
+            ["moment reference point (the c.g.)", _point(ref.point), "m"],
+            [f"mean aerodynamic chord of {main_surface(ac).name}", mac.chord, "m"],
+            ["its leading edge x, span station y", _point((mac.x, mac.y)), "m"]]
+    if mass is not None:
+        rows += [["mass", mass.mass, "kg"], ["c.g.", _point(mass.cg), "m"],
+                 ["Ixx, Iyy, Izz, Ixz (body axes, about the c.g.)",
+                  _point((mass.Ixx, mass.Iyy, mass.Izz, mass.Ixz)), "kg m^2"]]
+    rep.table("aircraft", f"{ac.name}: reference data and mass properties (geometry axes: x "
+              "aft, y right, z up)", ["quantity", "value", "unit"], rows)
+    rep.table("surfaces", "Lifting surfaces", ["surface", "sections", "semispan m",
+              "mirrored", "root chord m", "tip chord m"],
+              [[s.name, len(s.sections), s.semispan, s.mirrored, s.sections[0].chord,
+                s.sections[-1].chord] for s in ac.surfaces])
+    rep.table("controls", "Controls (span coordinates along the surface; hinge chord "
+              "fractions at the span ends)", ["control", "kind", "surface", "span m",
+              "hinge", "side", "limits deg"],
+              [[c.name, c.kind, c.surface, _point(c.span), _point(c.hinge), c.side,
+                _point(np.degrees(c.limits))] for c in ac.controls])
+    at = next((n for n in ("our trim", "trim") if n in study.analyses), None)
+    neutral = study.analyses[at].static.neutral_point_x if at else None
+    rep.figure(planform_figure(ac, neutral), "fig_planform", "Planform from above with the "
+               "controls, the c.g., the mean aerodynamic chord" + (
+                   f" and the neutral point at {at} ({neutral:.4g} m)" if at else ""))
+
+
+def _point(values) -> str:
+    """A tuple of numbers for a table cell, to four significant digits."""
+    return "(" + ", ".join(f"{float(v):.4g}" for v in values) + ")"
 
 
 def _mode_shapes(rep: Report, analysis) -> None:
