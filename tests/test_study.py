@@ -269,7 +269,11 @@ def test_report_files(report):
                  "aircraft.csv", "surfaces.csv", "controls.csv", "fig_planform.png"):
         assert (out / name).stat().st_size > 100, name
     text = (out / "report.md").read_text()
-    assert "Park et al." in text and "0.122787" in text and "Dutch roll" in text
+    assert "Park et al." in text and "| 0.1228 |" in text and "Dutch roll" in text
+    # issue 20 point 3: contents, the version and the command echoed, four digits, zero as 0
+    assert text.splitlines()[2].startswith("Contents: [Forces and moments]") or \
+        "[The aircraft](#the-aircraft)" in text.splitlines()[2]
+    assert f"tailless {tl.__version__}, written " in text and "; command: " in text
     assert "Caveats at this fidelity:" in text
     assert all(f"{c}_left, {c}_right: potential flow" in text for c in ("amt", "ssd"))
     assert "Solver warning" not in text     # the ICE 101 meets no wake and no other surface
@@ -446,7 +450,11 @@ def test_report_cells_say_what_is_missing():
     # an infeasible trim (no pitch control) has no alpha: its cells read "-", not "nan"
     from tailless.report.study_report import _fmt
     assert [_fmt(v) for v in (float("nan"), math.inf, 0.1234567, "x")] == \
-        ["-", "inf", "0.123457", "x"]
+        ["-", "inf", "0.1235", "x"]
+    # four significant digits, and round-off of zero (an antisymmetric coefficient at beta 0)
+    # printed as zero; the CSV keeps every digit
+    assert [_fmt(v) for v in (1.4e-14, -3e-11, 12345.678, np.float64(2.5e-7))] == \
+        ["0", "0", "1.235e+04", "2.5e-07"]
 
 
 def test_report_in_headless_chromium(report):
@@ -495,7 +503,7 @@ def test_study_of_a_users_aircraft(tmp_path):
     # the panel cross-check finds the fin's root inside the wing, and the report says so
     text = (tmp_path / "report.md").read_text()
     # the paper's numbers are the ICE 101's: not set beside another aircraft's
-    assert "0.122787" not in text and "Modes reported by Park et al." not in text
+    assert "| Park et al. " not in text and "Modes reported by Park et al." not in text
     assert "The paper's numbers are its ICE 101's, not Test plane" in text and \
         "they are left out" in text
     assert "Solver warning (1 case(s): panel cross-check): panel method: " in text

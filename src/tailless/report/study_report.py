@@ -8,6 +8,8 @@ import html
 import io
 import json
 import math
+import sys
+from datetime import datetime, timezone
 from pathlib import Path
 
 import matplotlib
@@ -32,6 +34,7 @@ from ..study.run import StudyResult  # noqa: E402
 from ..tables import write_csv  # noqa: E402
 from .planform import main_surface, mean_chord, planform_figure  # noqa: E402
 from .render import render_mesh  # noqa: E402
+from ..version import __version__  # noqa: E402
 
 
 class Report:
@@ -63,11 +66,15 @@ class Report:
     def write(self):
         """report.md (its text with HTML's <, > and & escaped: an aircraft's name is the
         user's, and Markdown viewers pass HTML through) and index.html."""
-        md, body = [f"# {_md(self.title)}\n"], []
+        headings = [item for kind, item in self.blocks if kind == "heading"]
+        md = [f"# {_md(self.title)}\n", "Contents: " + " · ".join(
+            f"[{_md(h)}](#{_anchor(h)})" for h in headings) + "\n"]
+        body = ["<nav><p>Contents: " + " · ".join(
+            f'<a href="#{_anchor(h)}">{html.escape(h)}</a>' for h in headings) + "</p></nav>"]
         for kind, item in self.blocks:
             if kind == "heading":
                 md.append(f"\n## {_md(item)}\n")
-                body.append(f"<h2>{html.escape(item)}</h2>")
+                body.append(f'<h2 id="{_anchor(item)}">{html.escape(item)}</h2>')
             elif kind == "text":
                 md.append(_md(item) + "\n")
                 body.append(f"<p>{html.escape(item)}</p>")
@@ -103,20 +110,30 @@ class Report:
             f"<h1>{html.escape(self.title)}</h1>{''.join(body)}</body></html>")
 
 
+def _anchor(heading: str) -> str:
+    """The link target of a heading (GitHub's rule: lower case, spaces to '-', other
+    punctuation dropped)."""
+    return "".join(c for c in heading.lower().replace(" ", "-") if c.isalnum() or c in "-_")
+
+
 def _md(text: str) -> str:
     """Text for report.md: HTML's special characters escaped, and a table's cell separator."""
     return html.escape(str(text), quote=False).replace("|", "\\|")
 
 
+ZERO = 1e-10      # a table value this small is round-off of zero (printed "0")
+
+
 def _fmt(v) -> str:
-    """A table cell: floats to 6 digits, "inf" for infinities, "-" for a value that does not
-    exist (NaN: an infeasible trim's alpha)."""
-    if isinstance(v, float):
+    """A table cell: numbers to four significant digits, round-off of zero (below ZERO) as
+    0, "inf" for infinities, "-" for a value that does not exist (NaN: an infeasible trim's
+    alpha); the CSV beside each table keeps every digit."""
+    if isinstance(v, (float, np.floating)):
         if math.isinf(v):
             return "inf"
         if math.isnan(v):
             return "-"
-        return f"{v:.6g}"
+        return "0" if abs(v) < ZERO else f"{v:.4g}"
     return str(v)
 
 
@@ -159,6 +176,11 @@ def write_study_report(study: StudyResult, out: str | Path) -> Path:
               "wing-only model, so differences are expected." if paper else
               f"The paper's numbers are its ICE 101's, not {ac.name}'s: they are left out, "
               "and its conditions are the paper's, not this aircraft's flight envelope."))
+    written = datetime.now(timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
+    rep.text(f"tailless {__version__}, written {written}; command: "
+             f"{' '.join(Path(sys.argv[0]).name if k == 0 else a for k, a in enumerate(sys.argv))}"
+             f"; inputs: aircraft {ac.name!r}, fidelity {fid}, solver options "
+             f"{json.dumps(json_safe(study.options), default=str)}, category {study.category}.")
     solves = {case.label: r for case, r in _solves(study).items()}
     gaps = {k: r.diagnostics.checks["lift_gap"] for k, r in solves.items()
             if "lift_gap" in r.diagnostics.checks}
