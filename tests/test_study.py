@@ -433,17 +433,23 @@ def test_eigenvalue_map_frames_every_root_with_the_categorys_bounds():
 
     from tailless.dynamics.modes import Mode
     from tailless.report.study_report import _eigenvalue_map
-    modes = [Mode("short period", -4.97513 + 0j, np.ones(4), "x", partner=-3.03584 + 0j),
-             Mode("Dutch roll", 0.03 + 3.2j, np.ones(5), "x"), Mode("spiral", 1.4 + 0j,
-                                                                   np.ones(5), "x")]
+    modes = [Mode("short period", -4.97513 + 0j, np.ones(4), "longitudinal",
+                  partner=-3.03584 + 0j),
+             Mode("Dutch roll", 0.03 + 3.2j, np.ones(5), "lateral"),
+             Mode("spiral", 1.4 + 0j, np.ones(5), "lateral")]
     fig = _eigenvalue_map({"trim": modes}, "B")
-    ax = fig.axes[0]
-    (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
-    assert x0 < -4.97513 and x1 > 1.4 and y0 < -3.2 and y1 > 3.2
-    labels = [t.get_text() for t in ax.texts]
-    # MIL-F-8785C category B: short period Level 1 zeta >= 0.30, Dutch roll zeta >= 0.08,
-    # zeta wn >= 0.15
-    assert {"zeta 0.3 (SP L1)", "zeta 0.08 (DR L1)", "zeta wn 0.15 (DR L1)"} <= set(labels)
+    longitudinal, lateral = fig.axes[:2]
+    (x0, x1), (y0, y1) = longitudinal.get_xlim(), longitudinal.get_ylim()
+    assert x0 < -4.97513 and x1 > 0
+    (x0, x1), (y0, y1) = lateral.get_xlim(), lateral.get_ylim()
+    assert x1 > 1.4 and y0 < -3.2 and y1 > 3.2
+    labels = {t.get_text() for ax in fig.axes for t in ax.texts}
+    # MIL-F-8785C category B: short period zeta >= 0.30 / 0.20 / 0.15 (Levels 1-3), Dutch
+    # roll zeta >= 0.08 / 0.02, zeta wn >= 0.15 / 0.05
+    assert {"zeta 0.3 (SP L1)", "zeta 0.2 (SP L2)", "zeta 0.15 (SP L3)", "zeta 0.08 (DR L1)",
+            "zeta 0.02 (DR L2)", "zeta wn 0.15 (DR L1)", "zeta wn 0.05 (DR L2)"} <= labels
+    legend = [t.get_text() for t in lateral.get_legend().get_texts()]
+    assert "Dutch roll" in legend and "spiral" in legend and "trim" in legend
 
 
 def test_report_cells_say_what_is_missing():

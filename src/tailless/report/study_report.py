@@ -21,7 +21,7 @@ import numpy as np  # noqa: E402
 from ..aero.potential.lift_check import LIFT_GAP  # noqa: E402
 from ..aero.registry import get_fidelity  # noqa: E402
 from ..derivatives.compute import control_caveats  # noqa: E402
-from ..dynamics.handling import DUTCH_ROLL, SP_ZETA  # noqa: E402
+from ..dynamics.handling import DUTCH_ROLL, DUTCH_ROLL_L2, DUTCH_ROLL_L3, SP_ZETA  # noqa: E402
 from ..dynamics.modes import mode_shape  # noqa: E402
 from ..atomic import json_safe, write_atomic  # noqa: E402
 from ..io.mesh_files import write_mesh  # noqa: E402
@@ -736,35 +736,58 @@ def _effector_figure(rep: Report, study: StudyResult, effectors: list, mesh_word
                f"{mesh_words} (potential flow: see the caveats under the control derivatives)")
 
 
+MODE_MARKERS = {"short period": "o", "phugoid": "s", "Dutch roll": "D", "roll subsidence": "v",
+                "spiral": "^", "coupled roll-spiral": "P"}
+
+
 def _eigenvalue_map(modes: dict, category: str):
     """Every condition's eigenvalues (``modes``: condition name -> its modes; both roots of a
-    split pair), framed to show them all, with the category's Level-1 rays (short period and
-    Dutch roll zeta) and Dutch roll zeta wn line."""
-    fig, ax = plt.subplots(figsize=(8, 6))
-    every = []
-    for n, found in modes.items():
-        ev = [m.eigenvalue for m in found if not m.neutral]
-        ev += [complex(m.partner) for m in found if m.partner is not None]
-        ev = np.array(ev + [e.conjugate() for e in ev if abs(e.imag) > 1e-12])
-        every.extend(ev)
-        ax.plot(ev.real, ev.imag, "o", label=n)
-    every = np.array(every + [-2.5 + 2.5j, 1.0], dtype=complex)   # at least this frame
-    lim, right = 1.1 * max(np.abs(every.real).max(), np.abs(every.imag).max()), \
-        1.1 * every.real.max()
-    sp_zeta, (dr_zeta, dr_zeta_wn, _) = SP_ZETA[category][0][0], DUTCH_ROLL[category]
-    for zeta, style, text in ((sp_zeta, "--", f"zeta {sp_zeta} (SP L1)"),
-                              (dr_zeta, ":", f"zeta {dr_zeta} (DR L1)")):
-        s, w = -zeta * lim, math.sqrt(1 - zeta**2) * lim
-        ax.plot([0, s], [0, w], style, color="gray")
-        ax.plot([0, s], [0, -w], style, color="gray")
-        ax.text(s, w, text, fontsize=8)
-    ax.axvline(-dr_zeta_wn, color="gray", lw=0.8)
-    ax.text(-dr_zeta_wn, -lim * 0.9, f"zeta wn {dr_zeta_wn} (DR L1)", fontsize=8, rotation=90)
-    ax.axvline(0.0, color="k", lw=0.8)
-    ax.set_xlim(-lim, right)
-    ax.set_ylim(-lim, lim)
-    ax.set_xlabel("real [1/s]")
-    ax.set_ylabel("imaginary [rad/s]")
-    ax.legend(fontsize=8)
-    ax.grid(alpha=0.3)
+    split pair), longitudinal and lateral apart, each framed to show its roots: a colour per
+    condition, a marker per mode, with the category's Level 1-3 damping rays (short period;
+    Dutch roll) and the Dutch roll's zeta wn lines (MIL-F-8785C, dynamics/handling.py)."""
+    fig, axes = plt.subplots(1, 2, figsize=(13, 6))
+    colours = dict(zip(modes, plt.get_cmap("tab10").colors))
+    sp = SP_ZETA[category]
+    dr = (DUTCH_ROLL[category], DUTCH_ROLL_L2, DUTCH_ROLL_L3)
+    bounds = {"longitudinal": [(sp[k][0], "--", f"zeta {sp[k][0]} (SP L{k + 1})")
+                               for k in range(3)],
+              "lateral": [(dr[k][0], ":", f"zeta {dr[k][0]} (DR L{k + 1})") for k in range(2)]}
+    for ax, motion in zip(axes, ("longitudinal", "lateral")):
+        every = []
+        for n, found in modes.items():
+            for m in found:
+                if m.motion != motion or m.neutral:
+                    continue
+                ev = [m.eigenvalue] + ([complex(m.partner)] if m.partner is not None else [])
+                ev = np.array(ev + [e.conjugate() for e in ev if abs(e.imag) > 1e-12])
+                every.extend(ev)
+                ax.plot(ev.real, ev.imag, MODE_MARKERS.get(m.name, "x"), color=colours[n],
+                        ms=7, mfc="none" if m.name not in MODE_MARKERS else colours[n])
+        every = np.array(every + [-2.5 + 2.5j, 1.0], dtype=complex)   # at least this frame
+        lim = 1.1 * max(np.abs(every.real).max(), np.abs(every.imag).max())
+        for zeta, style, text in bounds[motion]:
+            s, w = -zeta * lim, math.sqrt(1 - zeta**2) * lim
+            ax.plot([0, s], [0, w], style, color="gray", lw=0.9)
+            ax.plot([0, s], [0, -w], style, color="gray", lw=0.9)
+            ax.text(s, w, text, fontsize=7)
+        if motion == "lateral":
+            for k, (_, zeta_wn, _) in enumerate(dr[:2]):
+                ax.axvline(-zeta_wn, color="gray", lw=0.8, ls="-." if k else "-")
+                ax.text(-zeta_wn, -lim * 0.9, f"zeta wn {zeta_wn} (DR L{k + 1})", fontsize=7,
+                        rotation=90)
+        ax.axvline(0.0, color="k", lw=0.8)
+        ax.set_xlim(-lim, 1.1 * every.real.max())
+        ax.set_ylim(-lim, lim)
+        ax.set_xlabel("real part [1/s]")
+        ax.set_ylabel("imaginary part [rad/s]")
+        ax.set_title(f"{motion} modes, MIL-F-8785C category {category} bounds", fontsize=9)
+        ax.grid(alpha=0.3)
+        names = [n for n in MODE_MARKERS if any(m.name == n and m.motion == motion
+                                                for found in modes.values() for m in found)]
+        handles = [plt.Line2D([], [], ls="", marker=MODE_MARKERS[n], color="k", label=n)
+                   for n in names]
+        handles += [plt.Line2D([], [], ls="", marker="o", color=c, label=n)
+                    for n, c in colours.items()]
+        ax.legend(handles=handles, fontsize=7)
+    fig.tight_layout()
     return fig
