@@ -278,6 +278,18 @@ def test_report_files(report):
     assert all(f"{c}_left, {c}_right: potential flow" in text for c in ("amt", "ssd"))
     assert "Solver warning" not in text     # the ICE 101 meets no wake and no other surface
     assert set(result.analyses) == {"trim", "climb", "sideslip", "our trim"}
+    # issue 20 point 3: the mirrored controls' pitch and roll combinations; at beta 0 the
+    # symmetric pair has no roll and the antisymmetric none of pitch, so these are twice one
+    # side's (the other half round-off)
+    import csv
+    with (out / "paired_control_derivatives.csv").open() as f:
+        paired = {row["derivative"]: row for row in csv.DictReader(f)}
+    assert len(paired) == 4 * 5      # elevon, dlef, ssd, amt: CL, Cm, CY, Cl, Cn
+    trim = result.analyses["trim"].derivatives
+    assert float(paired["Cm_elevon (both, pitch)"]["trim"]) == pytest.approx(
+        2 * trim["Cm_elevon_right"], rel=1e-9)
+    assert float(paired["Cl_elevon (right +, left -: roll)"]["trim"]) == pytest.approx(
+        2 * trim["Cl_elevon_right"], rel=1e-9)
     data = json.loads((out / "results.json").read_text())
     assert data["trim"]["feasible"]
 

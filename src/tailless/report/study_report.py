@@ -242,6 +242,7 @@ def write_study_report(study: StudyResult, out: str | Path) -> Path:
               ["derivative"] + list(dyn),
               [[f"{k}_{ctl}"] + [d.derivatives[f"{k}_{ctl}"] for d in dyn.values()]
                for ctl in controls for k in ("CL", "Cm", "Cl", "Cn")])
+    _paired_controls_table(rep, study)
     caveats = control_caveats(ac, controls)
     if caveats:
         rep.text("Caveats at this fidelity: " + "; ".join(w.message for w in caveats) + ".")
@@ -396,6 +397,39 @@ def _aircraft_section(rep: Report, study: StudyResult) -> None:
     rep.figure(planform_figure(ac, neutral), "fig_planform", "Planform from above with the "
                "controls, the c.g., the mean aerodynamic chord" + (
                    f" and the neutral point at {at} ({neutral:.4g} m)" if at else ""))
+
+
+def control_pairs(aircraft) -> list[tuple[str, str]]:
+    """(right, left) names of the controls that are each other's mirror images."""
+    pairs = []
+    for control in aircraft.controls:
+        image = aircraft.mirror_control(control.name)
+        if control.side == "right" and image is not None and (control.name, image) not in pairs:
+            pairs.append((control.name, image))
+    return pairs
+
+
+def _paired_controls_table(rep: Report, study: StudyResult) -> None:
+    """The mirrored controls' symmetric (both together: pitch) and antisymmetric (right +,
+    left -: roll) combinations, as a tailless designer reads them."""
+    pairs = control_pairs(study.aircraft)
+    if not pairs:
+        return
+    dyn = study.analyses
+    rows = []
+    for right, left in pairs:
+        stem = right.removesuffix("_right")
+        for k in ("CL", "Cm"):
+            rows.append([f"{k}_{stem} (both, pitch)"] + [
+                d.derivatives[f"{k}_{right}"] + d.derivatives[f"{k}_{left}"]
+                for d in dyn.values()])
+        for k in ("CY", "Cl", "Cn"):
+            rows.append([f"{k}_{stem} (right +, left -: roll)"] + [
+                d.derivatives[f"{k}_{right}"] - d.derivatives[f"{k}_{left}"]
+                for d in dyn.values()])
+    rep.table("paired_control_derivatives", "Mirrored controls together (per rad of both): "
+              "the symmetric combination's CL and Cm, the antisymmetric one's CY, Cl and Cn",
+              ["derivative"] + list(dyn), rows)
 
 
 def _point(values) -> str:
