@@ -495,8 +495,23 @@ def test_report_in_headless_chromium(report):
                               "i.naturalWidth > 0).length")
         total = page.evaluate("document.images.length")
         title = page.title()
+        headings = page.evaluate("Array.from(document.querySelectorAll('h2')).map(h => "
+                                 "h.textContent)")
+        contents = page.evaluate("Array.from(document.querySelectorAll('nav a')).map(a => "
+                                 "[a.textContent, !!document.getElementById("
+                                 "a.getAttribute('href').slice(1))])")
+        figures = page.evaluate("Array.from(document.images).map(i => i.alt)")
         b.close()
     assert errors == [] and total >= 4 and shown == total and "tailless study" in title
+    # issue 20 point 7: every section the report is made of, each reachable from the contents,
+    # and every figure, shown
+    assert {"The aircraft", "Forces and moments", "Stability derivatives",
+            "Trim, static stability, modes and handling qualities",
+            "Stability augmentation at our trim", "Dynamic derivatives (forced oscillation)"
+            } <= set(headings)
+    assert [name for name, _ in contents] == headings and all(ok for _, ok in contents)
+    assert {"fig_planform", "fig_alpha_sweep", "fig_derivatives", "fig_eigenvalues",
+            "fig_mode_shapes", "fig_doublets", "fig_loading"} <= set(figures)
 
 
 def test_study_of_a_users_aircraft(tmp_path):

@@ -674,8 +674,8 @@ def loci(aircraft: AircraftOption = "ice101", mass: MassOption = None,
          pitch: PitchOption = [],
          plot: Annotated[Optional[Path], typer.Option(help="Write the locus as a PNG.")
                          ] = None, as_json: JsonOption = False, **settings):
-    """Root loci of the modes against the speed or the c.g. position, the aircraft trimmed at
-    every value (its mass, its symmetric pitch controls)."""
+    """Root loci of the modes against the speed or the centre of gravity's position, the
+    aircraft trimmed at every value (its mass, its symmetric pitch controls)."""
     def body():
         from .dynamics.loci import root_locus_of
         from .report.loci_figure import locus_figure
