@@ -284,3 +284,32 @@ def test_derivatives_and_sweep_take_every_condition_option():
     assert rows[0]["CL"] == pytest.approx(
         json.loads(runner.invoke(app, ["solve", *options]).stdout)["coefficients"]["CL"],
         rel=1e-9)
+
+
+def test_sweeps_over_beta_mach_speed_and_a_control():
+    # issue 20 point 5: the one option given as START:STOP:STEP is swept (alpha by default),
+    # each value the same as `solve` there; two ranges are refused
+    def sweep(*args):
+        result = runner.invoke(app, ["sweep", *args, "--json"])
+        assert result.exit_code == 0, result.output
+        return json.loads(result.stdout)
+
+    def solved(*args):
+        return json.loads(runner.invoke(app, ["solve", *args, "--json"]).stdout)["coefficients"]
+
+    assert [r["alpha_deg"] for r in sweep()] == list(range(-4, 31, 2))
+    rows = sweep("--alpha", "4", "--beta", "-4:4:4")
+    assert [r["beta_deg"] for r in rows] == [-4.0, 0.0, 4.0]
+    assert rows[0]["Cl"] == pytest.approx(solved("--alpha", "4", "--beta", "-4")["Cl"],
+                                          rel=1e-9)
+    rows = sweep("--alpha", "4", "--deflect", "elevon_left=-5:5:5", "--deflect", "amt_right=10")
+    assert rows[2]["Cm"] == pytest.approx(solved("--alpha", "4", "--deflect", "elevon_left=5",
+                                                 "--deflect", "amt_right=10")["Cm"], rel=1e-9)
+    rows = sweep("--alpha", "3", "--speed", "60:120:30")
+    assert [r["speed_m_s"] for r in rows] == [60.0, 90.0, 120.0]
+    assert rows[1]["CL"] == pytest.approx(solved("--alpha", "3", "--speed", "90")["CL"],
+                                          rel=1e-9)
+    assert sweep("--alpha", "3", "--mach", "0.2:0.4:0.1")[2]["CL"] == pytest.approx(
+        solved("--alpha", "3", "--mach", "0.4")["CL"], rel=1e-9)
+    both = runner.invoke(app, ["sweep", "--mach", "0.2:0.4:0.1", "--beta", "1:2:1"])
+    assert both.exit_code != 0 and "give one variable as START:STOP:STEP" in both.output

@@ -893,43 +893,89 @@ def _grid(text: str, option: str, unit: str = "degrees") -> list[float]:
 @app.command()
 @solver_options
 def sweep(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vlm",
-          mach: MachOption = None, speed: SpeedOption = None,
+          mach: Annotated[Optional[str], typer.Option(
+              help="Mach number, or START:STOP:STEP to sweep it (default 0.3).")] = None,
+          speed: Annotated[Optional[str], typer.Option(
+              help="True airspeed [m/s], or START:STOP:STEP (instead of --mach).")] = None,
           alphas: Annotated[str, typer.Option(
-              "--alpha", help="START:STOP:STEP in degrees, stop included.")] = "-4:30:2",
-          beta: BetaOption = 0.0, altitude: AltitudeOption = None,
+              "--alpha", help="Alpha [deg], or START:STOP:STEP, stop included.")] = "-4:30:2",
+          beta: Annotated[str, typer.Option(
+              help="Sideslip [deg], or START:STOP:STEP.")] = "0",
+          altitude: AltitudeOption = None,
           density: DensityOption = None, temperature: TemperatureOption = None,
-          deflect: DeflectOption = [], csv_out: CsvOption = None,
-          as_json: JsonOption = False, **settings):
-    """An alpha sweep: CL, CD, CN, CA, Cm, Cl, Cn per alpha (on one factorization for the VLM
-    and for the panel method with --wake x)."""
+          deflect: Annotated[list[str], typer.Option(
+              help="Control deflection NAME=DEGREES, or NAME=START:STOP:STEP to sweep it; "
+                   "repeat for several.")] = [],
+          csv_out: CsvOption = None, as_json: JsonOption = False, **settings):
+    """A sweep of one variable (alpha by default; or beta, the Mach number, the speed or a
+    control's deflection, the one given as START:STOP:STEP): CL, CD, CN, CA, Cm, Cl, Cn at
+    each value (on one factorization where the fidelity shares one)."""
     def body():
-        values = _grid(alphas, "--alpha")
+        fixed = [item for item in deflect if ":" not in item.partition("=")[2]]
+        swept = {f"{name}_deg": (f"--deflect {name}", value) for name, _, value in
+                 (item.partition("=") for item in deflect if item not in fixed)}
+        given = {"beta_deg": ("--beta", beta), "mach": ("--mach", mach),
+                 "speed_m_s": ("--speed", speed), **swept}
+        ranged = [k for k, (_, text) in given.items() if text is not None and ":" in text]
+        if ":" in alphas and not (ranged and alphas == "-4:30:2"):
+            ranged = ["alpha_deg"] + ranged
+        if len(ranged) != 1:
+            raise typer.BadParameter(f"got ranges for {', '.join(ranged) or 'nothing'}; give "
+                                     "one variable as START:STOP:STEP",
+                                     param_hint="--alpha/--beta/--mach/--speed/--deflect")
+        (column,) = ranged
+        option, text = ("--alpha", alphas) if column == "alpha_deg" else given[column]
+        values = _grid(text, option, "deg, Mach or m/s")
+        scalar = {k: _number(t, o) for k, (o, t) in given.items() if k != column and
+                  t is not None and k not in swept}
+        alpha = 0.0 if ":" in alphas else _number(alphas, "--alpha")   # when not swept
         ac = load(aircraft)
-        deflections = parse_deflections(deflect)
-        conds = [condition_from_options(mach, speed, a, beta, 0.0, 0.0, 0.0, altitude,
-                                        density, temperature, deflections) for a in values]
+        deflections = parse_deflections(fixed)
+
+        def condition_at(value):
+            at = {**scalar, column: value}
+            turned = dict(deflections)
+            if column.endswith("_deg") and column not in ("alpha_deg", "beta_deg"):
+                turned[column[:-len("_deg")]] = deg(value)
+            return condition_from_options(at.get("mach"), at.get("speed_m_s"),
+                                          value if column == "alpha_deg" else alpha,
+                                          at.get("beta_deg", 0.0), 0.0, 0.0, 0.0, altitude,
+                                          density, temperature, turned)
+        conds = [condition_at(v) for v in values]
         with _progress_bar("sweep") as progress:
             results = solve_case(ac, conds, fidelity, progress=progress, **_given(settings))
         keys = ("CL", "CD", "CN", "CA", "Cm", "Cl", "Cn")
-        rows = [[a] + [getattr(r, k) for k in keys] for a, r in zip(values, results)]
+        rows = [[v] + [getattr(r, k) for k in keys] for v, r in zip(values, results)]
         if csv_out is not None:
-            write_csv(csv_out, ("alpha_deg",) + keys, rows)
+            write_csv(csv_out, (column,) + keys, rows)
         if as_json:
-            _print_json([{**dict(zip(("alpha_deg",) + keys, r)),
+            _print_json([{**dict(zip((column,) + keys, r)),
                           "warnings": [w.to_dict() for w in res.warnings]}
                          for r, res in zip(rows, results)])
             return
         table = Table(title=f"{ac.name}: {fidelity}, {results[0].settings['panels']} panels, "
-                            f"M {conds[0].M:.3f}, beta {beta:g} deg")
-        for name in ("alpha",) + keys:
+                            f"{column} sweep, M {conds[0].M:.3f}")
+        for name in (column,) + keys:
             table.add_column(name, no_wrap=True, justify="right")
         for r in rows:
             table.add_row(f"{r[0]:g}", *(f"{v:+.4f}" for v in r[1:]))
         console.print(table)
-        for a, res in zip(values, results):
+        for v, res in zip(values, results):
             for warning in res.warnings:
-                _warn(warning.message, f"alpha {a:g} deg: ")
+                _warn(warning.message, f"{column} {v:g}: ")
     _run(body)
+
+
+def _number(text: str, option: str) -> float:
+    """A single value of a sweep's option."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise typer.BadParameter(f"got '{text[:80]}'; expected a number or START:STOP:STEP",
+                                 param_hint=option) from None
+    if not math.isfinite(value):
+        raise typer.BadParameter(f"got '{text}'; expected a finite number", param_hint=option)
+    return value
 
 
 @app.command()
