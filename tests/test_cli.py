@@ -313,3 +313,26 @@ def test_sweeps_over_beta_mach_speed_and_a_control():
         solved("--alpha", "3", "--mach", "0.4")["CL"], rel=1e-9)
     both = runner.invoke(app, ["sweep", "--mach", "0.2:0.4:0.1", "--beta", "1:2:1"])
     assert both.exit_code != 0 and "give one variable as START:STOP:STEP" in both.output
+
+
+def test_batch_solves_the_cases_of_a_file(tmp_path):
+    # issue 20 point 5: a CSV of cases (any condition column, deflect:NAME for a control, empty
+    # cells the defaults), each the same as `solve` at it; a bad cell is named by line
+    cases = tmp_path / "cases.csv"
+    cases.write_text("alpha,beta,speed,deflect:elevon_left\n2,0,100,\n4,2,100,5\n6,,80,-5\n")
+    result = runner.invoke(app, ["batch", str(cases), "--out", str(tmp_path / "out.csv"),
+                                 "--json"])
+    assert result.exit_code == 0, result.output
+    rows = json.loads(result.stdout)
+    assert rows[2]["beta"] is None and rows[1]["deflect:elevon_left"] == 5.0
+    one = json.loads(runner.invoke(app, ["solve", "--alpha", "4", "--beta", "2", "--speed",
+                                         "100", "--deflect", "elevon_left=5",
+                                         "--json"]).stdout)["coefficients"]
+    assert rows[1]["Cm"] == pytest.approx(one["Cm"], rel=1e-9)
+    assert (tmp_path / "out.csv").read_text().splitlines()[0].endswith(",CL,CD,CY,CN,CA,Cm,Cl,Cn")
+    cases.write_text("alpha,beta\n2,0\nx,1\n")
+    bad = runner.invoke(app, ["batch", str(cases)])
+    assert bad.exit_code != 0 and "line 3, column alpha: got 'x'" in bad.output
+    cases.write_text("alpha,gamma\n2,0\n")
+    bad = runner.invoke(app, ["batch", str(cases)])
+    assert bad.exit_code != 0 and "unknown column 'gamma'" in bad.output

@@ -966,6 +966,93 @@ def sweep(aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vlm",
     _run(body)
 
 
+BATCH_FIELDS = ("alpha", "beta", "mach", "speed", "altitude", "density", "temperature", "p",
+                "q", "r")    # a batch file's condition columns (deg, m/s, m, kg/m^3, K, deg/s)
+BATCH_RESULTS = ("CL", "CD", "CY", "CN", "CA", "Cm", "Cl", "Cn")
+
+
+@app.command()
+@solver_options
+def batch(case_file: Annotated[Path, typer.Argument(
+              metavar="CASES",
+              help="A CSV file, a case a row: columns among alpha, beta [deg], mach or speed "
+                   "[m/s], altitude [m] or density [kg/m^3] and temperature [K], p, q, r "
+                   "[deg/s], and deflect:NAME [deg] for a control; an empty cell takes the "
+                   "default.")],
+          aircraft: AircraftOption = "ice101", fidelity: FidelityOption = "vlm",
+          out: Annotated[Optional[Path], typer.Option(
+              help="Write the cases and their coefficients as CSV.")] = None,
+          as_json: JsonOption = False, **settings):
+    """Solve every case of a CSV file (those that share a solver on one factorization) and
+    give the coefficients of each, in the file's order."""
+    def body():
+        import csv
+        if not case_file.is_file():
+            raise typer.BadParameter(f"'{case_file}' is not a file", param_hint="CASES")
+        with case_file.open(newline="") as f:
+            rows = list(csv.DictReader(f))
+        if not rows:
+            raise typer.BadParameter(f"'{case_file}' has no cases (a header row, then a row a "
+                                     "case)", param_hint="CASES")
+        columns = list(rows[0])
+        unknown = [c for c in columns if c not in BATCH_FIELDS and not c.startswith("deflect:")]
+        if unknown:
+            raise typer.BadParameter(f"{case_file}: unknown column '{unknown[0]}'; expected "
+                                     f"{', '.join(BATCH_FIELDS)} or deflect:NAME",
+                                     param_hint="CASES")
+        ac = load(aircraft)
+        given = [_batch_values(row, k + 2, case_file) for k, row in enumerate(rows)]
+        conds = [_batch_condition(v, k + 2, case_file) for k, v in enumerate(given)]
+        with _progress_bar("batch") as progress:
+            results = solve_case(ac, conds, fidelity, progress=progress, **_given(settings))
+        table = [[row[c] for c in columns] + [getattr(r, k) for k in BATCH_RESULTS]
+                 for row, r in zip(rows, results)]
+        if out is not None:
+            write_csv(out, columns + list(BATCH_RESULTS), table)
+        if as_json:
+            _print_json([{**{c: v.get(c) for c in columns},
+                          **{k: getattr(r, k) for k in BATCH_RESULTS}}
+                         for v, r in zip(given, results)])
+            return
+        shown = Table(title=f"{ac.name}: {fidelity}, {len(rows)} cases from {case_file.name}")
+        for name in columns + list(BATCH_RESULTS):
+            shown.add_column(name, no_wrap=True, justify="right")
+        for line in table:
+            shown.add_row(*line[:len(columns)], *(f"{v:+.4f}" for v in line[len(columns):]))
+        console.print(shown)
+    _run(body)
+
+
+def _batch_values(row: dict, line: int, path: Path) -> dict[str, float]:
+    """The numbers of one batch row (``line`` of the file, for errors); empty cells left
+    out."""
+    values = {}
+    for key, text in row.items():
+        if text is None or not text.strip():
+            continue
+        try:
+            values[key] = float(text)
+        except ValueError:
+            raise typer.BadParameter(f"{path}: line {line}, column {key}: got '{text[:40]}'; "
+                                     "expected a number", param_hint="CASES") from None
+    return values
+
+
+def _batch_condition(values: dict, line: int, path: Path) -> FlightCondition:
+    """The condition of one batch row's ``values`` (``line`` of the file, for errors)."""
+    deflections = {k[len("deflect:"):]: deg(v) for k, v in values.items()
+                   if k.startswith("deflect:")}
+    try:
+        return condition_from_options(values.get("mach"), values.get("speed"),
+                                      values.get("alpha", 0.0), values.get("beta", 0.0),
+                                      values.get("p", 0.0), values.get("q", 0.0),
+                                      values.get("r", 0.0), values.get("altitude"),
+                                      values.get("density"), values.get("temperature"),
+                                      deflections)
+    except (typer.BadParameter, InputError, ValidationError) as problem:
+        raise typer.BadParameter(f"{path}: line {line}: {problem}", param_hint="CASES") from None
+
+
 def _number(text: str, option: str) -> float:
     """A single value of a sweep's option."""
     try:
