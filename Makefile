@@ -28,6 +28,7 @@ bench: $(STAMP)
 	$(PY) benchmarks/ice101_paper.py
 	$(PY) benchmarks/study.py
 	$(PY) benchmarks/interactive.py --no-study
+	$(PY) benchmarks/simulation.py
 	$(PY) benchmarks/memory.py
 	$(PY) benchmarks/unsteady.py
 	$(PY) benchmarks/cfd.py
