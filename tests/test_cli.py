@@ -336,3 +336,18 @@ def test_batch_solves_the_cases_of_a_file(tmp_path):
     cases.write_text("alpha,gamma\n2,0\n")
     bad = runner.invoke(app, ["batch", str(cases)])
     assert bad.exit_code != 0 and "unknown column 'gamma'" in bad.output
+
+
+def test_modes_say_what_differs_from_avl_and_give_avls_modelling():
+    # issue 20 point 1: without --avl-compatible the JSON lists the modelling choices that
+    # differ from AVL and the modes AVL's choices give; with it, those are the modes
+    plain = json.loads(runner.invoke(app, ["modes", "--trim", "--json"]).stdout)
+    assert not plain["avl_compatible"] and len(plain["differences_from_avl"]) == 3
+    avl = json.loads(runner.invoke(app, ["modes", "--trim", "--avl-compatible",
+                                         "--json"]).stdout)
+    assert avl["avl_compatible"] and "differences_from_avl" not in avl
+    assert [m["eigenvalue"] for m in avl["modes"]] == \
+        [m["eigenvalue"] for m in plain["avl_compatible_modes"]]
+    assert [m["eigenvalue"] for m in avl["modes"]] != [m["eigenvalue"] for m in plain["modes"]]
+    bad = runner.invoke(app, ["modes", "--avl-compatible", "--fidelity", "panel"])
+    assert bad.exit_code != 0 and "--fidelity vlm" in bad.output

@@ -35,6 +35,8 @@ from .derivatives.compute import derivatives as compute_derivatives
 from .derivatives.database import database as tl_database
 from .derivatives.harmonics import first_harmonic
 from .dynamics.analysis import analyse
+from .dynamics.avl_compatible import CHOICES as AVL_CHOICES
+from .dynamics.avl_compatible import avl_compatible_analysis
 from .dynamics.handling import check_category
 from .dynamics.linear import linearize as tl_linearize
 from .dynamics.modes import mode_shape
@@ -725,11 +727,20 @@ def modes(aircraft: AircraftOption = "ice101", mass: MassOption = None,
               "--trim", help="Trim first (as 'tailless trim'; --alpha is then its result).")
           ] = False,
           pitch: PitchOption = [], category: CategoryOption = "A", dynamic: DynamicOption = None,
+          avl_compatible: Annotated[bool, typer.Option(
+              "--avl-compatible", help="AVL's modelling (vortex lattice): no trailing-leg "
+              "forces, no speed terms, AVL's apparent mass of the air.")] = False,
           as_json: JsonOption = False, csv_out: CsvOption = None, **settings):
     """Linear model, modes, static criteria and handling qualities at one condition (the
     aircraft's mass properties, moments about its c.g.): the trimmed one with --trim, else
-    give the trimmed alpha (a condition out of trim is warned of)."""
+    give the trimmed alpha (a condition out of trim is warned of). With the vortex lattice,
+    the modelling choices that differ from AVL's are listed with the modes AVL's would give."""
     def body():
+        if avl_compatible and fidelity != "vlm":
+            raise typer.BadParameter("AVL's modelling is the vortex lattice's: give "
+                                     "--fidelity vlm", param_hint="--avl-compatible")
+        if avl_compatible:
+            settings["trailing_legs"] = False
         ac = _with_mass(aircraft, mass)
         cond = condition_from_options(mach, speed, alpha, beta, 0.0, 0.0, 0.0, altitude,
                                       density, temperature, {})
@@ -744,7 +755,14 @@ def modes(aircraft: AircraftOption = "ice101", mass: MassOption = None,
             err_console.print(f"trimmed: alpha {to_deg(result.alpha):+.4f} deg, " + ", ".join(
                 f"{k} {to_deg(v):+.4f} deg" for k, v in result.deflections.items()))
         der = _derivatives_at(ac, cond, fidelity, method, settings, dynamic)
-        found = analyse(der, ac.mass, cond, gamma=deg(gamma), category=category)
+        if avl_compatible:
+            found = avl_compatible_analysis(ac, der, cond, gamma=deg(gamma), category=category)
+            avl = None
+        else:
+            found = analyse(der, ac.mass, cond, gamma=deg(gamma), category=category)
+            avl = (avl_compatible_analysis(ac, _derivatives_at(
+                ac, cond, fidelity, method, {**settings, "trailing_legs": False}), cond,
+                gamma=deg(gamma), category=category) if fidelity == "vlm" else None)
         static = found.static
         if csv_out is not None:    # one row a mode, the columns of Mode.row()
             rows = [m.row() for m in found.modes]
@@ -758,7 +776,11 @@ def modes(aircraft: AircraftOption = "ice101", mass: MassOption = None,
                          "static_margin": static.static_margin,
                          "handling_qualities": [v.__dict__ for v in found.handling],
                          "A_longitudinal": found.linear.longitudinal.A.tolist(),
-                         "A_lateral": found.linear.lateral.A.tolist()}, default=str)
+                         "A_lateral": found.linear.lateral.A.tolist(),
+                         "avl_compatible": avl_compatible,
+                         **({"differences_from_avl": list(AVL_CHOICES),
+                             "avl_compatible_modes": [m.row() for m in avl.modes]}
+                            if avl is not None else {})}, default=str)
             return
         print(found.modes.table())
         print("\nmode shapes (nondimensional states: magnitude / phase deg, of the largest):")
@@ -772,6 +794,16 @@ def modes(aircraft: AircraftOption = "ice101", mass: MassOption = None,
         print(f"MIL-F-8785C, Class IV, category {category}:")
         for v in found.handling:
             print(v)
+        if avl_compatible:
+            print("\nAVL's modelling (--avl-compatible): " + "; ".join(AVL_CHOICES) + ".")
+        elif avl is not None:
+            print("\nWhere this differs from AVL (--avl-compatible gives AVL's): "
+                  + "; ".join(AVL_CHOICES) + ". AVL's modelling would give:")
+            for mode in avl.modes:
+                if not mode.neutral:
+                    print(f"  {mode.name:<30} {_eigen(mode.eigenvalue)}"
+                          + (f"  and {mode.partner.real:+.4f}" if mode.partner is not None
+                             else ""))
     _run(body)
 
 

@@ -219,6 +219,7 @@ def derivatives(aircraft: Aircraft, condition: FlightCondition, fidelity: str | 
         notes={"n_chord": getattr(prepared, "n_chord", None),   # None: not a panel mesh
                "n_span": getattr(prepared, "n_span", None),
                "panels": solver.n_panels, "elements": fid.elements, "steps": steps_used,
+               "trailing_legs": getattr(prepared, "trailing_legs", None),
                "mach": condition.M, **dynamic_notes,
                **({"pair_offsets": pair_offsets} if pair_offsets else {}),
                **({"failed": failed} if failed else {})})

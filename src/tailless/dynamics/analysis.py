@@ -34,16 +34,19 @@ class FlightAnalysis:
 
 def analyse(derivatives: StabilityDerivatives, mass: MassProperties,
             condition: FlightCondition, gamma: float = 0.0, category: str = "A",
-            cg_x: float | None = None, thrust: str = "constant") -> FlightAnalysis:
+            cg_x: float | None = None, thrust: str = "constant", speed_terms: bool = True,
+            apparent_mass=None, g: float = G0) -> FlightAnalysis:
     """Linearize about ``condition`` (speed, density) at flight-path angle ``gamma`` [rad] with
-    the ``thrust`` model (:func:`~tailless.dynamics.linear.linearize`), name the modes, check
-    the static criteria with the static margin about ``cg_x`` [m] (default the c.g. of
-    ``mass``), and grade the modes for ``category``, n/alpha = q S CL_alpha / (m g)."""
-    lin = linearize(derivatives, mass, condition, gamma=gamma, thrust=thrust)
+    the ``thrust`` model, the ``speed_terms``, ``apparent_mass`` and gravity ``g`` as
+    :func:`~tailless.dynamics.linear.linearize` takes them, name the modes, check the static
+    criteria with the static margin about ``cg_x`` [m] (default the c.g. of ``mass``), and
+    grade the modes for ``category``, n/alpha = q S CL_alpha / (m g)."""
+    lin = linearize(derivatives, mass, condition, gamma=gamma, thrust=thrust,
+                    speed_terms=speed_terms, apparent_mass=apparent_mass, g=g)
     found = lin.modes()
     static = static_stability(derivatives, cg_x=mass.cg[0] if cg_x is None else cg_x)
     n_alpha = condition.dynamic_pressure * derivatives.reference.area * \
-        derivatives["CL_alpha"] / (mass.mass * G0)
+        derivatives["CL_alpha"] / (mass.mass * g)
     return FlightAnalysis(condition, mass, derivatives, lin, found, static,
                           handling_qualities(found, category, n_alpha=n_alpha), category,
                           n_alpha)

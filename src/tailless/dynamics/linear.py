@@ -116,11 +116,14 @@ def stability_axis_inertia(mass: MassProperties, alpha: float) -> tuple[float, f
 
 def linearize(derivatives: StabilityDerivatives, mass: MassProperties,
               condition: FlightCondition, gamma: float = 0.0, form: str = "standard",
-              g: float = G0, thrust: str = "constant") -> LinearModel:
+              g: float = G0, thrust: str = "constant", speed_terms: bool = True,
+              apparent_mass=None) -> LinearModel:
     """The linear model (module docstring) from stability-axis derivatives, mass properties
     (body axes; rotated by the derivatives' alpha0), the reference condition (speed, density),
     the flight-path angle ``gamma`` [rad] and the ``thrust`` model ("constant" or
-    "in_derivatives")."""
+    "in_derivatives"). AVL's eigenmode model (:func:`avl_compatible_model`) drops the
+    ``speed_terms`` (the u derivatives: compressibility's) and adds an ``apparent_mass``
+    (:class:`~.apparent_mass.ApparentMass`) as its SYSMAT does."""
     if form not in ("standard", "paper"):
         raise InputError("form", form, "'standard' or 'paper'")
     if thrust not in THRUST_MODELS:
@@ -138,7 +141,8 @@ def linearize(derivatives: StabilityDerivatives, mass: MassProperties,
     notes = _lift_balance(d, cw * math.cos(gamma), m, qs / s_ref)
     ix, iy, iz, ixz = stability_axis_inertia(mass, d.alpha0)
     k = 0.5 * rho * v * s_ref              # force per (m/s) for a derivative per unit alpha
-    dv = d.value
+    def dv(coefficient, variable):
+        return 0.0 if variable == "u" and not speed_terms else d.value(coefficient, variable)
     # longitudinal: dimensional derivatives (Etkin Table 4.4)
     # constant thrust (module docstring): C_Tu = -2 C_T0, C_T0 = CD + C_W sin(gamma)
     ct_u = -2.0 * (d.base.get("CD", 0.0) + cx0) if thrust == "constant" else 0.0
@@ -185,11 +189,42 @@ def linearize(derivatives: StabilityDerivatives, mass: MassProperties,
                       [q_dyn * b * dv("Cl", n) for n in controls],
                       [q_dyn * b * dv("Cn", n) for n in controls],
                       [0.0] * len(controls), [0.0] * len(controls)]).reshape(5, len(controls))
+    if apparent_mass is not None:
+        _add_apparent_mass(apparent_mass, d.alpha0, m, v, g, th, e_lon, k_lon, e_lat, k_lat)
     a_lon, b_lon = np.linalg.solve(e_lon, k_lon), np.linalg.solve(e_lon, g_lon)
     a_lat, b_lat = np.linalg.solve(e_lat, k_lat), np.linalg.solve(e_lat, g_lat)
     lon_states = ("u", "w", "q", "theta") if form == "standard" else ("u", "w", "q", "alpha")
     info = {"C_W": cw, "inertia_stability_axes": (ix, iy, iz, ixz), "form": form,
-            "thrust": thrust, "missing": d.missing, "warnings": notes}
+            "thrust": thrust, "missing": d.missing, "warnings": notes,
+            "speed_terms": speed_terms, "apparent_mass": apparent_mass is not None}
     return LinearModel(StateSpaceBlock(a_lon, b_lon, lon_states, controls),
                        StateSpaceBlock(a_lat, b_lat, ("v", "p", "r", "phi", "psi"), controls),
                        v, gamma, d, mass, rho, info)
+
+
+def _add_apparent_mass(added, alpha0: float, m: float, v: float, g: float, th: float,
+                       e_lon, k_lon, e_lat, k_lat) -> None:
+    """Add an apparent mass and inertia (body axes) to the equations E x' = K x as AVL's
+    SYSMAT has them (:mod:`.apparent_mass`): the mass matrix M = m + A and the inertia I + J
+    on the accelerations, the momentum M V0 in the rates' W x P terms, and gravity acting as
+    an acceleration of M (AVL's m^-1 F - g), in the stability axes of ``alpha0``."""
+    c, s = math.cos(alpha0), math.sin(alpha0)
+    turn = np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])   # body -> stability
+    a = turn @ np.asarray(added.mass) @ turn.T
+    j = turn @ np.asarray(added.inertia) @ turn.T
+    big = m * np.eye(3) + a
+    e_lon[0, 0], e_lon[0, 1] = e_lon[0, 0] + a[0, 0], e_lon[0, 1] + a[0, 2]
+    e_lon[1, 0], e_lon[1, 1] = e_lon[1, 0] + a[2, 0], e_lon[1, 1] + a[2, 2]
+    e_lon[2, 2] += j[1, 1]
+    k_lon[0, 2] -= v * a[2, 0]                 # -(q x M V0)_x
+    k_lon[1, 2] += v * a[0, 0]                 # -(q x M V0)_z: V (m + a_xx) q
+    k_lon[0, 3] = -g * (big[0, 0] * math.cos(th) + big[0, 2] * math.sin(th))
+    k_lon[1, 3] = -g * (big[2, 0] * math.cos(th) + big[2, 2] * math.sin(th))
+    e_lat[0, 0] += a[1, 1]
+    e_lat[1, 1] += j[0, 0]
+    e_lat[1, 2] += j[0, 2]
+    e_lat[2, 1] += j[2, 0]
+    e_lat[2, 2] += j[2, 2]
+    k_lat[0, 1] += v * a[2, 0]                 # -(W x M V0)_y: -r V (m + a_xx) + p V a_zx
+    k_lat[0, 2] -= v * a[0, 0]
+    k_lat[0, 3] = g * big[1, 1] * math.cos(th)

@@ -1,0 +1,84 @@
+"""Issue 20 point 1: tailless's AVL-compatible analysis against AVL 3.40 itself (optvl) on the
+same ``.avl`` and ``.mass``: AVL's apparent mass (its amass.f, recomputed from our lattice),
+AVL's eigenvalues, and what differs without the switch."""
+
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import tailless as tl
+from tailless.dynamics.apparent_mass import TO_BODY, avl_apparent_mass
+from tailless.dynamics.avl_compatible import avl_compatible_analysis
+
+from .wings import avl_level_trim_modes
+
+sys.path.insert(0, str(Path(__file__).parents[2] / "benchmarks"))
+import interactive as triangle   # noqa: E402  (the benchmark's reference-triangle files)
+
+pytest.importorskip("optvl")
+
+
+def _roots(modes) -> np.ndarray:
+    """Every eigenvalue of the modes (both of a pair, both roots of a split mode), but the
+    heading's zero."""
+    out = []
+    for m in modes:
+        if m.neutral:
+            continue
+        out += [m.eigenvalue, m.eigenvalue.conjugate()] if m.oscillatory else \
+            [m.eigenvalue] + ([m.partner] if m.partner is not None else [])
+    return np.array(out)
+
+
+def _matched(ours: np.ndarray, theirs: np.ndarray) -> float:
+    """The largest |ours - theirs| / |theirs| over the roots, each of AVL's with our nearest."""
+    return max(abs(ours[np.argmin(abs(ours - t))] - t) / abs(t) for t in theirs)
+
+
+@pytest.fixture(scope="module")
+def triangle_at_trim(tmp_path_factory):
+    path = triangle.triangle_files(tmp_path_factory.mktemp("triangle"))
+    avl = avl_level_trim_modes(path, triangle.SPEED, triangle.RHO, triangle.G, "elevon",
+                               mach=triangle.condition().M)
+    ac = tl.load_aircraft(path)
+    trim = tl.trim(ac, triangle.condition(), pitch={"elevon": 1.0}, g=triangle.G)
+    der = tl.derivatives(ac.about_cg(), trim.condition, "vlm", trailing_legs=False)
+    return ac, trim, der, avl
+
+
+def test_the_apparent_mass_is_avls(triangle_at_trim):
+    # AVL's AMASS and AINER (per unit density, its axes) of the same lattice: the heave mass
+    # 366.76 m^3 and the roll and pitch inertias 1,345 and 24,019 m^5 (about the apex, AVL's
+    # origin), within 0.2 %
+    ac, _, _, avl = triangle_at_trim
+    ours = avl_apparent_mass(ac, 1.0)
+    theirs_mass = np.asarray(avl.get_avl_fort_arr("MASS_R", "AMASS"))
+    theirs_inertia = np.asarray(avl.get_avl_fort_arr("MASS_R", "AINER"))
+    mass, inertia = TO_BODY @ ours.mass @ TO_BODY, TO_BODY @ ours.inertia @ TO_BODY
+    assert mass == pytest.approx(theirs_mass, rel=2e-3, abs=1e-6 * theirs_mass.max())
+    assert inertia == pytest.approx(theirs_inertia, rel=2e-3, abs=1e-6 * theirs_inertia.max())
+
+
+def test_avl_compatible_modes_are_avls(triangle_at_trim):
+    # every root within 2 % of AVL's (measured 0.48 %: the phugoid's real part; the others
+    # 0.01-0.3 %); tailless's own modelling differs from AVL's by 16 % (the short period's
+    # stable root -1.50 against -1.29: AVL's apparent pitch inertia about the apex)
+    ac, trim, der, avl = triangle_at_trim
+    theirs = np.asarray(avl.get_eigenvalues())
+    theirs = theirs[abs(theirs) > 1e-6]
+    compatible = avl_compatible_analysis(ac.about_cg(), der, trim.condition, g=triangle.G)
+    assert _matched(_roots(compatible.modes), theirs) < 0.02
+    own = tl.analyse(tl.derivatives(ac.about_cg(), trim.condition, "vlm"), ac.mass,
+                     trim.condition)
+    assert _matched(_roots(own.modes), theirs) > 0.1
+    assert math.isclose(math.degrees(trim.alpha), avl.get_variable("alpha"), abs_tol=0.01)
+
+
+def test_an_avl_compatible_analysis_needs_avls_leg_forces(triangle_at_trim):
+    ac, trim, _, _ = triangle_at_trim
+    with pytest.raises(tl.InputError, match="trailing_legs=False"):
+        avl_compatible_analysis(ac.about_cg(), tl.derivatives(ac.about_cg(), trim.condition),
+                                trim.condition)
