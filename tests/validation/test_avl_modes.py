@@ -82,3 +82,32 @@ def test_an_avl_compatible_analysis_needs_avls_leg_forces(triangle_at_trim):
     with pytest.raises(tl.InputError, match="trailing_legs=False"):
         avl_compatible_analysis(ac.about_cg(), tl.derivatives(ac.about_cg(), trim.condition),
                                 trim.condition)
+
+
+def test_a_users_flying_wing_with_winglets_against_avl(tmp_path):
+    # the swept wing of tests/test_simulation.py (winglets a surface of their own, one AVL
+    # component, 2 kg, 18 m/s): AVL-compatible roots within 3 % of AVL's where |lambda| >
+    # 0.01 1/s (measured: roll 0.10 %, short period 0.45 %, phugoid 0.02 %, Dutch roll 2.1 %)
+    # and within 0.002 1/s below (the spiral: +0.0036 against +0.0045); the apparent mass
+    # matters on so light a wing: without it (tailless's own modelling) the roots are 82 % off
+    from tests.test_simulation import WING_AVL, WING_MASS
+    (tmp_path / "wing.avl").write_text(WING_AVL)
+    (tmp_path / "wing.mass").write_text(WING_MASS)
+    fc = tl.FlightCondition(speed=18.0, alpha=math.radians(4.0), density=1.225,
+                            temperature=288.15)
+    avl = avl_level_trim_modes(tmp_path / "wing.avl", fc.V, fc.rho, 9.81, "elevon", mach=fc.M)
+    theirs = np.asarray(avl.get_eigenvalues())
+    theirs = theirs[abs(theirs) > 1e-6]
+    ac = tl.load_aircraft(tmp_path / "wing.avl").about_cg()
+    trim = tl.trim(ac, fc, g=9.81)
+    der = tl.derivatives(ac, trim.condition, "vlm", trailing_legs=False)
+    ours = _roots(avl_compatible_analysis(ac, der, trim.condition, g=9.81).modes)
+    for root in theirs:
+        near = ours[np.argmin(abs(ours - root))]
+        if abs(root) > 0.01:
+            assert abs(near - root) < 0.03 * abs(root), root
+        else:
+            assert abs(near - root) < 0.002, root
+    own = _roots(tl.analyse(tl.derivatives(ac, trim.condition, "vlm"), ac.mass,
+                            trim.condition, g=9.81).modes)
+    assert _matched(own, theirs) > 0.5

@@ -172,12 +172,19 @@ def avl_level_trim_modes(path, speed: float, rho: float, g: float, control: str,
     avl.set_avl_fort_arr("PLOT_L", "LTRFORCE", trailing_legs)
     if mach is not None:
         avl.set_parameter("Mach", mach)
-    for key, value in (("velocity", speed), ("dens", rho), ("G", g)):
+    # the speed last: AVL's C1 setup keeps the CL and sets the speed again whenever the
+    # density or g change (a mass file without them gives 1 and 1: 18 m/s became 51 m/s)
+    for key, value in (("dens", rho), ("G", g), ("velocity", speed)):
         avl.set_trim_condition(key, value)
+    # and alpha for the lift that speed needs
+    mass = tl.load_aircraft(path).mass.mass
+    area = tl.load_aircraft(path).reference.area
+    avl.set_constraint("alpha", "CL", mass * g / (0.5 * rho * speed**2 * area))
     avl.set_constraint(control, "Cm", 0.0)
     avl.execute_run()
     avl.set_parameter("elevation", avl.get_variable("alpha"))
     avl.execute_run()
+    assert abs(avl.get_parameter("velocity") / speed - 1.0) < 1e-3, "AVL trimmed another speed"
     avl.execute_eigen_mode_calc()
     return avl
 
