@@ -386,3 +386,18 @@ def test_a_directional_divergence_is_the_dutch_roll_split():
     assert found.by_name("spiral").eigenvalue.real == pytest.approx(0.1334, abs=1e-3)
     verdict = next(v for v in tl.handling_qualities(found, "A") if v.item == "Dutch roll")
     assert verdict.level_text == "worse than Level 3"
+
+
+def test_a_static_criterion_within_its_tolerance_is_neutral():
+    # issue 20 point 3: Cm_alpha of 1e-5 (a static margin of 2e-6 MAC) is neither met nor
+    # failed; the strict sign stays in `satisfied`
+    ref = tl.Reference(area=1.0, chord=1.0, span=4.0)
+    d = dict(CL=0.3, CL_alpha=5.0, Cm_alpha=1e-5, Cn_beta=0.05, Cl_beta=-0.04, Cm=0.0)
+    found = tl.static_stability(tl.StabilityDerivatives.from_dict(d, reference=ref))
+    cm = next(c for c in found.criteria if c.name == "Cm_alpha")
+    assert cm.verdict.startswith("neutral") and not cm.satisfied
+    assert next(c for c in found.criteria if c.name == "Cn_beta").verdict == "met"
+    d["Cm_alpha"] = 0.01
+    cm = next(c for c in tl.static_stability(tl.StabilityDerivatives.from_dict(
+        d, reference=ref)).criteria if c.name == "Cm_alpha")
+    assert cm.verdict == "NOT met"

@@ -14,18 +14,31 @@ from dataclasses import dataclass
 from ..derivatives.table import StabilityDerivatives
 
 
+NEUTRAL = {"Cm at zero lift": 1e-4, "Cn_beta": 1e-4, "Cl_beta": 1e-4}   # per rad (Cm0: -)
+NEUTRAL_MARGIN = 1e-3   # Cm_alpha within this static margin [MAC] times CL_alpha: neutral
+
+
 @dataclass(frozen=True)
 class Criterion:
-    """One criterion: its value, the requirement and the verdict."""
+    """One criterion: its value, the requirement, whether it is met (strictly) and the
+    ``tolerance`` within which the value counts as zero (a neutral verdict, not a flip on
+    round-off)."""
 
     name: str
     value: float
     requirement: str
     satisfied: bool
+    tolerance: float = 0.0
+
+    @property
+    def verdict(self) -> str:
+        """"met", "NOT met", or "neutral" where |value| is within the tolerance."""
+        if abs(self.value) <= self.tolerance:
+            return f"neutral (|value| <= {self.tolerance:.1g})"
+        return "met" if self.satisfied else "NOT met"
 
     def __str__(self) -> str:
-        return (f"{self.name:<28}{self.value:>+14.6f}   {self.requirement:<6} "
-                f"{'met' if self.satisfied else 'NOT met'}")
+        return f"{self.name:<28}{self.value:>+14.6f}   {self.requirement:<6} {self.verdict}"
 
 
 @dataclass(frozen=True)
@@ -55,10 +68,12 @@ def static_stability(derivatives: StabilityDerivatives, cm_zero_lift: float | No
     cl_alpha = st["CL_alpha"]
     if cm_zero_lift is None:
         cm_zero_lift = derivatives.base["Cm"] - st["Cm_alpha"] * derivatives.base["CL"] / cl_alpha
-    crit = (Criterion("Cm at zero lift", cm_zero_lift, "> 0", cm_zero_lift > 0),
-            Criterion("Cm_alpha", st["Cm_alpha"], "< 0", st["Cm_alpha"] < 0),
-            Criterion("Cn_beta", st["Cn_beta"], "> 0", st["Cn_beta"] > 0),
-            Criterion("Cl_beta", st["Cl_beta"], "< 0", st["Cl_beta"] < 0))
+    crit = (Criterion("Cm at zero lift", cm_zero_lift, "> 0", cm_zero_lift > 0,
+                      NEUTRAL["Cm at zero lift"]),
+            Criterion("Cm_alpha", st["Cm_alpha"], "< 0", st["Cm_alpha"] < 0,
+                      NEUTRAL_MARGIN * abs(cl_alpha)),
+            Criterion("Cn_beta", st["Cn_beta"], "> 0", st["Cn_beta"] > 0, NEUTRAL["Cn_beta"]),
+            Criterion("Cl_beta", st["Cl_beta"], "< 0", st["Cl_beta"] < 0, NEUTRAL["Cl_beta"]))
     ref = derivatives.reference
     x_np = ref.point[0] - ref.chord * body["Cm_alpha"] / body["CN_alpha"]
     margin = None if cg_x is None else (x_np - cg_x) / ref.chord

@@ -296,7 +296,7 @@ def write_study_report(study: StudyResult, out: str | Path) -> Path:
                for k, v in PAPER["table6"].items() if paper])
     rep.table("static", "Static criteria (Sec. II.C) and neutral point",
               ["condition", "criterion", "value", "requirement", "verdict"],
-              [[n, c.name, c.value, c.requirement, "met" if c.satisfied else "NOT met"]
+              [[n, c.name, c.value, c.requirement, c.verdict]
                for n, d in dyn.items() for c in d.static.criteria] +
               [[n, "neutral point x [m]", d.static.neutral_point_x, "", ""] for n, d in
                dyn.items()] +
