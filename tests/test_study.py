@@ -372,6 +372,12 @@ def test_report_fidelity_cross_check(report, tmp_path):
     assert ours["Cl_beta"] == pytest.approx(check.derivatives["Cl_beta"], rel=0.1)
     rows = (page.parent / "fidelity_cross_check.csv").read_text().splitlines()
     assert rows[0] == "derivative,vlm,panel,panel - vlm,% of the larger" and len(rows) == 12
+    # a derivative near zero (below 0.01) is compared by its absolute difference only: no
+    # "131 %" of nothing
+    import csv
+    for row in csv.DictReader(rows):
+        small = max(abs(float(row["vlm"])), abs(float(row["panel"]))) < 0.01
+        assert (row["% of the larger"] == "-") == small, row
     # where the other method refuses the aircraft, the report says why and goes on
     from tailless.study.run import CrossCheckResult
     study = dataclasses.replace(result, cross_check=CrossCheckResult("panel",

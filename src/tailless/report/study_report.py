@@ -702,6 +702,9 @@ CROSS_CHECK_DERIVATIVES = ("CL_alpha", "Cm_alpha", "CL_q", "Cm_q", "CY_beta", "C
                            "Cn_beta", "Cl_p", "Cn_p", "Cl_r", "Cn_r")
 
 
+NEAR_ZERO = 0.01   # a derivative smaller than this is compared by its absolute difference only
+
+
 def _cross_check_table(rep: Report, study: StudyResult) -> None:
     """The study's flow derivatives at the paper's trim beside the other fidelity's."""
     fid, check = study.fidelity, study.cross_check
@@ -715,10 +718,11 @@ def _cross_check_table(rep: Report, study: StudyResult) -> None:
     for n in CROSS_CHECK_DERIVATIVES:
         larger = max(abs(ours[n]), abs(theirs[n]))
         rows.append([n, ours[n], theirs[n], theirs[n] - ours[n],
-                     100 * (theirs[n] - ours[n]) / larger if larger else 0.0])
+                     100 * (theirs[n] - ours[n]) / larger if larger >= NEAR_ZERO else "-"])
     rep.table("fidelity_cross_check", f"Fidelity cross-check at the paper's trim (alpha "
               f"{alpha} deg): the study's {fid} method beside the {other} method "
-              f"({check.panels} {_elements(other)})",
+              f"({check.panels} {_elements(other)}); the difference in % of the larger "
+              f"where that is at least {NEAR_ZERO} (per rad or unit rate), else only absolute",
               ["derivative", fid, other, f"{other} - {fid}", "% of the larger"], rows)
     if get_fidelity(fid).capabilities.external or get_fidelity(other).capabilities.external:
         return
