@@ -270,7 +270,12 @@ def test_report_files(report):
         assert (out / name).stat().st_size > 100, name
     text = (out / "report.md").read_text()
     assert "Park et al." in text and "| 0.1228 |" in text and "Dutch roll" in text
-    # issue 20 point 3: contents, the version and the command echoed, four digits, zero as 0
+    # issue 20 point 3: where attached flow stops being credible (the ICE 101's 65-deg
+    # leading edge: the Polhamus vortex lift is 10 % of the attached normal force by 4 deg,
+    # as K_v sin^2(a) cos(a) / (K_p sin(a) cos^2(a)) ~ pi / 2 tan(a) says), drawn beside
+    assert len(result.vortex_lift) == 2 * len(result.sweep)
+    assert "is credible up to about alpha 4 deg on this planform" in text
+    # contents, the version and the command echoed, four digits, zero as 0
     assert text.splitlines()[2].startswith("Contents: [Forces and moments]") or \
         "[The aircraft](#the-aircraft)" in text.splitlines()[2]
     assert f"tailless {tl.__version__}, written " in text and "; command: " in text

@@ -220,10 +220,33 @@ def write_study_report(study: StudyResult, out: str | Path) -> Path:
         ax.set_xlabel("alpha [deg]")
         ax.set_ylabel(key)
         ax.grid(alpha=0.3)
-    axes[0].legend(fontsize=8)
+    credible = _attached_limit(study.vortex_lift)
+    if study.vortex_lift:
+        for vortex, style, label in ((False, ":", "vortex lattice, attached"),
+                                     (True, "--", "vortex lattice + Polhamus vortex lift")):
+            axes[0].plot(SWEEP_DEG, [study.vortex_lift[vortex, a].coefficients.CN
+                                     for a in SWEEP_DEG], style, label=label)
+    if credible is not None:
+        for ax in axes:
+            ax.axvspan(credible, SWEEP_DEG[-1], color="gray", alpha=0.12)
+    for ax, key in zip(axes, ("CN", "CA", "Cm")):
+        ax.set_title(f"{key} against alpha", fontsize=9)
+    axes[0].legend(fontsize=7)
     rep.figure(fig, "fig_alpha_sweep", f"CN, CA, Cm against alpha (paper Fig. 22 quantities), "
                f"{mesh_words}, M 0.3, beta 0" + ("; stars: the paper's Table 2" if paper
-                                                  else ""))
+                                                  else "") + (
+                   f"; shaded: beyond alpha {credible:g} deg, where the leading-edge vortex "
+                   "adds more than " f"{100 * VORTEX_LIFT_SHARE:g} % to the attached normal "
+                   "force" if credible is not None else ""))
+    if study.vortex_lift:
+        rep.text("Attached potential flow (the study's solves) is credible " + (
+            f"up to about alpha {credible:g} deg on this planform: beyond it the Polhamus "
+            "analogy's leading-edge vortex lift adds more than "
+            f"{100 * VORTEX_LIFT_SHARE:g} % to the lattice's attached normal force, and the "
+            "real flow separates from the leading edge (TN D-3767's deltas)."
+            if credible is not None else
+            f"over the whole sweep: the Polhamus analogy's vortex lift stays within "
+            f"{100 * VORTEX_LIFT_SHARE:g} % of the lattice's attached normal force."))
     if t2.loading is not None:
         _loading_figure(rep, t2.loading, mesh_words)
 
@@ -700,6 +723,22 @@ def _elements(fidelity: str) -> str:
 
 CROSS_CHECK_DERIVATIVES = ("CL_alpha", "Cm_alpha", "CL_q", "Cm_q", "CY_beta", "Cl_beta",
                            "Cn_beta", "Cl_p", "Cn_p", "Cl_r", "Cn_r")
+
+
+VORTEX_LIFT_SHARE = 0.10   # vortex lift beyond this share of the attached CN: not attached
+
+
+def _attached_limit(vortex_lift: dict) -> float | None:
+    """The first alpha [deg] of the sweep where the lattice's CN with vortex lift exceeds its
+    attached CN by more than VORTEX_LIFT_SHARE (of a positive attached CN); None where it
+    never does (or there is no such sweep)."""
+    for a in SWEEP_DEG:
+        if (False, a) in vortex_lift:
+            attached = vortex_lift[False, a].coefficients.CN
+            extra = vortex_lift[True, a].coefficients.CN - attached
+            if attached > 0 and extra > VORTEX_LIFT_SHARE * attached:
+                return a
+    return None
 
 
 NEAR_ZERO = 0.01   # a derivative smaller than this is compared by its absolute difference only

@@ -174,6 +174,22 @@ def level_cases(aircraft, levels: dict[str, dict]) -> list[Case]:
     return cases
 
 
+@dataclass(frozen=True)
+class VortexLiftPoint(CaseId):
+    """The lattice's solve at ``alpha_deg`` of the sweep with the Polhamus leading-edge
+    suction analogy (``vortex_lift``) or attached, where attached flow stops being credible."""
+
+    vortex_lift: bool
+    alpha_deg: float
+    LABEL = "vlm vortex lift {vortex_lift} alpha {alpha_deg:g}"
+
+
+def vortex_lift_cases(options: dict) -> list[Case]:
+    """The lattice's sweep (SWEEP_DEG) attached and with vortex lift, with its ``options``."""
+    return [Case.make(VortexLiftPoint(v, a), "solve", condition(a), "vlm",
+                      {**options, "vortex_lift": v}) for v in (False, True) for a in SWEEP_DEG]
+
+
 def derivative_conditions(trim: TrimRecord) -> dict[str, FlightCondition]:
     """The conditions of the study's derivative sets: the paper's three, and 'our trim' at a
     feasible ``trim`` (its alpha and deflections)."""

@@ -26,7 +26,7 @@ from .paper import (DERIVATIVE_SWEEP_DEG, DYNAMIC_SWEEP_K, EFFECTORS, SWEEP_DEG,
                     DerivativeSweepPoint, DynamicSet, DynamicSweepPoint, EffectorPoint,
                     LevelPoint, SweepPoint, Table2Point, TrimCase, cross_check_case,
                     derivative_conditions, dynamic_cases, level_cases, study_cases, trim_case,
-                    trimmed_cases)
+                    trimmed_cases, vortex_lift_cases)
 from .records import SolveRecord, TrimRecord
 from .store import ResultsStore
 
@@ -118,7 +118,8 @@ class StudyResult:
     ``dynamic`` derivatives with the analyses they give; the stability ``augmentation`` at our
     trim; the stored ``records`` of those cases (the trim's and the cross-check's apart) by
     case; its wall time ``elapsed_s``, the number of ``cases`` and how many came from the
-    store (``reused``)."""
+    store (``reused``); the lattice's sweep attached and with vortex lift, ``vortex_lift``
+    {(vortex lift, alpha [deg]): solve} (empty where the lattice cannot run)."""
 
     aircraft: Aircraft
     fidelity: str
@@ -139,6 +140,7 @@ class StudyResult:
     elapsed_s: float
     cases: int
     reused: int
+    vortex_lift: dict = field(default_factory=dict)
 
 
 def balanced_mass(aircraft: Aircraft, der: StabilityDerivatives, cond) -> MassProperties:
@@ -218,6 +220,18 @@ def _levels(data: dict, aircraft: Aircraft, fidelity: str, quick: bool, store, s
     return LevelsResult(solves, errors)
 
 
+def _vortex_lift(data: dict, quick: bool, store, scheduler, show_progress) -> dict:
+    """The lattice's alpha sweep attached and with the Polhamus analogy's vortex lift, at its
+    study resolution (empty where it cannot run on the aircraft)."""
+    cases = vortex_lift_cases(_resolution("vlm", quick))
+    try:
+        records = run_cases(data, cases, store, 1, scheduler, show_progress)
+    except TaillessError:
+        return {}
+    return {(c.id.vortex_lift, c.id.alpha_deg): SolveRecord.from_dict(records[c.id])
+            for c in cases}
+
+
 def _dynamic_records(data: dict, fidelity: str, options: dict, quick: bool, trim: TrimRecord,
                      store, workers, scheduler, show_progress) -> tuple[str | None, dict, str]:
     """(fidelity, records by case, error): the dynamic derivative cases
@@ -273,6 +287,7 @@ def run_study(aircraft: Aircraft, out: str | Path, fidelity: str = "panel", work
                 TrimRecord(False, "the aircraft has no symmetric pitch control", float("nan")))
         cross_check = _cross_check(data, fidelity, quick, store, scheduler, show_progress)
         levels = _levels(data, aircraft, fidelity, quick, store, scheduler, show_progress)
+        vortex_lift = _vortex_lift(data, quick, store, scheduler, show_progress)
         unsteady, dynamic_records, dynamic_error = _dynamic_records(
             data, fidelity, options, quick, trim, store, workers, scheduler, show_progress)
         reused = store.hits
@@ -307,6 +322,6 @@ def run_study(aircraft: Aircraft, out: str | Path, fidelity: str = "panel", work
         cross_check, levels, analyses, dynamic, augmentation, category,
         {**records, **dynamic_records},
         time.perf_counter() - t0, len(cases) + (pitch is not None)
-        + (cross_check.derivatives is not None) + len(levels.solves) + len(dynamic_records),
-        reused)
+        + (cross_check.derivatives is not None) + len(levels.solves) + len(dynamic_records)
+        + len(vortex_lift), reused, vortex_lift)
 
