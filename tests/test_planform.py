@@ -45,3 +45,20 @@ def test_the_planform_marks_the_cg_the_neutral_point_and_the_controls():
     assert any(label.startswith("MAC 0.3111") for label in labels)
     assert fig.axes[0].get_xlabel() == "y [m] (right)" and math.isfinite(
         fig.axes[0].get_ylim()[0])
+
+
+def test_chordwise_cp_cuts_show_the_suction_side_on_top():
+    # issue 20 point 3: upper and lower Cp at three span stations of the ICE 101 at 3.76 deg
+    # (a coarse panel mesh): one strip each, the upper surface's suction peak below the lower
+    # surface's Cp (the lift), both ends of each cut at the same trailing-edge Cp within 0.05
+    import numpy as np
+
+    from tailless.report.study_report import CUTS, _cp_cuts
+    res = tl.solve(tl.ice101(), tl.FlightCondition(mach=0.3, alpha=math.radians(3.76)),
+                   "panel", panels=800)
+    fig = _cp_cuts(res.mesh, np.asarray(res.surface["cp"]))
+    assert len(fig.axes) == len(CUTS)
+    for ax in fig.axes:
+        upper, lower = (line.get_ydata() for line in ax.get_lines())
+        assert upper.min() < lower.min() and len(upper) == len(lower)
+        assert abs(upper[-1] - lower[-1]) < 0.05

@@ -365,6 +365,10 @@ def write_study_report(study: StudyResult, out: str | Path) -> Path:
         rep.blocks.append(("figure", ("fig_cp", f"The aircraft coloured by Cp at alpha "
                                                 f"{TABLE2_ALPHA} deg, {mesh_words} (also "
                                                 "surface_cp.vtp for ParaView)")))
+        rep.figure(_cp_cuts(t2.mesh, np.asarray(t2.cp)), "fig_cp_cuts",
+                   f"Chordwise Cp of the upper and lower surfaces at {len(CUTS)} span stations, "
+                   f"alpha {TABLE2_ALPHA} deg, {mesh_words} (the strip of panels nearest "
+                   "each station)")
     summary = {"aircraft": ac.name, "fidelity": fid, "options": study.options,
                "elapsed_s": study.elapsed_s, "trim": trim.to_dict(),
                "cases": {case.label: {k: v for k, v in record.items() if k != "mesh"}
@@ -386,6 +390,45 @@ def write_study_report(study: StudyResult, out: str | Path) -> Path:
 
 
 SHAPE_LABELLED = 0.1   # the smallest magnitude a phasor figure draws (of the largest, 1)
+
+
+CUTS = (0.25, 0.5, 0.75)   # span stations of the chordwise Cp cuts, fractions of the semispan
+
+
+def _cp_cuts(mesh, cp: np.ndarray):
+    """Cp against x/c on the upper (normal up) and lower surfaces of the right wing at CUTS of
+    its semispan: the panels of the strip nearest each station."""
+    centres, normals = mesh.centroids, mesh.normals
+    right = centres[:, 1] > 0
+    semispan = float(centres[right, 1].max())
+    fig, axes = plt.subplots(1, len(CUTS), figsize=(13, 4), squeeze=False)
+    width = _strip_width(centres[right, 1])
+    for ax, fraction in zip(axes[0], CUTS):
+        target = fraction * semispan
+        y = centres[right, 1][np.argmin(np.abs(centres[right, 1] - target))]   # its strip
+        strip = right & (np.abs(centres[:, 1] - y) <= 0.25 * width)
+        x = centres[strip, 0]
+        chord = x.max() - x.min() if x.max() > x.min() else 1.0
+        for side, style, label in ((normals[strip, 2] >= 0, "o-", "upper"),
+                                   (normals[strip, 2] < 0, "s--", "lower")):
+            order = np.argsort(x[side])
+            ax.plot(((x[side] - x.min()) / chord)[order], cp[strip][side][order], style, ms=3,
+                    label=label)
+        ax.invert_yaxis()
+        ax.set_xlabel("x/c (local)")
+        ax.set_ylabel("Cp")
+        ax.set_title(f"y = {y:.3g} m ({100 * fraction:g} % semispan)", fontsize=9)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    return fig
+
+
+def _strip_width(y: np.ndarray) -> float:
+    """The typical spanwise spacing of panel centroids at ``y`` (the median gap between the
+    distinct stations)."""
+    stations = np.unique(np.round(y, 9))
+    return float(np.median(np.diff(stations))) if len(stations) > 1 else 0.0
 
 
 def _aircraft_section(rep: Report, study: StudyResult) -> None:
