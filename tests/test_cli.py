@@ -239,7 +239,7 @@ def test_json_outputs_are_strict_json():
     import json as strict
     result = CliRunner().invoke(app, ["modes", "--alpha", "1.63", "--json"])
     assert result.exit_code == 0, result.output
-    text = result.output[result.output.index("{"):]
+    text = result.stdout[result.stdout.index("{"):]     # (the warnings go to stderr)
     assert "Infinity" not in text and "NaN" not in text
     data = strict.loads(text, parse_constant=lambda name: pytest.fail(name))
     assert any(m["period [s]"] is None for m in data["modes"])     # a real root's period
