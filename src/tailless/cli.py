@@ -110,7 +110,7 @@ BetaOption = Annotated[float, typer.Option(help="Sideslip [deg].")]
 DensityOption = Annotated[Optional[float], typer.Option(help="Density [kg/m^3].")]
 TemperatureOption = Annotated[Optional[float], typer.Option(help="Temperature [K].")]
 AltitudeOption = Annotated[Optional[float], typer.Option(help="ISA altitude [m] (default 0).")]
-MethodOption = Annotated[Optional[str], typer.Option(
+MethodOption = Annotated[Optional[Literal["linear", "fd"]], typer.Option(
     help="linear (exact sensitivities) or fd (central differences); default: linear where "
          "the fidelity has exact sensitivities, else fd.")]
 JsonOption = Annotated[bool, typer.Option("--json", help="Print JSON only.")]
