@@ -351,3 +351,17 @@ def test_modes_say_what_differs_from_avl_and_give_avls_modelling():
     assert [m["eigenvalue"] for m in avl["modes"]] != [m["eigenvalue"] for m in plain["modes"]]
     bad = runner.invoke(app, ["modes", "--avl-compatible", "--fidelity", "panel"])
     assert bad.exit_code != 0 and "--fidelity vlm" in bad.output
+
+
+def test_the_database_command_writes_its_tables_and_resumes(tmp_path):
+    out = tmp_path / "db"
+    args = ["database", "--alpha", "0:4:2", "--beta", "0:0:1", "--out", str(out)]
+    first = runner.invoke(app, args)
+    assert first.exit_code == 0, first.output
+    assert "(0 from the store)" in first.output
+    second = runner.invoke(app, args)
+    assert second.exit_code == 0 and "from the store)" in second.output
+    cases = int(second.output.split(" cases (")[0].rsplit(" ", 1)[1])
+    assert f"({cases} from the store)" in second.output
+    db = tl.AeroDatabase.load(out / "database.json")
+    assert len(db.controls) == 8 and (out / "control_amt_right.csv").exists()

@@ -397,3 +397,30 @@ def test_a_mass_file_of_another_name_is_given_with_mass(tmp_path):
     assert json.loads(heavy.stdout)["alpha_deg"] > 3.741 + 0.5
     missing = CliRunner().invoke(app, base + ["--mass", str(tmp_path / "none.mass")])
     assert missing.exit_code != 0 and "none.mass" in missing.output
+
+
+def test_a_stored_database_is_the_same_and_resumes(wing_at_trim, tmp_path):
+    # issue 21 point 1: every solve of the plan a case of the results store; the same tables
+    # as the in-memory build (within 1e-10), a second build all from the store, the CSV
+    # tables the JSON's numbers
+    import csv
+
+    from tailless.study.aero_database import stored_database
+    ac, trim, _, db = wing_at_trim
+    grids = dict(alpha=db.alpha[:3], beta=db.beta[:2],
+                 controls={"elevon": db.controls["elevon"][0][:3]})
+    memory = tl.database(ac, trim.condition, "vlm", **grids)
+    stored = stored_database(ac, trim.condition, tmp_path, "vlm", show_progress=False, **grids)
+    assert stored.notes["reused"] == 0 and stored.notes["cases"] == 3 + 6 + 9
+    a, b, d = grids["alpha"][1], grids["beta"][1], grids["controls"]["elevon"][0]
+    got, want = (x.coefficients(a, b, 0.01, 0.02, 0.03, x.mach + 0.01, {"elevon": d})
+                 for x in (stored, memory))
+    assert got == pytest.approx(want, rel=1e-10, abs=1e-14)
+    again = stored_database(ac, trim.condition, tmp_path, "vlm", show_progress=False, **grids)
+    assert again.notes["reused"] == again.notes["cases"] == 18
+    files = stored.to_csv(tmp_path / "csv")
+    assert [f.name for f in files] == ["static.csv", "rates.csv", "control_elevon.csv"]
+    with files[0].open() as f:
+        rows = list(csv.DictReader(f))
+    assert float(rows[1]["Cm"]) == pytest.approx(stored.static["Cm"][0, 1], rel=1e-12)
+    assert float(rows[1]["beta_deg"]) == pytest.approx(math.degrees(grids["beta"][1]))

@@ -711,6 +711,53 @@ def loci(aircraft: AircraftOption = "ice101", mass: MassOption = None,
     _run(body)
 
 
+@app.command()
+@solver_options
+def database(aircraft: AircraftOption = "ice101", mass: MassOption = None,
+             fidelity: FidelityOption = "vlm", mach: MachOption = None,
+             speed: SpeedOption = None, altitude: AltitudeOption = None,
+             density: DensityOption = None, temperature: TemperatureOption = None,
+             deflect: DeflectOption = [],
+             trim_first: Annotated[bool, typer.Option(
+                 "--trim", help="Tabulate about the trim (its deflections the base; needs the "
+                                "mass).")] = False, pitch: PitchOption = [],
+             alphas: Annotated[str, typer.Option(
+                 "--alpha", help="The alpha grid, START:STOP:STEP in degrees.")] = "-4:16:2",
+             betas: Annotated[str, typer.Option(
+                 "--beta", help="The beta grid, START:STOP:STEP in degrees.")] = "-6:6:3",
+             out: Annotated[Path, typer.Option(help="The folder: the results store (the "
+                                                    "cases, resumable), database.json and "
+                                                    "the CSV tables.")] = Path("database"),
+             workers: Annotated[int, typer.Option(help="Local processes.")] = 1,
+             scheduler: Annotated[Optional[str], typer.Option(
+                 help="A Dask scheduler's address to run the cases on.")] = None,
+             **settings):
+    """The aerodynamic database of the aircraft at the fidelity: coefficients over the alpha
+    and beta grids, every control's increments, rate and Mach slopes, each solve a stored case
+    (an interrupted build resumes), written as database.json and CSV tables."""
+    def body():
+        from .study.aero_database import stored_database
+        ac = _with_mass(aircraft, mass) if trim_first else load(aircraft, mass)
+        cond = condition_from_options(mach, speed, 0.0, 0.0, 0.0, 0.0, 0.0, altitude,
+                                      density, temperature, parse_deflections(deflect))
+        if trim_first:
+            trimmed = _trimmed(ac, cond, fidelity, pitch, 0.0, settings)
+            if not trimmed.feasible:
+                raise InputError("trim", "infeasible", f"a trimmed flight ({trimmed.reason})")
+            cond = trimmed.condition
+        db = stored_database(ac, cond, out, fidelity, np.radians(_grid(alphas, "--alpha")),
+                             np.radians(_grid(betas, "--beta")),
+                             pitch=_pitch(ac, pitch) if pitch else None, workers=workers,
+                             scheduler=scheduler, **_given(settings))
+        db.save(out / "database.json")
+        files = db.to_csv(out)
+        print(f"{ac.name}: {len(db.alpha)} x {len(db.beta)} alpha-beta points, "
+              f"{len(db.controls)} controls, {db.notes['cases']} cases "
+              f"({db.notes['reused']} from the store) -> {out / 'database.json'}, "
+              f"{len(files)} CSV tables")
+    _run(body)
+
+
 def _eigen(value: complex) -> str:
     return f"{value.real:+.4f} {'+-' if value.imag else '  '} {abs(value.imag):.4f}i"
 

@@ -34,6 +34,7 @@ from ..aero.solve import solve
 from ..conditions import FlightCondition
 from ..errors import InputError, TaillessError
 from ..geometry.aircraft import Aircraft, Reference, symmetric_pitch_controls
+from ..tables import write_csv
 from .compute import derivatives
 from .table import COEFFICIENTS
 
@@ -141,6 +142,28 @@ class AeroDatabase:
     def load(cls, path: str | Path) -> "AeroDatabase":
         return cls.from_dict(json.loads(Path(path).read_text()))
 
+    def to_csv(self, folder: str | Path) -> list[Path]:
+        """Write the tables as CSV under ``folder`` (created), angles in degrees: static.csv
+        (a row an (alpha, beta), a column a coefficient), rates.csv (a row an alpha, columns
+        <coefficient>_<p|q|r|mach>) and control_<name>.csv (a row an (alpha, deflection), the
+        increments). Returns the files."""
+        folder = Path(folder)
+        deg = np.degrees
+        out = [write_csv(folder / "static.csv", ("alpha_deg", "beta_deg") + COEFFICIENTS,
+                         [(deg(a), deg(b), *(self.static[k][i, j] for k in COEFFICIENTS))
+                          for i, a in enumerate(self.alpha) for j, b in enumerate(self.beta)]),
+               write_csv(folder / "rates.csv", ("alpha_deg",) + tuple(
+                   f"{k}_{n}" for n in RATES for k in COEFFICIENTS),
+                   [(deg(a), *(self.rates[n][k][i] for n in RATES for k in COEFFICIENTS))
+                    for i, a in enumerate(self.alpha)])]
+        for name, (grid, table) in self.controls.items():
+            out.append(write_csv(folder / f"control_{name}.csv",
+                                 ("alpha_deg", f"{name}_deg") + COEFFICIENTS,
+                                 [(deg(a), deg(d), *(table[k][i, j] for k in COEFFICIENTS))
+                                  for i, a in enumerate(self.alpha)
+                                  for j, d in enumerate(grid)]))
+        return out
+
 
 def _check(name: str, value: float, grid: np.ndarray) -> float:
     """``value`` where the table ``grid`` covers it (a grid of one point covers only it)."""
@@ -184,20 +207,63 @@ def _deflection_grid(aircraft: Aircraft, name: str, base: float, values) -> np.n
     return grid
 
 
-def database(aircraft: Aircraft, condition: FlightCondition, fidelity: str = "vlm",
-             alpha=None, beta=None, controls: dict | None = None,
-             pitch: dict | None = None, options: SolverOptions | None = None,
-             progress: Callable[[int, int, str], None] | None = None,
-             **settings) -> AeroDatabase:
-    """The aerodynamic database of ``aircraft`` at ``condition``'s Mach number, air and
-    deflections (the base), at ``fidelity``: ``alpha`` and ``beta`` grids [rad] (default
-    DEFAULT_ALPHA_DEG, DEFAULT_BETA_DEG), ``controls`` {name: deflections [rad] or None for
-    the default offsets} (default: every control); ``pitch`` {name: gain}: the tabulated
-    controls that trim it (default: the aircraft's symmetric pitch controls,
-    :func:`~tailless.geometry.aircraft.symmetric_pitch_controls`). One derivative set (no
-    controls) per alpha gives the rate and Mach columns, one solve per (alpha, beta) the
-    static table and one per (alpha, deflection) each control's increments. ``progress(done, total, step)``
-    before each step; ``options`` and ``settings`` as :func:`tailless.solve` takes them."""
+@dataclass(frozen=True)
+class DatabasePlan:
+    """What a database is made of (:func:`plan_database`): the ``alphas`` and ``betas``
+    [rad], the deflection ``grids`` {control: (nd,) [rad]} about the ``base`` deflections, the
+    ``pitch`` controls, the condition ``flat`` (beta and rates zero), the ``aircraft`` and
+    the ``fidelity`` name."""
+
+    aircraft: Aircraft
+    flat: FlightCondition
+    fidelity: str
+    alphas: np.ndarray
+    betas: np.ndarray
+    grids: dict
+    base: dict
+    pitch: dict
+
+    def derivative_conditions(self) -> list[FlightCondition]:
+        """One a alpha: the derivative sets (no controls) of the rate and Mach columns."""
+        return [self.flat.replace(alpha=float(a)) for a in self.alphas]
+
+    def static_conditions(self) -> list[FlightCondition]:
+        """One a (alpha, beta), alpha-major: the static table's solves."""
+        return [self.flat.replace(alpha=float(a), beta=float(b)) for a in self.alphas
+                for b in self.betas]
+
+    def control_conditions(self, name: str) -> list[FlightCondition]:
+        """One a (alpha, deflection of ``name``), alpha-major: its increments' solves."""
+        return [self.flat.replace(alpha=float(a), deflections={**self.base, name: float(d)})
+                for a in self.alphas for d in self.grids[name]]
+
+    def assemble(self, bodies: list[dict], static: list, controls: dict,
+                 notes: dict | None = None) -> AeroDatabase:
+        """The database from the body-axis derivative tables ``bodies`` (one a
+        :meth:`derivative_conditions`), the coefficients ``static`` (one a
+        :meth:`static_conditions`) and ``controls`` {name: coefficients, one a
+        :meth:`control_conditions`}."""
+        na = len(self.alphas)
+        rates = {n: {k: np.array([body[f"{k}_{n}"] for body in bodies]) for k in COEFFICIENTS}
+                 for n in RATES}
+        table = {k: np.array([getattr(c, k) for c in static]).reshape(na, len(self.betas))
+                 for k in COEFFICIENTS}
+        tables = {}
+        for name, grid in self.grids.items():
+            values = {k: np.array([getattr(c, k) for c in controls[name]]).reshape(
+                na, len(grid)) for k in COEFFICIENTS}
+            own = int(np.flatnonzero(grid == self.base.get(name, 0.0))[0])
+            tables[name] = (grid, {k: v - v[:, own:own + 1] for k, v in values.items()})
+        ac = self.aircraft
+        return AeroDatabase(ac.reference, self.flat.M, self.alphas, self.betas, table, rates,
+                            tables, dict(self.base), self.fidelity, dict(self.pitch),
+                            {n: ac.control_limits(n) for n in self.grids}, notes or {})
+
+
+def plan_database(aircraft: Aircraft, condition: FlightCondition, fidelity: str = "vlm",
+                  alpha=None, beta=None, controls: dict | None = None,
+                  pitch: dict | None = None) -> DatabasePlan:
+    """The plan of :func:`database` (its arguments), checked."""
     fid = get_fidelity(fidelity)
     alphas = _grid("alpha", alpha, DEFAULT_ALPHA_DEG)
     betas = _grid("beta", beta, DEFAULT_BETA_DEG)
@@ -212,8 +278,29 @@ def database(aircraft: Aircraft, condition: FlightCondition, fidelity: str = "vl
     untabulated = [n for n in pitch if n not in grids]
     if untabulated:
         raise InputError("pitch", untabulated[0], "a tabulated control: " + ", ".join(grids))
-    flat = condition.replace(beta=0.0, p=0.0, q=0.0, r=0.0)
-    total = len(alphas) + 1 + len(grids)
+    return DatabasePlan(aircraft, condition.replace(beta=0.0, p=0.0, q=0.0, r=0.0), fid.name,
+                        alphas, betas, grids, base, dict(pitch))
+
+
+def database(aircraft: Aircraft, condition: FlightCondition, fidelity: str = "vlm",
+             alpha=None, beta=None, controls: dict | None = None,
+             pitch: dict | None = None, options: SolverOptions | None = None,
+             progress: Callable[[int, int, str], None] | None = None,
+             **settings) -> AeroDatabase:
+    """The aerodynamic database of ``aircraft`` at ``condition``'s Mach number, air and
+    deflections (the base), at ``fidelity``: ``alpha`` and ``beta`` grids [rad] (default
+    DEFAULT_ALPHA_DEG, DEFAULT_BETA_DEG), ``controls`` {name: deflections [rad] or None for
+    the default offsets} (default: every control); ``pitch`` {name: gain}: the tabulated
+    controls that trim it (default: the aircraft's symmetric pitch controls,
+    :func:`~tailless.geometry.aircraft.symmetric_pitch_controls`). One derivative set (no
+    controls) per alpha gives the rate and Mach columns, one solve per (alpha, beta) the
+    static table and one per (alpha, deflection) each control's increments (in memory; the
+    study layer's :func:`~tailless.study.aero_database.stored_database` keeps them in a
+    results store, resumable). ``progress(done, total, step)`` before each step; ``options``
+    and ``settings`` as :func:`tailless.solve` takes them."""
+    plan = plan_database(aircraft, condition, fidelity, alpha, beta, controls, pitch)
+    fid = get_fidelity(fidelity)
+    total = len(plan.alphas) + 1 + len(plan.grids)
     step = [0]
 
     def tick(label: str) -> None:
@@ -221,34 +308,20 @@ def database(aircraft: Aircraft, condition: FlightCondition, fidelity: str = "vl
             progress(step[0], total, label)
         step[0] += 1
 
-    rates = {n: {k: np.zeros(len(alphas)) for k in COEFFICIENTS} for n in RATES}
-    for i, a in enumerate(alphas):
-        tick(f"derivatives at alpha {math.degrees(a):.4g} deg")
-        body = derivatives(aircraft, flat.replace(alpha=float(a)), fid, options=options,
-                           controls=(), **settings).body
-        for n in RATES:
-            for k in COEFFICIENTS:
-                rates[n][k][i] = body[f"{k}_{n}"]
+    bodies = []
+    for cond in plan.derivative_conditions():
+        tick(f"derivatives at alpha {math.degrees(cond.alpha):.4g} deg")
+        bodies.append(derivatives(aircraft, cond, fid, options=options, controls=(),
+                                  **settings).body)
     tick("static table")
-    points = [flat.replace(alpha=float(a), beta=float(b)) for a in alphas for b in betas]
-    solved = solve(aircraft, points, fid, options, **settings)
-    static = {k: np.array([getattr(r.coefficients, k) for r in solved]).reshape(
-        len(alphas), len(betas)) for k in COEFFICIENTS}
-    tables = {}
-    for name, grid in grids.items():
+    static = [r.coefficients for r in solve(aircraft, plan.static_conditions(), fid,
+                                            options, **settings)]
+    increments = {}
+    for name in plan.grids:
         tick(f"control {name}")
-        cases = [flat.replace(alpha=float(a), deflections={**base, name: float(d)})
-                 for a in alphas for d in grid]
-        res = solve(aircraft, cases, fid, options, **settings)
-        values = {k: np.array([getattr(r.coefficients, k) for r in res]).reshape(
-            len(alphas), len(grid)) for k in COEFFICIENTS}
-        own = int(np.flatnonzero(grid == base.get(name, 0.0))[0])
-        tables[name] = (grid, {k: v - v[:, own:own + 1] for k, v in values.items()})
+        increments[name] = [r.coefficients for r in solve(
+            aircraft, plan.control_conditions(name), fid, options, **settings)]
     if progress:
         progress(total, total, "done")
-    notes = {"settings": {k: v for k, v in settings.items()
-                          if isinstance(v, (int, float, str, bool))}}
-    return AeroDatabase(aircraft.reference, condition.M, alphas, betas, static, rates, tables,
-                        base, fid.name, dict(pitch),
-                        {n: aircraft.control_limits(n) for n in grids}, notes)
-
+    return plan.assemble(bodies, static, increments, {"settings": {
+        k: v for k, v in settings.items() if isinstance(v, (int, float, str, bool))}})
