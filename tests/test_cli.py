@@ -365,3 +365,19 @@ def test_the_database_command_writes_its_tables_and_resumes(tmp_path):
     assert f"({cases} from the store)" in second.output
     db = tl.AeroDatabase.load(out / "database.json")
     assert len(db.controls) == 8 and (out / "control_amt_right.csv").exists()
+
+
+def test_the_modes_json_has_numbers_and_named_matrices():
+    # issue 20 point 5: complex numbers as real and imaginary numbers beside the text, every
+    # matrix with its states and inputs, the levels in the one wording
+    data = json.loads(runner.invoke(app, ["modes", "--trim", "--json"]).stdout)
+    mode = data["modes"][0]
+    assert isinstance(mode["eigenvalue_real"], float) and isinstance(mode["eigenvalue_imag"],
+                                                                     float)
+    assert mode["eigenvalue"].startswith(f"{mode['eigenvalue_real']:+.5f}")
+    assert data["states_longitudinal"] == ["u", "w", "q", "theta"]
+    assert data["states_lateral"] == ["v", "p", "r", "phi", "psi"]
+    assert len(data["B_longitudinal"]) == 4 and len(data["B_longitudinal"][0]) == \
+        len(data["inputs"]) == 8
+    assert all(v["level_text"].startswith(("Level", "worse", "-"))
+               for v in data["handling_qualities"])

@@ -758,6 +758,11 @@ def database(aircraft: AircraftOption = "ice101", mass: MassOption = None,
     _run(body)
 
 
+def _complex(name: str, value: complex) -> dict:
+    """A complex number as JSON numbers: {name_real, name_imag}."""
+    return {f"{name}_real": float(value.real), f"{name}_imag": float(value.imag)}
+
+
 def _eigen(value: complex) -> str:
     return f"{value.real:+.4f} {'+-' if value.imag else '  '} {abs(value.imag):.4f}i"
 
@@ -816,14 +821,20 @@ def modes(aircraft: AircraftOption = "ice101", mass: MassOption = None,
             header = list(dict.fromkeys(k for r in rows for k in r))
             write_csv(csv_out, header, [[r.get(k, "") for k in header] for r in rows])
         if as_json:
-            _print_json({"modes": [{**m.row(), "shape": mode_shape(m, found.linear)}
+            lon, lat = found.linear.longitudinal, found.linear.lateral
+            _print_json({"modes": [{**m.row(), **_complex("eigenvalue", m.eigenvalue),
+                                    "shape": mode_shape(m, found.linear)}
                                    for m in found.modes],
-                         "static": [c.__dict__ for c in static.criteria],
+                         "static": [{**c.__dict__, "verdict": c.verdict}
+                                    for c in static.criteria],
                          "neutral_point_x": static.neutral_point_x,
                          "static_margin": static.static_margin,
-                         "handling_qualities": [v.__dict__ for v in found.handling],
-                         "A_longitudinal": found.linear.longitudinal.A.tolist(),
-                         "A_lateral": found.linear.lateral.A.tolist(),
+                         "handling_qualities": [{**v.__dict__, "level_text": v.level_text}
+                                                for v in found.handling],
+                         "A_longitudinal": lon.A.tolist(), "B_longitudinal": lon.B.tolist(),
+                         "states_longitudinal": list(lon.states), "inputs": list(lon.inputs),
+                         "A_lateral": lat.A.tolist(), "B_lateral": lat.B.tolist(),
+                         "states_lateral": list(lat.states),
                          "avl_compatible": avl_compatible,
                          **({"differences_from_avl": list(AVL_CHOICES),
                              "avl_compatible_modes": [m.row() for m in avl.modes]}
