@@ -266,7 +266,8 @@ def test_report_files(report):
     out = page.parent
     for name in ("index.html", "report.md", "results.json", "table2.csv", "modes.csv",
                  "handling.csv", "fig_alpha_sweep.png", "fig_eigenvalues.png", "fig_loading.png",
-                 "aircraft.csv", "surfaces.csv", "controls.csv", "fig_planform.png"):
+                 "aircraft.csv", "surfaces.csv", "controls.csv", "fig_planform.png",
+                 "fig_lattice.png"):
         assert (out / name).stat().st_size > 100, name
     text = (out / "report.md").read_text()
     assert "Park et al." in text and "| 0.1228 |" in text and "Dutch roll" in text

@@ -79,3 +79,26 @@ def render_mesh(mesh: SurfaceMesh, path: str | Path, values=None, label: str = "
     fig.savefig(path, dpi=120)
     plt.close(fig)
     return path
+
+
+def lattice_figure(corners: np.ndarray, values: np.ndarray, label: str, title: str):
+    """A figure of a vortex lattice from above (geometry axes: x aft, y right): its panels
+    ``corners`` (N, 4, 3) [m] coloured by ``values`` (N,) (``label`` names them; the scale
+    spans their 5th to 95th percentile)."""
+    values = np.asarray(values, dtype=float)
+    lo, hi = np.percentile(values, [5, 95])
+    norm = plt.Normalize(lo, hi if hi > lo else lo + 1.0)
+    fig, ax = plt.subplots(figsize=(8, 7))
+    ax.add_collection(PolyCollection([c[:, [1, 0]] for c in corners],
+                                     facecolors=plt.get_cmap("viridis")(norm(values)),
+                                     edgecolors="k", linewidths=0.15))
+    ax.autoscale_view()
+    ax.set_aspect("equal")
+    ax.invert_yaxis()
+    ax.set_xlabel("y [m] (right)")
+    ax.set_ylabel("x [m] (aft)")
+    ax.set_title(title, fontsize=9)
+    fig.colorbar(plt.cm.ScalarMappable(norm=norm, cmap="viridis"), ax=ax, shrink=0.7,
+                 label=f"{label} (scale 5-95 %)")
+    fig.tight_layout()
+    return fig

@@ -33,7 +33,7 @@ from ..study.paper import (CROSS_CHECK, DERIVATIVE_SWEEP_DEG, DYNAMIC_K,  # noqa
 from ..study.run import StudyResult  # noqa: E402
 from ..tables import write_csv  # noqa: E402
 from .planform import main_surface, mean_chord, planform_figure  # noqa: E402
-from .render import render_mesh  # noqa: E402
+from .render import lattice_figure, render_mesh  # noqa: E402
 from ..version import __version__  # noqa: E402
 
 
@@ -365,13 +365,20 @@ def write_study_report(study: StudyResult, out: str | Path) -> Path:
         rep.blocks.append(("figure", ("fig_cp", f"The aircraft coloured by Cp at alpha "
                                                 f"{TABLE2_ALPHA} deg, {mesh_words} (also "
                                                 "surface_cp.vtp for ParaView)")))
+    if t2.lattice is not None:
+        rep.figure(lattice_figure(t2.lattice, t2.delta_cp, "delta Cp",
+                                  f"The lattice, {mesh_words}, alpha {TABLE2_ALPHA} deg"),
+                   "fig_lattice", f"The vortex lattice from above, each panel coloured by its "
+                   f"loading delta Cp at alpha {TABLE2_ALPHA} deg, {mesh_words}")
+    if t2.mesh is not None:
         rep.figure(_cp_cuts(t2.mesh, np.asarray(t2.cp)), "fig_cp_cuts",
                    f"Chordwise Cp of the upper and lower surfaces at {len(CUTS)} span stations, "
                    f"alpha {TABLE2_ALPHA} deg, {mesh_words} (the strip of panels nearest "
                    "each station)")
     summary = {"aircraft": ac.name, "fidelity": fid, "options": study.options,
                "elapsed_s": study.elapsed_s, "trim": trim.to_dict(),
-               "cases": {case.label: {k: v for k, v in record.items() if k != "mesh"}
+               "cases": {case.label: {k: v for k, v in record.items()
+                                      if k not in ("mesh", "lattice")}
                          for case, record in study.records.items()},
                "dynamics": {n: {"alpha_deg": math.degrees(d.condition.alpha),
                                 "beta_deg": math.degrees(d.condition.beta),

@@ -23,7 +23,8 @@ class SolveRecord:
     without a wake), the solver's settings, diagnostics and timings [s]; where the case kept
     its surface, the spanwise ``loading`` (y [m], cl, c cl / c_ref per wake strip; None
     without a wake) and, for a fidelity with surface pressures, the ``mesh`` and its
-    per-panel ``cp``."""
+    per-panel ``cp``, or for the vortex lattice its panels' corners ``lattice`` (N, 4, 3) [m]
+    and their ``delta_cp``."""
 
     coefficients: Coefficients
     CL_trefftz: float | None
@@ -33,19 +34,23 @@ class SolveRecord:
     loading: dict | None = None
     cp: np.ndarray | None = None
     mesh: SurfaceMesh | None = None
+    lattice: np.ndarray | None = None
+    delta_cp: np.ndarray | None = None
 
     @classmethod
     def of(cls, result: AeroResult, keep_surface: bool = False) -> "SolveRecord":
-        loading = cp = mesh = None
+        loading = cp = mesh = lattice = delta_cp = None
         wake = result.loading     # None where the fidelity has no wake (the CFD fidelities)
         if keep_surface:
             if wake is not None:
                 loading = {k: getattr(wake, k) for k in ("y", "cl", "c_cl_cref")}
             if "cp" in result.surface:
                 cp, mesh = result.surface["cp"], result.mesh
+            elif "delta_cp" in result.surface:
+                lattice, delta_cp = result.mesh.corners, result.surface["delta_cp"]
         return cls(result.coefficients, None if wake is None else wake.CL,
                    _plain(result.settings), result.diagnostics, dict(result.timings), loading,
-                   cp, mesh)
+                   cp, mesh, lattice, delta_cp)
 
     def to_dict(self, with_mesh: bool = True) -> dict:
         """Plain data; ``with_mesh`` False leaves the mesh out (it is in surface_cp.vtp)."""
@@ -56,6 +61,10 @@ class SolveRecord:
             out["loading"] = {k: np.asarray(v).tolist() for k, v in self.loading.items()}
         if self.cp is not None:
             out["cp"] = np.asarray(self.cp).tolist()
+        if self.delta_cp is not None:
+            out["delta_cp"] = np.asarray(self.delta_cp).tolist()
+            if with_mesh:
+                out["lattice"] = np.asarray(self.lattice).tolist()
         if self.mesh is not None and with_mesh:
             m = self.mesh
             out["mesh"] = {"nodes": m.nodes.tolist(), "panels": m.panels.tolist(),
@@ -72,10 +81,12 @@ class SolveRecord:
                                np.array(mesh["panels"], dtype=np.int64),
                                np.array(mesh["component"], dtype=np.int64),
                                tuple(mesh["component_names"]))
-        cp = data.get("cp")
+        cp, lattice, delta_cp = (data.get(k) for k in ("cp", "lattice", "delta_cp"))
         return cls(Coefficients(**c), data["CL_trefftz"], data["settings"],
                    Diagnostics.from_dict(data["diagnostics"]), data["timings"],
-                   data.get("loading"), None if cp is None else np.array(cp), mesh)
+                   data.get("loading"), None if cp is None else np.array(cp), mesh,
+                   None if lattice is None else np.array(lattice, dtype=float),
+                   None if delta_cp is None else np.array(delta_cp, dtype=float))
 
 
 @dataclass(frozen=True)
