@@ -424,3 +424,28 @@ def test_a_stored_database_is_the_same_and_resumes(wing_at_trim, tmp_path):
         rows = list(csv.DictReader(f))
     assert float(rows[1]["Cm"]) == pytest.approx(stored.static["Cm"][0, 1], rel=1e-12)
     assert float(rows[1]["beta_deg"]) == pytest.approx(math.degrees(grids["beta"][1]))
+
+
+def test_the_database_tabulates_the_dynamic_derivatives_over_frequency(wing_at_trim, tmp_path):
+    # issue 21 point 1: alpha-dot and beta-dot columns at each reduced frequency asked for,
+    # each the derivative set's at that alpha and k (forced oscillation, the lattice's
+    # frequency-domain solve), in memory, stored and as CSV
+    from tailless.study.aero_database import stored_database
+    ac, trim, _, db = wing_at_trim
+    grids = dict(alpha=db.alpha[2:4], beta=db.beta[:1], controls={}, dynamic=(0.05, 0.2))
+    memory = tl.database(ac, trim.condition, "vlm", **grids)
+    one = tl.derivatives(ac, trim.condition.replace(alpha=float(grids["alpha"][1])), "vlm",
+                         controls=(), dynamic=0.2).body
+    assert memory.dynamic[0.2]["alphadot"]["Cm"][1] == pytest.approx(one["Cm_alphadot"],
+                                                                      rel=1e-12)
+    assert memory.dynamic[0.2]["betadot"]["Cn"][1] == pytest.approx(one["Cn_betadot"],
+                                                                     rel=1e-12)
+    assert memory.dynamic[0.05]["alphadot"]["CZ"][0] != memory.dynamic[0.2]["alphadot"]["CZ"][0]
+    stored = stored_database(ac, trim.condition, tmp_path, "vlm", show_progress=False, **grids)
+    assert stored.dynamic[0.2]["alphadot"]["Cm"] == pytest.approx(
+        memory.dynamic[0.2]["alphadot"]["Cm"], rel=1e-10)
+    assert tl.AeroDatabase.from_dict(stored.to_dict()).dynamic[0.05]["betadot"]["Cl"] == \
+        pytest.approx(stored.dynamic[0.05]["betadot"]["Cl"], rel=1e-15)
+    assert "dynamic.csv" in [f.name for f in stored.to_csv(tmp_path / "csv")]
+    with pytest.raises(tl.InputError, match="dynamic"):
+        tl.database(ac, trim.condition, "vlm", dynamic=(20.0,))

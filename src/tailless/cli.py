@@ -725,6 +725,9 @@ def database(aircraft: AircraftOption = "ice101", mass: MassOption = None,
                  "--alpha", help="The alpha grid, START:STOP:STEP in degrees.")] = "-4:16:2",
              betas: Annotated[str, typer.Option(
                  "--beta", help="The beta grid, START:STOP:STEP in degrees.")] = "-6:6:3",
+             dynamic: Annotated[list[float], typer.Option(
+                 help="A reduced frequency k = w c / 2V at which to tabulate the alpha-dot "
+                      "and beta-dot derivatives too; repeat for several.")] = [],
              out: Annotated[Path, typer.Option(help="The folder: the results store (the "
                                                     "cases, resumable), database.json and "
                                                     "the CSV tables.")] = Path("database"),
@@ -747,7 +750,8 @@ def database(aircraft: AircraftOption = "ice101", mass: MassOption = None,
             cond = trimmed.condition
         db = stored_database(ac, cond, out, fidelity, np.radians(_grid(alphas, "--alpha")),
                              np.radians(_grid(betas, "--beta")),
-                             pitch=_pitch(ac, pitch) if pitch else None, workers=workers,
+                             pitch=_pitch(ac, pitch) if pitch else None,
+                             dynamic=tuple(dynamic), workers=workers,
                              scheduler=scheduler, **_given(settings))
         db.save(out / "database.json")
         files = db.to_csv(out)

@@ -35,10 +35,11 @@ from ..conditions import FlightCondition
 from ..errors import InputError, TaillessError
 from ..geometry.aircraft import Aircraft, Reference, symmetric_pitch_controls
 from ..tables import write_csv
-from .compute import derivatives
+from .compute import check_dynamic, derivatives
 from .table import COEFFICIENTS
 
 RATES = ("p", "q", "r", "mach")
+DYNAMIC = ("alphadot", "betadot")
 DEFAULT_ALPHA_DEG = tuple(range(-4, 17, 2))        # [deg]
 DEFAULT_BETA_DEG = (-6.0, -3.0, 0.0, 3.0, 6.0)      # [deg]
 DEFAULT_DEFLECTION_OFFSETS_DEG = (-10.0, -5.0, -1.0, 0.0, 1.0, 5.0, 10.0)  # about the base
@@ -56,8 +57,11 @@ class AeroDatabase:
     unit nondimensional body rate, per unit Mach); ``controls`` {name: (deflections (nd,)
     [rad], {coefficient: (na, nd)} increments)}; the ``base_deflections`` [rad], the
     ``mach`` number, the ``reference`` and the ``fidelity`` that computed them, and the
-    ``pitch_controls`` {name: gain} that trim it (a simulation's own trim) and each
-    tabulated control's position ``limits`` {name: (lower, upper)} [rad]."""
+    ``pitch_controls`` {name: gain} that trim it (a simulation's own trim), each tabulated
+    control's position ``limits`` {name: (lower, upper)} [rad], and where asked the
+    ``dynamic`` derivatives over reduced frequency {k: {"alphadot", "betadot": {coefficient:
+    (na,)}}} (per unit alphadot c / 2V and betadot b / 2V, body axes; a table for reference
+    and export: the simulation flies the quasi-steady model)."""
 
     reference: Reference
     mach: float
@@ -71,6 +75,7 @@ class AeroDatabase:
     pitch_controls: dict = field(default_factory=dict)
     limits: dict = field(default_factory=dict)
     notes: dict = field(default_factory=dict)
+    dynamic: dict = field(default_factory=dict)
 
     def coefficients(self, alpha: float, beta: float = 0.0, p: float = 0.0, q: float = 0.0,
                      r: float = 0.0, mach: float | None = None,
@@ -116,7 +121,9 @@ class AeroDatabase:
                              for n, (g, t) in self.controls.items()},
                 "base_deflections": dict(self.base_deflections), "fidelity": self.fidelity,
                 "pitch_controls": dict(self.pitch_controls),
-                "limits": {n: list(v) for n, v in self.limits.items()}, "notes": self.notes}
+                "limits": {n: list(v) for n, v in self.limits.items()}, "notes": self.notes,
+                "dynamic": {str(k): {n: {c: v.tolist() for c, v in d.items()}
+                                     for n, d in t.items()} for k, t in self.dynamic.items()}}
 
     @classmethod
     def from_dict(cls, data: dict) -> "AeroDatabase":
@@ -130,7 +137,9 @@ class AeroDatabase:
                     for n, c in data["controls"].items()},
                    dict(data["base_deflections"]), data["fidelity"],
                    dict(data["pitch_controls"]),
-                   {n: tuple(v) for n, v in data["limits"].items()}, dict(data["notes"]))
+                   {n: tuple(v) for n, v in data["limits"].items()}, dict(data["notes"]),
+                   {float(k): {n: {c: arr(v) for c, v in d.items()} for n, d in t.items()}
+                    for k, t in data.get("dynamic", {}).items()})
 
     def save(self, path: str | Path) -> Path:
         """Write the database as JSON to ``path``."""
@@ -156,6 +165,11 @@ class AeroDatabase:
                    f"{k}_{n}" for n in RATES for k in COEFFICIENTS),
                    [(deg(a), *(self.rates[n][k][i] for n in RATES for k in COEFFICIENTS))
                     for i, a in enumerate(self.alpha)])]
+        if self.dynamic:
+            out.append(write_csv(folder / "dynamic.csv", ("alpha_deg", "k") + tuple(
+                f"{c}_{n}" for n in DYNAMIC for c in COEFFICIENTS),
+                [(deg(a), k, *(t[n][c][i] for n in DYNAMIC for c in COEFFICIENTS))
+                 for k, t in self.dynamic.items() for i, a in enumerate(self.alpha)]))
         for name, (grid, table) in self.controls.items():
             out.append(write_csv(folder / f"control_{name}.csv",
                                  ("alpha_deg", f"{name}_deg") + COEFFICIENTS,
@@ -211,8 +225,8 @@ def _deflection_grid(aircraft: Aircraft, name: str, base: float, values) -> np.n
 class DatabasePlan:
     """What a database is made of (:func:`plan_database`): the ``alphas`` and ``betas``
     [rad], the deflection ``grids`` {control: (nd,) [rad]} about the ``base`` deflections, the
-    ``pitch`` controls, the condition ``flat`` (beta and rates zero), the ``aircraft`` and
-    the ``fidelity`` name."""
+    ``pitch`` controls, the condition ``flat`` (beta and rates zero), the ``aircraft``, the
+    ``fidelity`` name and the reduced frequencies ``dynamic`` of the dynamic derivatives."""
 
     aircraft: Aircraft
     flat: FlightCondition
@@ -222,6 +236,7 @@ class DatabasePlan:
     grids: dict
     base: dict
     pitch: dict
+    dynamic: tuple = ()
 
     def derivative_conditions(self) -> list[FlightCondition]:
         """One a alpha: the derivative sets (no controls) of the rate and Mach columns."""
@@ -238,11 +253,12 @@ class DatabasePlan:
                 for a in self.alphas for d in self.grids[name]]
 
     def assemble(self, bodies: list[dict], static: list, controls: dict,
-                 notes: dict | None = None) -> AeroDatabase:
+                 notes: dict | None = None, dynamic: dict | None = None) -> AeroDatabase:
         """The database from the body-axis derivative tables ``bodies`` (one a
         :meth:`derivative_conditions`), the coefficients ``static`` (one a
-        :meth:`static_conditions`) and ``controls`` {name: coefficients, one a
-        :meth:`control_conditions`}."""
+        :meth:`static_conditions`), ``controls`` {name: coefficients, one a
+        :meth:`control_conditions`} and ``dynamic`` {k: body tables, one a derivative
+        condition}."""
         na = len(self.alphas)
         rates = {n: {k: np.array([body[f"{k}_{n}"] for body in bodies]) for k in COEFFICIENTS}
                  for n in RATES}
@@ -254,17 +270,24 @@ class DatabasePlan:
                 na, len(grid)) for k in COEFFICIENTS}
             own = int(np.flatnonzero(grid == self.base.get(name, 0.0))[0])
             tables[name] = (grid, {k: v - v[:, own:own + 1] for k, v in values.items()})
+        unsteady = {k: {n: {c: np.array([body[f"{c}_{n}"] for body in sets])
+                            for c in COEFFICIENTS} for n in DYNAMIC}
+                    for k, sets in (dynamic or {}).items()}
         ac = self.aircraft
         return AeroDatabase(ac.reference, self.flat.M, self.alphas, self.betas, table, rates,
                             tables, dict(self.base), self.fidelity, dict(self.pitch),
-                            {n: ac.control_limits(n) for n in self.grids}, notes or {})
+                            {n: ac.control_limits(n) for n in self.grids}, notes or {},
+                            unsteady)
 
 
 def plan_database(aircraft: Aircraft, condition: FlightCondition, fidelity: str = "vlm",
                   alpha=None, beta=None, controls: dict | None = None,
-                  pitch: dict | None = None) -> DatabasePlan:
+                  pitch: dict | None = None, dynamic=()) -> DatabasePlan:
     """The plan of :func:`database` (its arguments), checked."""
     fid = get_fidelity(fidelity)
+    dynamic = tuple(float(k) for k in dynamic)
+    for k in dynamic:
+        check_dynamic(fid, k)
     alphas = _grid("alpha", alpha, DEFAULT_ALPHA_DEG)
     betas = _grid("beta", beta, DEFAULT_BETA_DEG)
     if controls is None:
@@ -279,12 +302,12 @@ def plan_database(aircraft: Aircraft, condition: FlightCondition, fidelity: str 
     if untabulated:
         raise InputError("pitch", untabulated[0], "a tabulated control: " + ", ".join(grids))
     return DatabasePlan(aircraft, condition.replace(beta=0.0, p=0.0, q=0.0, r=0.0), fid.name,
-                        alphas, betas, grids, base, dict(pitch))
+                        alphas, betas, grids, base, dict(pitch), dynamic)
 
 
 def database(aircraft: Aircraft, condition: FlightCondition, fidelity: str = "vlm",
              alpha=None, beta=None, controls: dict | None = None,
-             pitch: dict | None = None, options: SolverOptions | None = None,
+             pitch: dict | None = None, dynamic=(), options: SolverOptions | None = None,
              progress: Callable[[int, int, str], None] | None = None,
              **settings) -> AeroDatabase:
     """The aerodynamic database of ``aircraft`` at ``condition``'s Mach number, air and
@@ -292,15 +315,17 @@ def database(aircraft: Aircraft, condition: FlightCondition, fidelity: str = "vl
     DEFAULT_ALPHA_DEG, DEFAULT_BETA_DEG), ``controls`` {name: deflections [rad] or None for
     the default offsets} (default: every control); ``pitch`` {name: gain}: the tabulated
     controls that trim it (default: the aircraft's symmetric pitch controls,
-    :func:`~tailless.geometry.aircraft.symmetric_pitch_controls`). One derivative set (no
-    controls) per alpha gives the rate and Mach columns, one solve per (alpha, beta) the
+    :func:`~tailless.geometry.aircraft.symmetric_pitch_controls`); ``dynamic``: reduced
+    frequencies k = w c / 2V at which the alpha-dot and beta-dot derivatives are tabulated
+    too (fidelities with unsteady solutions). One derivative set (no controls) per alpha
+    gives the rate and Mach columns (one more per k), one solve per (alpha, beta) the
     static table and one per (alpha, deflection) each control's increments (in memory; the
     study layer's :func:`~tailless.study.aero_database.stored_database` keeps them in a
     results store, resumable). ``progress(done, total, step)`` before each step; ``options``
     and ``settings`` as :func:`tailless.solve` takes them."""
-    plan = plan_database(aircraft, condition, fidelity, alpha, beta, controls, pitch)
+    plan = plan_database(aircraft, condition, fidelity, alpha, beta, controls, pitch, dynamic)
     fid = get_fidelity(fidelity)
-    total = len(plan.alphas) + 1 + len(plan.grids)
+    total = len(plan.alphas) * (1 + len(plan.dynamic)) + 1 + len(plan.grids)
     step = [0]
 
     def tick(label: str) -> None:
@@ -313,6 +338,13 @@ def database(aircraft: Aircraft, condition: FlightCondition, fidelity: str = "vl
         tick(f"derivatives at alpha {math.degrees(cond.alpha):.4g} deg")
         bodies.append(derivatives(aircraft, cond, fid, options=options, controls=(),
                                   **settings).body)
+    unsteady = {}
+    for k in plan.dynamic:
+        unsteady[k] = []
+        for cond in plan.derivative_conditions():
+            tick(f"dynamic derivatives at alpha {math.degrees(cond.alpha):.4g} deg, k {k:g}")
+            unsteady[k].append(derivatives(aircraft, cond, fid, options=options, controls=(),
+                                           dynamic=k, **settings).body)
     tick("static table")
     static = [r.coefficients for r in solve(aircraft, plan.static_conditions(), fid,
                                             options, **settings)]
@@ -324,4 +356,5 @@ def database(aircraft: Aircraft, condition: FlightCondition, fidelity: str = "vl
     if progress:
         progress(total, total, "done")
     return plan.assemble(bodies, static, increments, {"settings": {
-        k: v for k, v in settings.items() if isinstance(v, (int, float, str, bool))}})
+        k: v for k, v in settings.items() if isinstance(v, (int, float, str, bool))}},
+        unsteady)
