@@ -1,0 +1,56 @@
+"""Variable-fidelity fusion (issue 21 point 3's analytic two-level problem): Forrester's
+function and its cheap model (Forrester, Sobester & Keane, "Multi-fidelity optimization via
+surrogate modelling", Proc. R. Soc. A 463, 2007), y_e = (6x - 2)^2 sin(12x - 4), y_c = 0.5 y_e
++ 10 (x - 0.5) - 5 on [0, 1]: a quarter of the expensive points, chosen where the fused model
+is least certain, against the exact expensive function."""
+
+import numpy as np
+import pytest
+
+import tailless as tl
+from tailless.derivatives.fusion import fuse, fuse_adaptively
+
+
+def expensive(x):
+    x = np.asarray(x, dtype=float)
+    return (6 * x - 2) ** 2 * np.sin(12 * x - 4)
+
+
+def cheap(x):
+    return 0.5 * expensive(x) + 10 * (np.asarray(x, dtype=float) - 0.5) - 5
+
+
+def test_a_quarter_of_the_expensive_points_give_the_expensive_function():
+    # 21 cheap candidates, 5 expensive (the ends, the middle, then two where the model was
+    # least certain): held out over 201 points, within 0.1 % of the function's range
+    # (measured 1.5e-4 of 21.8) and inside three standard deviations everywhere
+    candidates = np.linspace(0.0, 1.0, 21)
+    calls = []
+    model, chosen = fuse_adaptively(candidates, lambda x: cheap(x[:, 0]),
+                                    lambda x: calls.append(x[0]) or expensive(x[0]), 5)
+    assert len(chosen) == len(calls) == 5 and chosen[:3] == [0, 10, 20]
+    x = np.linspace(0.0, 1.0, 201)
+    mean, std = model.predict(x)
+    error = np.abs(mean - expensive(x))
+    assert error.max() < 1e-3 * np.ptp(expensive(x))
+    assert np.all(error <= 3 * std + 1e-9)
+
+
+def test_each_choice_is_where_the_model_was_least_certain():
+    candidates = np.linspace(0.0, 1.0, 21)[:, None]
+    start = [0, 10, 20]
+    model = fuse(candidates, cheap(candidates[:, 0]), candidates[start],
+                 expensive(candidates[start, 0]))
+    _, std = model.predict(candidates)
+    std[start] = -np.inf
+    _, chosen = fuse_adaptively(candidates, lambda x: cheap(x[:, 0]),
+                                lambda x: expensive(x[0]), 4)
+    assert chosen[3] == int(np.argmax(std))
+
+
+def test_fusion_refuses_too_few_points():
+    x = np.linspace(0.0, 1.0, 5)
+    with pytest.raises(tl.InputError, match="at least 3 expensive points"):
+        fuse(x, cheap(x), x[:2], expensive(x[:2]))
+    with pytest.raises(tl.InputError, match="budget"):
+        fuse_adaptively(x, cheap, expensive, 2)
