@@ -63,8 +63,8 @@ def test_the_apparent_mass_is_avls(triangle_at_trim):
 
 
 def test_avl_compatible_modes_are_avls(triangle_at_trim):
-    # every root within 2 % of AVL's (measured 0.48 %: the phugoid's real part; the others
-    # 0.01-0.3 %); tailless's own modelling differs from AVL's by 16 % (the short period's
+    # every root within 2 % of AVL's (measured 0.29 %: the short period's unstable root; the
+    # phugoid 0.24 %, the others 0.01-0.04 %); tailless's own modelling differs by 20 % (the
     # stable root -1.50 against -1.29: AVL's apparent pitch inertia about the apex)
     ac, trim, der, avl = triangle_at_trim
     theirs = np.asarray(avl.get_eigenvalues())

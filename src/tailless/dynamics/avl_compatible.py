@@ -17,7 +17,7 @@ Where tailless and AVL 3.40 choose differently (by default tailless keeps its ow
   only where the elevation equals alpha (a comparison sets it so).
 
 Measured on the ICE 101 reference triangle (24 x 24, its mass at 100 m/s, sea level): the
-AVL-compatible modes are within 0.5 % of AVL's own (optvl) and every stability-axis derivative
+AVL-compatible modes are within 0.29 % of AVL's own (optvl) and every stability-axis derivative
 within 0.1 % (``tests/validation/test_avl_modes.py``).
 """
 
