@@ -454,6 +454,15 @@ def _pitch(ac: Aircraft, items: list[str]) -> dict[str, float]:
     return named_values(items, "--pitch", "NAME=GAIN, e.g. elevator=1", default=1.0)
 
 
+def _trimmed_flight(ac, cond, fidelity, pitch_items, gamma, settings):
+    """:func:`_trimmed`'s trim, refused where it is infeasible (for the commands that go on
+    from a trimmed flight)."""
+    result = _trimmed(ac, cond, fidelity, pitch_items, gamma, settings)
+    if not result.feasible:
+        raise InputError("trim", "infeasible", f"a trimmed flight ({result.reason})")
+    return result
+
+
 def _trimmed(ac, cond, fidelity, pitch_items, gamma, settings):
     """The trim (dynamics.trim) of ``ac`` at the speed and atmosphere of ``cond``."""
     pitch = _pitch(ac, pitch_items)
@@ -592,9 +601,7 @@ def sas(aircraft: AircraftOption = "ice101", mass: MassOption = None,
         ac = _with_mass(aircraft, mass)
         cond = condition_from_options(mach, speed, 0.0, 0.0, 0.0, 0.0, 0.0, altitude,
                                       density, temperature, {})
-        trimmed = _trimmed(ac, cond, fidelity, pitch, 0.0, settings)
-        if not trimmed.feasible:
-            raise InputError("trim", "infeasible", f"a trimmed flight ({trimmed.reason})")
+        trimmed = _trimmed_flight(ac, cond, fidelity, pitch, 0.0, settings)
         der = _derivatives_at(ac, trimmed.condition, fidelity, None, settings)
         lin = tl_linearize(der, ac.mass, trimmed.condition)
         done = tl_design_sas(lin, tl_effectors(der, ac, trimmed.deflections), design,
@@ -645,9 +652,7 @@ def jsbsim(aircraft: AircraftOption = "ice101", mass: MassOption = None,
         grid_beta = np.radians(_grid(betas, "--beta"))
         cond = condition_from_options(mach, speed, 0.0, 0.0, 0.0, 0.0, 0.0, altitude,
                                       density, temperature, {})
-        trimmed = _trimmed(ac, cond, fidelity, pitch, 0.0, settings)
-        if not trimmed.feasible:
-            raise InputError("trim", "infeasible", f"a trimmed flight ({trimmed.reason})")
+        trimmed = _trimmed_flight(ac, cond, fidelity, pitch, 0.0, settings)
         if not grid_alpha[0] <= trimmed.alpha <= grid_alpha[-1]:
             raise typer.BadParameter(f"the trim's alpha {to_deg(trimmed.alpha):.3f} deg is "
                                      "outside the grid", param_hint="--alpha")
@@ -744,9 +749,7 @@ def database(aircraft: AircraftOption = "ice101", mass: MassOption = None,
         cond = condition_from_options(mach, speed, 0.0, 0.0, 0.0, 0.0, 0.0, altitude,
                                       density, temperature, parse_deflections(deflect))
         if trim_first:
-            trimmed = _trimmed(ac, cond, fidelity, pitch, 0.0, settings)
-            if not trimmed.feasible:
-                raise InputError("trim", "infeasible", f"a trimmed flight ({trimmed.reason})")
+            trimmed = _trimmed_flight(ac, cond, fidelity, pitch, 0.0, settings)
             cond = trimmed.condition
         db = stored_database(ac, cond, out, fidelity, np.radians(_grid(alphas, "--alpha")),
                              np.radians(_grid(betas, "--beta")),
@@ -804,9 +807,7 @@ def modes(aircraft: AircraftOption = "ice101", mass: MassOption = None,
             if beta:
                 raise typer.BadParameter("the trim is symmetric: give no --beta with --trim",
                                          param_hint="--beta")
-            result = _trimmed(ac, cond, fidelity, pitch, gamma, settings)
-            if not result.feasible:
-                raise InputError("trim", "infeasible", f"a trimmed flight ({result.reason})")
+            result = _trimmed_flight(ac, cond, fidelity, pitch, gamma, settings)
             cond = result.condition
             err_console.print(f"trimmed: alpha {to_deg(result.alpha):+.4f} deg, " + ", ".join(
                 f"{k} {to_deg(v):+.4f} deg" for k, v in result.deflections.items()))

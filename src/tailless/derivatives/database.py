@@ -85,29 +85,21 @@ class AeroDatabase:
         those not given at their base)."""
         a = _check("alpha", alpha, self.alpha)
         b = _check("beta", beta, self.beta)
-        ia, ta = _cell(self.alpha, a)
-        ib, tb = _cell(self.beta, b)
-        out = {}
-        for k in COEFFICIENTS:
-            t = self.static[k]
-            out[k] = ((1 - ta) * ((1 - tb) * t[ia, ib] + tb * t[ia, ib + 1])
-                      + ta * ((1 - tb) * t[ia + 1, ib] + tb * t[ia + 1, ib + 1]))
+        ca, cb = _cell(self.alpha, a), _cell(self.beta, b)
+        out = {k: _bilinear(self.static[k], ca, cb) for k in COEFFICIENTS}
         dm = 0.0 if mach is None else mach - self.mach
         for name, value in (("p", p), ("q", q), ("r", r), ("mach", dm)):
             if value:
                 for k in COEFFICIENTS:
-                    column = self.rates[name][k]
-                    out[k] += value * ((1 - ta) * column[ia] + ta * column[ia + 1])
+                    out[k] += value * _linear(self.rates[name][k], ca)
         for name, angle in (deflections or {}).items():
             if name not in self.controls:
                 raise InputError("deflections", name, "a control of the database: "
                                  + ", ".join(self.controls))
             grid, table = self.controls[name]
-            idx, td = _cell(grid, _check(f"deflection of {name}", angle, grid))
+            cd = _cell(grid, _check(f"deflection of {name}", angle, grid))
             for k in COEFFICIENTS:
-                t = table[k]
-                out[k] += ((1 - ta) * ((1 - td) * t[ia, idx] + td * t[ia, idx + 1])
-                           + ta * ((1 - td) * t[ia + 1, idx] + td * t[ia + 1, idx + 1]))
+                out[k] += _bilinear(table[k], ca, cd)
         return out
 
     def to_dict(self) -> dict:
@@ -190,12 +182,25 @@ def _check(name: str, value: float, grid: np.ndarray) -> float:
     return min(max(value, float(grid[0])), float(grid[-1]))
 
 
-def _cell(grid: np.ndarray, value: float) -> tuple[int, float]:
-    """(i, t): value = (1 - t) grid[i] + t grid[i + 1] (i 0 and t 0 on a one-point grid)."""
+def _cell(grid: np.ndarray, value: float) -> tuple[int, int, float]:
+    """(i, j, t): value = (1 - t) grid[i] + t grid[j], j = i + 1 (i = j, t 0 on a one-point
+    grid)."""
     if len(grid) == 1:
-        return 0, 0.0
+        return 0, 0, 0.0
     i = int(np.clip(np.searchsorted(grid, value, side="right") - 1, 0, len(grid) - 2))
-    return i, (value - grid[i]) / (grid[i + 1] - grid[i])
+    return i, i + 1, (value - grid[i]) / (grid[i + 1] - grid[i])
+
+
+def _linear(column: np.ndarray, cell) -> float:
+    """``column`` (n,) interpolated in the ``cell`` of :func:`_cell`."""
+    i, j, t = cell
+    return (1 - t) * column[i] + t * column[j]
+
+
+def _bilinear(table: np.ndarray, rows, columns) -> float:
+    """``table`` (n, m) interpolated in the cells ``rows`` and ``columns`` of :func:`_cell`."""
+    i, j, t = columns
+    return (1 - t) * _linear(table[:, i], rows) + t * _linear(table[:, j], rows)
 
 
 def _grid(name: str, values, default_deg) -> np.ndarray:

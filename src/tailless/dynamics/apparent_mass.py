@@ -55,9 +55,8 @@ def avl_apparent_mass(aircraft: Aircraft, density: float) -> ApparentMass:
             chord = 0.5 * (c1 + c2)
             arm = np.cross(0.5 * (le1 + le2) + np.array([0.5 * chord, 0.0, 0.0]), normal)
             perp = chord * (span[1] * normal[2] - span[2] * normal[1])
-            m = chord * width * 0.25 * math.pi * perp
+            m = chord * width * 0.25 * math.pi * perp     # m' w; I' w is m' w c_perp^2 / 64
             mass += m * np.outer(normal, normal)
-            inertia += m * np.outer(arm, arm) + chord * width * 0.25 * math.pi * perp**3 \
-                / 64.0 * np.outer(span, span)
+            inertia += m * (np.outer(arm, arm) + perp**2 / 64.0 * np.outer(span, span))
     return ApparentMass(density * TO_BODY @ mass @ TO_BODY,
                         density * TO_BODY @ inertia @ TO_BODY)

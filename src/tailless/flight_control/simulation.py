@@ -246,14 +246,13 @@ def _perturbed(model: SixDof, state: np.ndarray, to_stability: np.ndarray,
     unknown = [k for k in initial if k not in known]
     if unknown:
         raise InputError("initial", unknown[0], "a state among " + ", ".join(known))
-    get = lambda k: float(initial.get(k, 0.0))   # noqa: E731
+    given = {k: float(initial.get(k, 0.0)) for k in known}
     out = state.copy()
     back = to_stability.T
-    out[:3] += back @ np.array([get("u"), get("v"), get("w")])
-    out[3:6] = back @ np.array([get("p"), get("q"), get("r")])
-    c_sn = to_stability @ _body_from_earth(*state[6:9])
-    phi, theta, psi = _euler(c_sn)
-    turned = _body_from_earth(phi + get("phi"), theta + get("theta"), psi)
+    out[:3] += back @ np.array([given["u"], given["v"], given["w"]])
+    out[3:6] = back @ np.array([given["p"], given["q"], given["r"]])
+    phi, theta, psi = _euler(to_stability @ _body_from_earth(*state[6:9]))
+    turned = _body_from_earth(phi + given["phi"], theta + given["theta"], psi)
     out[6:9] = _euler(to_stability.T @ turned)
     return out
 
