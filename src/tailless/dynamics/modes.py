@@ -209,7 +209,7 @@ def longitudinal_modes(model) -> list[Mode]:
     return out
 
 
-COUPLED = 3.0   # frequency ratio below which the short period and phugoid are said coupled
+COUPLED = 3.0   # frequency ratio below which short period and phugoid are said coupled (a choice)
 
 
 def _frequency(group) -> float:

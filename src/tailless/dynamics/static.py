@@ -14,8 +14,8 @@ from dataclasses import dataclass
 from ..derivatives.table import StabilityDerivatives
 
 
-NEUTRAL = {"Cm at zero lift": 1e-4, "Cn_beta": 1e-4, "Cl_beta": 1e-4}   # per rad (Cm0: -)
-NEUTRAL_MARGIN = 1e-3   # Cm_alpha within this static margin [MAC] times CL_alpha: neutral
+NEUTRAL = {"Cm at zero lift": 1e-4, "Cn_beta": 1e-4, "Cl_beta": 1e-4}   # per rad; choices
+NEUTRAL_MARGIN = 1e-3   # Cm_alpha within this margin [MAC] times CL_alpha: neutral (a choice)
 
 
 @dataclass(frozen=True)

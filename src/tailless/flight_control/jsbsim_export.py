@@ -46,7 +46,7 @@ SLUG_FT2 = 1.0 / 1.3558179483314  # slug ft^2 per kg m^2
 LBF = 1.0 / 4.4482216152605       # lbf per N
 HP_WATTS, HP_FT_LBF_S = 745.7, 550.0   # JSBSim's horsepower in W and in ft lbf/s
 THRUST_TO_WEIGHT = 1.0            # full-throttle thrust / weight (a choice: trim needs ~L/D^-1)
-PITCH_AUTHORITY = math.radians(10.0)   # [rad] pitch-control travel per unit elevator command
+PITCH_AUTHORITY = math.radians(10.0)   # [rad] pitch travel per unit elevator command (a choice)
 AXES = {"CX": ("X", "metrics/Sw-sqft"), "CY": ("Y", "metrics/Sw-sqft"),
         "CZ": ("Z", "metrics/Sw-sqft"), "Cl": ("ROLL", "metrics/bw-ft"),
         "Cm": ("PITCH", "metrics/cbarw-ft"), "Cn": ("YAW", "metrics/bw-ft")}

@@ -775,7 +775,7 @@ CROSS_CHECK_DERIVATIVES = ("CL_alpha", "Cm_alpha", "CL_q", "Cm_q", "CY_beta", "C
                            "Cn_beta", "Cl_p", "Cn_p", "Cl_r", "Cn_r")
 
 
-VORTEX_LIFT_SHARE = 0.10   # vortex lift beyond this share of the attached CN: not attached
+VORTEX_LIFT_SHARE = 0.10   # vortex lift beyond this share of attached CN: not attached (choice)
 
 
 def _attached_limit(vortex_lift: dict) -> float | None:
@@ -791,7 +791,7 @@ def _attached_limit(vortex_lift: dict) -> float | None:
     return None
 
 
-NEAR_ZERO = 0.01   # a derivative smaller than this is compared by its absolute difference only
+NEAR_ZERO = 0.01   # a derivative below this is compared by its absolute difference (a choice)
 
 
 def _cross_check_table(rep: Report, study: StudyResult) -> None:
