@@ -255,7 +255,7 @@ def test_cfd_cases_run_on_a_dask_cluster_and_land_in_the_store(tmp_path):
 
     from tailless.study.cases import Case
     from tailless.study.executor import run_cases
-    from tailless.study.paper import SweepPoint
+    from tailless.study.plan import SweepPoint
     from tailless.study.store import ResultsStore
     options = {"mesh_level": "coarse", "cases": str(tmp_path / "cases")}
     cases = [Case.make(SweepPoint(a), "solve", tl.FlightCondition(

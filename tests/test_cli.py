@@ -375,9 +375,10 @@ def test_the_modes_json_has_numbers_and_named_matrices():
     assert isinstance(mode["eigenvalue_real"], float) and isinstance(mode["eigenvalue_imag"],
                                                                      float)
     assert mode["eigenvalue"].startswith(f"{mode['eigenvalue_real']:+.5f}")
-    assert data["states_longitudinal"] == ["u", "w", "q", "theta"]
-    assert data["states_lateral"] == ["v", "p", "r", "phi", "psi"]
-    assert len(data["B_longitudinal"]) == 4 and len(data["B_longitudinal"][0]) == \
-        len(data["inputs"]) == 8
+    lon, lat = data["longitudinal"], data["lateral"]
+    assert lon["states"] == ["u", "w", "q", "theta"]
+    assert lat["states"] == ["v", "p", "r", "phi", "psi"]
+    assert len(lon["B"]) == 4 and len(lon["B"][0]) == len(lon["inputs"]) == 8
+    assert len(lat["A"]) == 5 and len(lat["A"][0]) == 5 and lat["inputs"] == lon["inputs"]
     assert all(v["level_text"].startswith(("Level", "worse", "-"))
                for v in data["handling_qualities"])

@@ -20,7 +20,7 @@ import tailless as tl
 from tailless.study import executor
 from tailless.study.cases import Case, run_case
 from tailless.study.executor import run_cases
-from tailless.study.paper import SweepPoint
+from tailless.study.plan import SweepPoint
 from tailless.study.store import ResultsStore
 
 ICE = tl.ice101()
@@ -184,7 +184,7 @@ import signal, sys
 import tailless as tl, tailless.cli as cli
 from tailless.study.cases import Case
 from tailless.study.executor import run_cases
-from tailless.study.paper import SweepPoint
+from tailless.study.plan import SweepPoint
 from tailless.study.store import ResultsStore
 from tests.test_study import DATA
 signal.signal(signal.SIGTERM, cli._interrupt)
@@ -264,7 +264,7 @@ def report(tmp_path_factory):
 def test_report_files(report):
     page, result = report
     out = page.parent
-    for name in ("index.html", "report.md", "results.json", "table2.csv", "modes.csv",
+    for name in ("index.html", "report.md", "results.json", "forces.csv", "modes.csv",
                  "handling.csv", "fig_alpha_sweep.png", "fig_eigenvalues.png", "fig_loading.png",
                  "aircraft.csv", "surfaces.csv", "controls.csv", "fig_planform.png",
                  "fig_lattice.png"):
@@ -297,7 +297,12 @@ def test_report_files(report):
     assert float(paired["Cl_elevon (right +, left -: roll)"]["trim"]) == pytest.approx(
         2 * trim["Cl_elevon_right"], rel=1e-9)
     data = json.loads((out / "results.json").read_text())
-    assert data["trim"]["feasible"]
+    assert data["trims"]["our trim"]["feasible"]
+    # issue 20 points 4 and 5: the study file in full, every matrix with its states and inputs
+    assert data["study"]["conditions"]["climb"]["alpha_deg"] == 9.97 and data["study"]["paper"]
+    lateral = data["dynamics"]["sideslip"]["lateral"]
+    assert lateral["states"] == ["v", "p", "r", "phi", "psi"] and len(lateral["B"]) == 5
+    assert len(lateral["B"][0]) == len(lateral["inputs"]) == 8
 
 
 def test_report_dynamic_derivatives(report):
@@ -365,10 +370,10 @@ def test_report_mesh_check(report, tmp_path):
 def test_report_fidelity_cross_check(report, tmp_path):
     # a vlm study sets the panel method's flow derivatives at the paper's trim beside its own
     from tailless.report.study_report import write_study_report
-    from tailless.study.paper import condition
+    from tailless.study.config import paper_study
     page, result = report
     check, ours = result.cross_check, result.derivative_sets["trim"]
-    direct = tl.derivatives(ICE, condition(1.63), "panel", controls=(),
+    direct = tl.derivatives(ICE, paper_study().flight_condition(1.63), "panel", controls=(),
                             **tl.get_fidelity("panel").study_resolution["quick"])
     assert check.fidelity == "panel"
     assert check.derivatives["Cl_beta"] == pytest.approx(direct["Cl_beta"], rel=1e-9)
@@ -393,30 +398,32 @@ def test_report_fidelity_cross_check(report, tmp_path):
 
 
 def test_report_sets_the_cheaper_levels_beside_the_study(report, tmp_path):
-    # the levels below euler (vlm, panel) at the Table 2 condition and the effectors at 4 deg,
-    # set beside the vlm study's own: the lattice's level solve is the study's own case (the
-    # same numbers), the panel method's its own; the sentences read the signs off the table
+    # the levels of a panel study (the lattice below, the panel method's own) at the Table 2
+    # condition and the effectors at 4 deg, set beside the vlm study's own: the lattice's level
+    # solve is the study's own case (the same numbers); the sentences read the signs off the
+    # table
     from tailless.report.study_report import write_study_report
-    from tailless.study.paper import LevelPoint
-    from tailless.study.run import _levels
+    from tailless.study.config import paper_study
+    from tailless.study.plan import LevelPoint
+    from tailless.study.run import _levels, _resolution, _Run
     from tailless.study.store import ResultsStore
     page, result = report
     store = ResultsStore(tmp_path / "levels.sqlite")
-    levels = _levels(ICE.about_cg().to_file_dict(), ICE.about_cg(), "euler", True, store, None,
-                     False)
+    levels = _levels(paper_study(), ICE.about_cg().to_file_dict(), "panel",
+                     _resolution("panel", True), True, _Run(store, 1, None, False))
     store.close()
     assert levels.errors == {} and {p.fidelity for p in levels.solves} == {"vlm", "panel"}
     ours = levels.solves[LevelPoint("vlm", "", 3.76)].coefficients
-    assert ours.CN == pytest.approx(result.table2.coefficients.CN, rel=1e-12)
+    assert ours.CN == pytest.approx(result.surface.coefficients.CN, rel=1e-12)
     text = (write_study_report(dataclasses.replace(result, levels=levels), tmp_path)
             .parent / "report.md").read_text()
     rows = (tmp_path / "fidelity_levels.csv").read_text().splitlines()
-    assert rows[0].startswith("quantity,vlm,panel,vlm,Park et al. panel")   # level order
+    assert rows[0].startswith("quantity,panel,vlm,Park et al. panel")   # level order
     panel = levels.solves[LevelPoint("panel", "", 3.76)].coefficients
-    cn = [float(v) for v in rows[1].split(",")[1:4]]
-    assert cn[1] == pytest.approx(panel.CN, rel=1e-4) and cn[0] == cn[2] != cn[1]
+    cn = [float(v) for v in rows[1].split(",")[1:3]]
+    assert cn[0] == pytest.approx(panel.CN, rel=1e-4) and cn[1] == pytest.approx(ours.CN)
     assert len(rows) == 1 + 2 + 3 * 4
-    ssd = [levels.solves[LevelPoint(f, e, 4.0)].coefficients.CL for f in ("vlm", "panel")
+    ssd = [levels.solves[LevelPoint(f, e, 4.0)].coefficients.CL for f in ("panel", "vlm")
            for e in ("ssd_right", "")]
     word = "loses" if ssd[0] < ssd[1] else "gains"
     assert f"ssd_right (spoiler) at 30 deg {word} lift at" in text
@@ -537,7 +544,8 @@ def test_study_of_a_users_aircraft(tmp_path):
     plane = parse_avl(fin_on_wing).model_copy(update={"mass": tl.MassProperties(
         mass=2500.0, Ixx=9000.0, Iyy=6000.0, Izz=14000.0, cg=(0.25, 0.0, 0.0))})
     result = run_study(plane, tmp_path, "vlm", workers=1, quick=True, show_progress=False)
-    assert result.trim.feasible and set(result.trim.deflections) == {"flap"}
+    trim = result.trims["our trim"]
+    assert trim.feasible and set(trim.deflections) == {"flap"}
     # the derivatives at our trim carry its flap deflection, so their lift is the weight's (the
     # flap left at 0 gave CL 1.294 against the 0.3556 the weight needs)
     ours = result.analyses["our trim"]

@@ -836,10 +836,7 @@ def modes(aircraft: AircraftOption = "ice101", mass: MassOption = None,
                          "static_margin": static.static_margin,
                          "handling_qualities": [{**v.__dict__, "level_text": v.level_text}
                                                 for v in found.handling],
-                         "A_longitudinal": lon.A.tolist(), "B_longitudinal": lon.B.tolist(),
-                         "states_longitudinal": list(lon.states), "inputs": list(lon.inputs),
-                         "A_lateral": lat.A.tolist(), "B_lateral": lat.B.tolist(),
-                         "states_lateral": list(lat.states),
+                         "longitudinal": lon.to_dict(), "lateral": lat.to_dict(),
                          "avl_compatible": avl_compatible,
                          **({"differences_from_avl": list(AVL_CHOICES),
                              "avl_compatible_modes": [m.row() for m in avl.modes]}
@@ -1160,26 +1157,49 @@ def _number(text: str, option: str) -> float:
     return value
 
 
+def _category_given(value: str | None) -> str | None:
+    return None if value is None else _category(value)
+
+
 @app.command()
 @solver_options
-def study(aircraft: AircraftOption = "ice101",
-          fidelity: Annotated[FidelityName, typer.Option(
-              help=f"Fidelity ({FIDELITY_HELP}).")] = "panel",
+def study(aircraft: Annotated[Optional[str], typer.Option(
+              "--aircraft", "-a", help="'ice101', 'ice101-reference', or an aircraft file "
+              "(default: the study file's aircraft).")] = None,
+          config: Annotated[Optional[Path], typer.Option(
+              help="A study file (YAML, TOML or JSON: conditions, trims, mass cases, angles, "
+                   "controls, fidelities; docs/study-files.md). Default: the paper's, "
+                   "tailless/study/park2017.yaml.")] = None,
+          mass: MassOption = None,
+          fidelity: Annotated[Optional[FidelityName], typer.Option(
+              help=f"Fidelity ({FIDELITY_HELP}; default: the study file's).")] = None,
           out: Annotated[Path, typer.Option(help="Report folder.")] = Path("study"),
           workers: Annotated[int, typer.Option(help="Local worker processes.")] = 2,
           scheduler: Annotated[Optional[str], typer.Option(
               help="Dask scheduler address (tcp://host:port) instead of local workers.")] = None,
           quick: Annotated[bool, typer.Option(help="Coarse mesh (about 800 panels).")] = False,
-          category: CategoryOption = "A", **settings):
-    """The paper's study on an aircraft: cases (stored, resumable, in parallel), trim,
-    derivatives, modes and handling qualities, and a report in OUT/index.html. Solver options
-    apply to every case of the study's fidelity (a mesh count replaces the study's default)."""
+          category: Annotated[Optional[str], typer.Option(
+              callback=_category_given, help="MIL-F-8785C flight-phase category A, B or C "
+                                             "(default: the study file's).")] = None,
+          **settings):
+    """A study of an aircraft (the paper's, or a study file's): cases (stored, resumable, in
+    parallel), trims, derivatives, modes and handling qualities, and a report in
+    OUT/index.html. Solver options apply to every case of the study's fidelity (a mesh count
+    replaces the study's default)."""
     def body():
         from .report.study_report import write_study_report
+        from .study.config import load_study, paper_study
         from .study.run import run_study
-        ac = load(aircraft)
+        if config is not None and not config.is_file():
+            raise typer.BadParameter(f"'{config}' is not a file", param_hint="--config")
+        plan = load_study(config) if config is not None else None
+        spec = aircraft or (plan or paper_study()).aircraft
+        if spec is None:
+            raise typer.BadParameter("the study file names no aircraft; give one",
+                                     param_hint="--aircraft")
+        ac = load(spec, mass)
         result = run_study(ac, out, fidelity, workers, scheduler, quick, True, category,
-                           **_given(settings))
+                           plan, **_given(settings))
         page = write_study_report(result, out)
         console.print(f"{result.cases} cases ({result.reused} from the store) in "
                       f"{result.elapsed_s:.1f} s; report: {page}")

@@ -46,6 +46,11 @@ class StateSpaceBlock:
     states: tuple[str, ...]
     inputs: tuple[str, ...]
 
+    def to_dict(self) -> dict:
+        """For JSON: the ``states`` and ``inputs`` names, and ``A`` and ``B`` as row lists."""
+        return {"states": list(self.states), "inputs": list(self.inputs),
+                "A": self.A.tolist(), "B": self.B.tolist()}
+
     def to_statespace(self):
         """python-control StateSpace with outputs = states."""
         import control

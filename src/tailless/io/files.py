@@ -46,11 +46,21 @@ def load_aircraft(path: str | Path, mass: str | Path | None = None) -> Aircraft:
     if suffix not in _TEXT_FORMATS:
         raise FileFormatError(f"{path}: unknown aircraft file type '{suffix}'; expected one of "
                               ".yaml, .yml, .toml, .json, .avl")
-    text = read_text(path)
-    aircraft = aircraft_from_dict(_parse(text, _TEXT_FORMATS[suffix], path), source=str(path))
+    aircraft = aircraft_from_dict(read_mapping(path), source=str(path))
     if mass is None:
         return aircraft
     return aircraft.model_copy(update={"mass": read_avl_mass(mass)[0]})
+
+
+def read_mapping(path: str | Path):
+    """The parsed content of a YAML, TOML or JSON file (an aircraft or a study file), its
+    size checked (:func:`_check_size`); an unknown suffix or bad syntax names the file."""
+    path = Path(path)
+    kind = _TEXT_FORMATS.get(path.suffix.lower())
+    if kind is None:
+        raise FileFormatError(f"{path}: unknown file type '{path.suffix}'; expected one of "
+                              ".yaml, .yml, .toml, .json")
+    return _parse(read_text(path), kind, path)
 
 
 def aircraft_from_dict(data, source: str = "aircraft") -> Aircraft:
@@ -126,7 +136,7 @@ def _check_size(data, path: Path) -> None:
             what = (f"more than {MAX_NODES:,} values" if count > MAX_NODES else
                     f"nested more than {MAX_DEPTH} levels deep")
             raise FileFormatError(f"{path}: {what} (YAML aliases counted as what they repeat); "
-                                  "an aircraft file is far smaller")
+                                  "an aircraft or study file is far smaller")
         if isinstance(value, dict):
             stack.extend((v, depth + 1) for v in value.values())
         elif isinstance(value, list):

@@ -25,11 +25,9 @@ from ..dynamics.handling import DUTCH_ROLL, DUTCH_ROLL_L2, DUTCH_ROLL_L3, SP_ZET
 from ..dynamics.modes import mode_shape  # noqa: E402
 from ..atomic import json_safe, write_atomic  # noqa: E402
 from ..io.mesh_files import write_mesh  # noqa: E402
-from ..study.paper import (CROSS_CHECK, DERIVATIVE_SWEEP_DEG, DYNAMIC_K,  # noqa: E402
-                           EFFECTOR_DEFLECTION_DEG, EFFECTORS, PAPER,
-                           PAPER_CONDITIONS, SWEEP_DEG, TABLE2_ALPHA,
-                           LEVELS_ALPHA, DerivativeSet, DerivativeSweepPoint, EffectorPoint,
-                           LevelPoint, SweepPoint, Table2Point, is_paper_aircraft)
+from ..study.paper import PAPER, is_paper_aircraft, shows_paper  # noqa: E402
+from ..study.plan import (DerivativeSet, DerivativeSweepPoint, EffectorPoint,  # noqa: E402
+                          LevelPoint, SurfacePoint, SweepPoint)
 from ..study.run import StudyResult  # noqa: E402
 from ..tables import write_csv  # noqa: E402
 from .planform import main_surface, mean_chord, planform_figure  # noqa: E402
@@ -163,23 +161,25 @@ def _solver_warnings(rep: Report, warnings_by_case: dict[str, tuple]) -> None:
 def write_study_report(study: StudyResult, out: str | Path) -> Path:
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    ac, fid, t2 = study.aircraft, study.fidelity, study.table2
+    ac, fid, t2, cfg = study.aircraft, study.fidelity, study.surface, study.config
     panels = _count(t2.settings)
     mesh_words = f"{fid} method, {panels} {_elements(fid)}"
+    air, at = cfg.air.words(), cfg.surface_alpha
     rep = Report(out, f"tailless study: {ac.name}, {mesh_words}")
-    paper = is_paper_aircraft(ac)
-    rep.text(f"Park et al. (2017) study repeated with tailless: SARL atmosphere (M 0.3, "
-             f"rho 1.10557 kg/m^3, T 287.371 K), {study.cases} cases, "
-             f"{study.elapsed_s:.1f} s. Coefficients in the conventions of "
-             f"docs/conventions.md, moments about the c.g., {ac.reference.point} m. " +
+    paper = shows_paper(cfg, ac)
+    rep.text(f"{cfg.title}: air {air} (where a condition gives none of its own), "
+             f"{study.cases} cases, {study.elapsed_s:.1f} s. Coefficients in the conventions "
+             f"of docs/conventions.md, moments about the c.g., {ac.reference.point} m. " +
              ("The paper's aircraft has its blended body; the built-in ICE 101 is a documented "
               "wing-only model, so differences are expected." if paper else
               f"The paper's numbers are its ICE 101's, not {ac.name}'s: they are left out, "
-              "and its conditions are the paper's, not this aircraft's flight envelope."))
+              "and the study file's conditions are the paper's, not this aircraft's flight "
+              "envelope." if cfg.paper and not is_paper_aircraft(ac) else ""))
     written = datetime.now(timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
     rep.text(f"tailless {__version__}, written {written}; command: "
              f"{' '.join(Path(sys.argv[0]).name if k == 0 else a for k, a in enumerate(sys.argv))}"
-             f"; inputs: aircraft {ac.name!r}, fidelity {fid}, solver options "
+             f"; inputs: aircraft {ac.name!r}, study file {cfg.title!r} (all of it in "
+             f"results.json), fidelity {fid}, solver options "
              f"{json.dumps(json_safe(study.options), default=str)}, category {study.category}.")
     solves = {case.label: r for case, r in _solves(study).items()}
     gaps = {k: r.diagnostics.checks["lift_gap"] for k, r in solves.items()
@@ -205,35 +205,37 @@ def write_study_report(study: StudyResult, out: str | Path) -> Path:
     rows = [[f"tailless {fid}", c.CN, c.CA, c.Cm]] + \
         [[f"Park et al. {k}", v["CN"], v["CA"], "-"] for k, v in PAPER["table2"].items()
          if paper]
-    rep.table("table2", f"Paper Table 2: M 0.3, alpha {TABLE2_ALPHA} deg",
-              ["method", "CN", "CA", "Cm"], rows)
-    sweep = [study.sweep[a].coefficients for a in SWEEP_DEG]
-    rep.table("alpha_sweep", "alpha sweep", ["alpha deg", "CN", "CA", "Cm", "CL", "CD"],
-              [[a, s.CN, s.CA, s.Cm, s.CL, s.CD] for a, s in zip(SWEEP_DEG, sweep)])
+    rep.table("forces", ("Paper Table 2: " if paper else "Forces and moments: ") +
+              f"{air}, alpha {at:g} deg", ["method", "CN", "CA", "Cm"], rows)
+    alphas = cfg.alpha_sweep_deg
+    sweep = [study.sweep[a].coefficients for a in alphas]
+    rep.table("alpha_sweep", f"alpha sweep, {air}", ["alpha deg", "CN", "CA", "Cm", "CL", "CD"],
+              [[a, s.CN, s.CA, s.Cm, s.CL, s.CD] for a, s in zip(alphas, sweep)])
     fig, axes = plt.subplots(1, 3, figsize=(14, 4))
     for ax, key in zip(axes, ("CN", "CA", "Cm")):
-        ax.plot(SWEEP_DEG, [getattr(s, key) for s in sweep], "o-", ms=3,
+        ax.plot(alphas, [getattr(s, key) for s in sweep], "o-", ms=3,
                 label=f"tailless {fid}")
         if key in ("CN", "CA") and paper:
             for name, vals in PAPER["table2"].items():
-                ax.plot([TABLE2_ALPHA], [vals[key]], "*", ms=9, label=f"Park et al. {name}")
+                ax.plot([at], [vals[key]], "*", ms=9, label=f"Park et al. {name}")
         ax.set_xlabel("alpha [deg]")
         ax.set_ylabel(key)
         ax.grid(alpha=0.3)
-    credible = _attached_limit(study.vortex_lift)
+    credible = _attached_limit(alphas, study.vortex_lift)
     if study.vortex_lift:
         for vortex, style, label in ((False, ":", "vortex lattice, attached"),
                                      (True, "--", "vortex lattice + Polhamus vortex lift")):
-            axes[0].plot(SWEEP_DEG, [study.vortex_lift[vortex, a].coefficients.CN
-                                     for a in SWEEP_DEG], style, label=label)
+            axes[0].plot(alphas, [study.vortex_lift[vortex, a].coefficients.CN
+                                  for a in alphas], style, label=label)
     if credible is not None:
         for ax in axes:
-            ax.axvspan(credible, SWEEP_DEG[-1], color="gray", alpha=0.12)
+            ax.axvspan(credible, alphas[-1], color="gray", alpha=0.12)
     for ax, key in zip(axes, ("CN", "CA", "Cm")):
         ax.set_title(f"{key} against alpha", fontsize=9)
     axes[0].legend(fontsize=7)
-    rep.figure(fig, "fig_alpha_sweep", f"CN, CA, Cm against alpha (paper Fig. 22 quantities), "
-               f"{mesh_words}, M 0.3, beta 0" + ("; stars: the paper's Table 2" if paper
+    rep.figure(fig, "fig_alpha_sweep", "CN, CA, Cm against alpha" + (
+               " (paper Fig. 22 quantities)" if paper else "") +
+               f", {mesh_words}, {air}, beta 0" + ("; stars: the paper's Table 2" if paper
                                                   else "") + (
                    f"; shaded: beyond alpha {credible:g} deg, where the leading-edge vortex "
                    "adds more than " f"{100 * VORTEX_LIFT_SHARE:g} % to the attached normal "
@@ -248,15 +250,22 @@ def write_study_report(study: StudyResult, out: str | Path) -> Path:
             f"over the whole sweep: the Polhamus analogy's vortex lift stays within "
             f"{100 * VORTEX_LIFT_SHARE:g} % of the lattice's attached normal force."))
     if t2.loading is not None:
-        _loading_figure(rep, t2.loading, mesh_words)
+        _loading_figure(rep, t2.loading, f"alpha {at:g} deg, {air}", mesh_words)
 
     rep.heading("Stability derivatives")
     dyn = study.analyses
     names = ["CL_alpha", "CD_alpha", "Cm_alpha", "CL_q", "Cm_q", "Cm_u", "CY_beta", "Cl_beta",
              "Cn_beta", "Cl_p", "Cn_p", "Cl_r", "Cn_r", "CY_p", "CY_r"]
-    rep.text("The paper's Tables 8, 10 and 11 print derivatives whose units and signs cannot be "
-             "read back reliably from its text (e.g. dCN/dalpha = -0.038 at trim), so they are "
-             "not set beside ours here.")
+    if paper:
+        rep.text("The paper's Tables 8, 10 and 11 print derivatives whose units and signs "
+                 "cannot be read back reliably from its text (e.g. dCN/dalpha = -0.038 at "
+                 "trim), so they are not set beside ours here.")
+    rep.table("conditions", "The conditions of the derivative sets and linear models",
+              ["condition", "alpha deg", "beta deg", "air", "deflections deg", "mass kg"],
+              [[n, math.degrees(d.condition.alpha), math.degrees(d.condition.beta),
+                _air_words(d.condition), ", ".join(
+                    f"{k} {math.degrees(v):.4g}" for k, v in d.condition.deflections.items())
+                or "-", d.mass.mass] for n, d in dyn.items()])
     rep.table("derivatives", "Derivatives at each condition (stability axes, per rad and per "
               "unit p^ q^ r^)", ["derivative"] + list(dyn),
               [[n] + [d.derivatives[n] for d in dyn.values()] for n in names])
@@ -270,53 +279,26 @@ def write_study_report(study: StudyResult, out: str | Path) -> Path:
     if caveats:
         rep.text("Caveats at this fidelity: " + "; ".join(w.message for w in caveats) + ".")
     _cross_check_table(rep, study)
-    sweep_der = [study.derivative_sweep[a] for a in DERIVATIVE_SWEEP_DEG]
-    fig, axes = plt.subplots(2, 3, figsize=(14, 7))
-    for ax, name in zip(axes.ravel(), ("CL_alpha", "Cm_alpha", "Cm_q", "Cl_beta", "Cn_beta",
-                                       "Cl_p")):
-        ax.plot(DERIVATIVE_SWEEP_DEG, [d[name] for d in sweep_der], "o-", ms=3)
-        ax.set_title(name)
-        ax.set_xlabel("alpha [deg]")
-        ax.grid(alpha=0.3)
-    fig.tight_layout()
-    method = sweep_der[0].method
-    rep.figure(fig, "fig_derivatives", "Derivatives against alpha (" + (
-        "exact linear sensitivities" if method == "linear" else "central differences") +
-        f"), {mesh_words}, M 0.3")
-    present = [e for e in EFFECTORS if e in controls]
-    if not present:
-        rep.text("This aircraft has none of the paper's effectors (amt_right, dlef_right, "
-                 "ssd_right): no control-effectiveness sweep.")
+    if study.derivative_sweep:
+        _derivative_sweep_figure(rep, study, f"{mesh_words}, {air}")
+    if cfg.effectors and cfg.derivative_sweep_deg:
+        _effector_figure(rep, study, f"{mesh_words}, {air}")
     else:
-        _effector_figure(rep, study, present, mesh_words)
-    _levels_table(rep, study, present)
+        rep.text("The study file deflects no effectors along a derivative sweep: no "
+                 "control-effectiveness sweep.")
+    _levels_table(rep, study)
 
     rep.heading("Trim, static stability, modes and handling qualities")
-    trim = study.trim
-    rep.table("trim", "Trim of the aircraft mass at M 0.3 (symmetric pitch controls)",
-              ["feasible", "alpha deg", "pitch controls deg", "CL", "Cm", "reason"],
-              [[trim.feasible, math.degrees(trim.alpha),
+    rep.table("trim", "Trims of the study file's mass cases (symmetric pitch controls, level "
+              "flight)", ["trim", "mass case", "air", "feasible", "alpha deg",
+                          "pitch controls deg", "CL", "Cm", "reason"],
+              [[name, cfg.trims[name].mass, cfg.trims[name].words(cfg.air), trim.feasible,
+                math.degrees(trim.alpha),
                 ", ".join(f"{k} {math.degrees(v):.3f}" for k, v in trim.deflections.items())
-                or "-", trim.CL, trim.Cm, trim.reason or "-"]])
-    rows = []
-    for name in ("trim", "climb"):
-        d = dyn[name]
-        alpha_deg = math.degrees(d.condition.alpha)
-        ours = _body(d.derivatives.base, alpha_deg)
-        theirs = PAPER["table7_trim_rans" if name == "trim" else "table9_climb_rans"]
-        rows.append([f"{name} (alpha {alpha_deg} deg) tailless", ours["CA"], ours["CN"],
-                     ours["Cm"]])
-        if paper:
-            rows.append([f"{name} Park et al. RANS", theirs["CA"], theirs["CN"], theirs["Cm"]])
-    rep.table("tables7_9", "Paper Tables 7 and 9: coefficients at trim and climb",
-              ["case", "CA", "CN", "Cm"], rows)
-    st = dyn["trim"].static
-    rep.table("table6", "Paper Table 6: longitudinal static criteria at trim (alpha 1.63 deg)",
-              ["method", "Cm at zero lift", "dCm/dalpha per rad", "dCm/dalpha per deg"],
-              [[f"tailless {fid}", st.criteria[0].value, st.criteria[1].value,
-                st.criteria[1].value * math.pi / 180]] +
-              [[f"Park et al. {k}", v["Cm_zero_lift"], "-", v["Cm_alpha"]]
-               for k, v in PAPER["table6"].items() if paper])
+                or "-", trim.CL, trim.Cm, trim.reason or "-"]
+               for name, trim in study.trims.items()])
+    if paper:
+        _paper_tables(rep, study)
     rep.table("static", "Static criteria (Sec. II.C) and neutral point",
               ["condition", "criterion", "value", "requirement", "verdict"],
               [[n, c.name, c.value, c.requirement, c.verdict]
@@ -332,17 +314,20 @@ def write_study_report(study: StudyResult, out: str | Path) -> Path:
             rows.append([n, m.name, _eigenvalue(m), m.damping_ratio, m.natural_frequency, m.period,
                          m.time_to_half_or_double, "yes" if m.stable else
                          ("neutral" if m.neutral else "no"), m.note])
-    rep.text("Linear models in level flight. The paper gives no mass, so at its three conditions "
-             "the mass and inertias are scaled so that weight equals lift there (masses: " +
-             ", ".join(f"{n} {d.mass.mass:.0f} kg" for n, d in dyn.items()) + "); 'our trim' "
-             "uses the aircraft's own mass at its trimmed alpha. Moments about the c.g.; the "
-             "thrust, along x through the c.g., balances the drag and does not change with "
-             "speed (so the drag damps the phugoid, as in AVL's eigenmodes).")
+    balanced = [n for n, p in cfg.conditions.items() if p.mass == "balanced"]
+    rep.text("Linear models in level flight about each condition's alpha" + (
+        f"; at {', '.join(balanced)} the aircraft's mass and inertias are scaled so that "
+        "weight equals lift there" + (" (the paper gives no mass)" if paper else "")
+        if balanced else "") + "; masses: " +
+        ", ".join(f"{n} {d.mass.mass:.4g} kg" for n, d in dyn.items()) + ". Moments about "
+        "each mass case's c.g.; the thrust, along x through the c.g., balances the drag and "
+        "does not change with speed (so the drag damps the phugoid, as in AVL's eigenmodes).")
     rep.table("modes", "Modes at each condition (level flight)",
               ["condition", "mode", "eigenvalue 1/s", "zeta", "omega_n rad/s", "period s",
                "t_half or t_double s", "stable", "note"], rows)
-    if "our trim" in dyn:
-        _mode_shapes(rep, dyn["our trim"])
+    trimmed = _first_trim(study)
+    if trimmed is not None:
+        _mode_shapes(rep, dyn[trimmed], trimmed)
     if paper:
         rep.table("paper_modes", "Modes reported by Park et al. (RANS derivatives; no mass "
                   "given)", ["condition", "reported"], [[k, v] for k, v in PAPER["modes"].items()])
@@ -360,40 +345,75 @@ def write_study_report(study: StudyResult, out: str | Path) -> Path:
     if t2.mesh is not None:
         write_mesh(t2.mesh, out / "surface_cp.vtp", {"Cp": t2.cp})
         path = render_mesh(t2.mesh, out / "fig_cp_tmp.png", t2.cp, "Cp",
-                           f"Cp, {mesh_words}, M 0.3, alpha {TABLE2_ALPHA} deg")
+                           f"Cp, {mesh_words}, {air}, alpha {at:g} deg")
         path.rename(out / "fig_cp.png")
         rep.blocks.append(("figure", ("fig_cp", f"The aircraft coloured by Cp at alpha "
-                                                f"{TABLE2_ALPHA} deg, {mesh_words} (also "
+                                                f"{at} deg, {mesh_words} (also "
                                                 "surface_cp.vtp for ParaView)")))
     if t2.lattice is not None:
         rep.figure(lattice_figure(t2.lattice, t2.delta_cp, "delta Cp",
-                                  f"The lattice, {mesh_words}, alpha {TABLE2_ALPHA} deg"),
+                                  f"The lattice, {mesh_words}, alpha {at:g} deg"),
                    "fig_lattice", f"The vortex lattice from above, each panel coloured by its "
-                   f"loading delta Cp at alpha {TABLE2_ALPHA} deg, {mesh_words}")
+                   f"loading delta Cp at alpha {at:g} deg, {mesh_words}")
     if t2.mesh is not None:
         rep.figure(_cp_cuts(t2.mesh, np.asarray(t2.cp)), "fig_cp_cuts",
                    f"Chordwise Cp of the upper and lower surfaces at {len(CUTS)} span stations, "
-                   f"alpha {TABLE2_ALPHA} deg, {mesh_words} (the strip of panels nearest "
+                   f"alpha {at:g} deg, {mesh_words} (the strip of panels nearest "
                    "each station)")
-    summary = {"aircraft": ac.name, "fidelity": fid, "options": study.options,
-               "elapsed_s": study.elapsed_s, "trim": trim.to_dict(),
+    summary = {"aircraft": ac.name, "study": cfg.model_dump(mode="json"), "fidelity": fid,
+               "options": study.options, "elapsed_s": study.elapsed_s,
+               "trims": {n: t.to_dict() for n, t in study.trims.items()},
                "cases": {case.label: {k: v for k, v in record.items()
                                       if k not in ("mesh", "lattice")}
                          for case, record in study.records.items()},
                "dynamics": {n: {"alpha_deg": math.degrees(d.condition.alpha),
                                 "beta_deg": math.degrees(d.condition.beta),
+                                "mass_kg": d.mass.mass,
                                 "modes": [m.row() for m in d.modes],
-                                "A_longitudinal": d.linear.longitudinal.A.tolist(),
-                                "A_lateral": d.linear.lateral.A.tolist(),
+                                "longitudinal": d.linear.longitudinal.to_dict(),
+                                "lateral": d.linear.lateral.to_dict(),
                                 "handling": [v.__dict__ for v in d.handling]}
                             for n, d in dyn.items()},
-               "dynamic": {"fidelity": study.dynamic.fidelity, "k": DYNAMIC_K,
+               "dynamic": {"fidelity": study.dynamic.fidelity,
+                           "k": cfg.dynamic.k if cfg.dynamic else None,
                            "modes": {n: [m.row() for m in d.modes]
                                      for n, d in study.dynamic.analyses.items()}}}
     write_atomic(out / "results.json",
                  json.dumps(json_safe(summary), indent=1, default=str, allow_nan=False))
     rep.write()
     return out / "index.html"
+
+
+def _paper_tables(rep: Report, study: StudyResult) -> None:
+    """The paper's Tables 7 and 9 (coefficients at trim and climb) and 6 (static criteria at
+    trim) beside ours."""
+    dyn, rows = study.analyses, []
+    for name, table in (("trim", "table7_trim_rans"), ("climb", "table9_climb_rans")):
+        alpha_deg = math.degrees(dyn[name].condition.alpha)
+        ours, theirs = _body(dyn[name].derivatives.base, alpha_deg), PAPER[table]
+        rows.append([f"{name} (alpha {alpha_deg:.4g} deg) tailless", ours["CA"], ours["CN"],
+                     ours["Cm"]])
+        rows.append([f"{name} Park et al. RANS", theirs["CA"], theirs["CN"], theirs["Cm"]])
+    rep.table("tables7_9", "Paper Tables 7 and 9: coefficients at trim and climb",
+              ["case", "CA", "CN", "Cm"], rows)
+    st = dyn["trim"].static
+    rep.table("table6", "Paper Table 6: longitudinal static criteria at trim (alpha "
+              f"{math.degrees(dyn['trim'].condition.alpha):.4g} deg)",
+              ["method", "Cm at zero lift", "dCm/dalpha per rad", "dCm/dalpha per deg"],
+              [[f"tailless {study.fidelity}", st.criteria[0].value, st.criteria[1].value,
+                st.criteria[1].value * math.pi / 180]] +
+              [[f"Park et al. {k}", v["Cm_zero_lift"], "-", v["Cm_alpha"]]
+               for k, v in PAPER["table6"].items()])
+
+
+def _first_trim(study: StudyResult) -> str | None:
+    """The name of the study file's first feasible trim (None: none is)."""
+    return next((n for n, t in study.trims.items() if t.feasible), None)
+
+
+def _air_words(cond) -> str:
+    """A condition's speed and air: 'V 102.1 m/s, rho 1.106 kg/m^3'."""
+    return f"V {cond.V:.4g} m/s, M {cond.M:.4g}, rho {cond.rho:.4g} kg/m^3"
 
 
 SHAPE_LABELLED = 0.1   # the smallest magnitude a phasor figure draws (of the largest, 1)
@@ -440,7 +460,8 @@ def _strip_width(y: np.ndarray) -> float:
 
 def _aircraft_section(rep: Report, study: StudyResult) -> None:
     """The aircraft: reference data, mass, surfaces and controls in tables, and its planform
-    with the controls, c.g., neutral point (at our trim, else the paper's trim) and MAC."""
+    with the controls, c.g., neutral point (at the first feasible trim, else the first
+    condition) and MAC."""
     ac = study.aircraft
     rep.heading("The aircraft")
     ref, mass = ac.reference, ac.mass
@@ -465,7 +486,7 @@ def _aircraft_section(rep: Report, study: StudyResult) -> None:
               "hinge", "side", "limits deg"],
               [[c.name, c.kind, c.surface, _point(c.span), _point(c.hinge), c.side,
                 _point(np.degrees(c.limits))] for c in ac.controls])
-    at = next((n for n in ("our trim", "trim") if n in study.analyses), None)
+    at = _first_trim(study) or next(iter(study.analyses), None)
     neutral = study.analyses[at].static.neutral_point_x if at else None
     rep.figure(planform_figure(ac, neutral), "fig_planform", "Planform from above with the "
                "controls, the c.g., the mean aerodynamic chord" + (
@@ -510,13 +531,13 @@ def _point(values) -> str:
     return "(" + ", ".join(f"{float(v):.4g}" for v in values) + ")"
 
 
-def _mode_shapes(rep: Report, analysis) -> None:
-    """The eigenvectors of the modes at our trim: a table and a phasor figure (nondimensional
-    states, each mode's largest 1 at phase 0)."""
+def _mode_shapes(rep: Report, analysis, name: str) -> None:
+    """The eigenvectors of the modes at the trim ``name``: a table and a phasor figure
+    (nondimensional states, each mode's largest 1 at phase 0)."""
     modes = [m for m in analysis.modes if not m.neutral]
     shapes = {m.name + (f" {k}" if [x.name for x in modes].count(m.name) > 1 else ""):
               (m, mode_shape(m, analysis.linear)) for k, m in enumerate(modes)}
-    rep.table("mode_shapes", "Mode shapes at our trim: each nondimensional state's magnitude "
+    rep.table("mode_shapes", f"Mode shapes at {name}: each nondimensional state's magnitude "
               "(the largest 1) and phase (deg, a state leading by a positive one)",
               ["mode", "state", "magnitude", "phase deg"],
               [[label, state, mag, phase] for label, (_, shape) in shapes.items()
@@ -534,21 +555,22 @@ def _mode_shapes(rep: Report, analysis) -> None:
         ax.set_rticks([0.5, 1.0])
         ax.set_title(f"{label}\n{_eigenvalue(mode)} 1/s", fontsize=8)
     fig.tight_layout()
-    rep.figure(fig, "fig_mode_shapes", "Phasors of the mode shapes at our trim (magnitude "
+    rep.figure(fig, "fig_mode_shapes", f"Phasors of the mode shapes at {name} (magnitude "
                "radially, phase as the angle from the largest state, counter-clockwise leading; "
                f"states below {SHAPE_LABELLED} of the largest not drawn)")
 
 
 def _augmentation_section(rep: Report, study: StudyResult) -> None:
-    """The LQR stability augmentation at our trim: loops, gains, open against closed modes,
-    levels and margins."""
-    rep.heading("Stability augmentation at our trim")
+    """The LQR stability augmentation at the first feasible trim: loops, gains, open against
+    closed modes, levels and margins."""
+    at = study.augmentation.trim or "the trim"
+    rep.heading(f"Stability augmentation at {at}")
     sas = study.augmentation.design
     if sas is None:
         rep.text(f"No stability augmentation: {study.augmentation.error}.")
         return
     rep.text("Linear-quadratic regulators (Bryson's weights) on the longitudinal and lateral "
-             "models at our trim, commanding Cm, and Cl and Cn, which the weighted "
+             f"models at {at}, commanding Cm, and Cl and Cn, which the weighted "
              "pseudo-inverse of every control turns into deflections (flight_control/"
              "augmentation.py). Gains in moment coefficient per state unit (m/s, rad/s, rad); "
              "the command is minus the gain times the state.")
@@ -568,14 +590,14 @@ def _augmentation_section(rep: Report, study: StudyResult) -> None:
               "phase margin deg", "gain crossover rad/s"],
               [[m.axis, m.gain_db, m.phase_deg, m.gain_crossover] for m in sas.margins])
     if study.augmentation.responses:
-        _responses_figure(rep, study.augmentation.responses)
+        _responses_figure(rep, study.augmentation.responses, at)
 
 
 RESPONSE_PLOTS = {"pitch": (("q", "pitch rate q [deg/s]"), ("theta", "pitch angle theta [deg]")),
                   "roll": (("p", "roll rate p [deg/s]"), ("phi", "bank angle phi [deg]"))}
 
 
-def _responses_figure(rep: Report, responses: dict) -> None:
+def _responses_figure(rep: Report, responses: dict, at: str) -> None:
     """Pitch and roll doublets of the linear model, open against closed loop."""
     inputs = [name for name in RESPONSE_PLOTS if (name, "open") in responses]
     fig, axes = plt.subplots(len(inputs), 2, figsize=(12, 3.6 * len(inputs)), squeeze=False)
@@ -592,7 +614,7 @@ def _responses_figure(rep: Report, responses: dict) -> None:
             ax.legend(fontsize=8)
     fig.tight_layout()
     rep.figure(fig, "fig_doublets", "Doublets of 1 deg, 0.5 s each way, on the linear model at "
-               "our trim without and with the LQR loops (python-control; small perturbations "
+               f"{at} without and with the LQR loops (python-control; small perturbations "
                "about the trimmed flight)")
 
 
@@ -603,7 +625,7 @@ def _dynamic_section(rep: Report, study: StudyResult) -> None:
     """The dynamic derivatives by forced oscillation, the modes without and with them, and the
     pitch damping against reduced frequency."""
     rep.heading("Dynamic derivatives (forced oscillation)")
-    dynamic, fid = study.dynamic, study.fidelity
+    dynamic, fid, cfg = study.dynamic, study.fidelity, study.config
     if not dynamic.sets:
         rep.text(f"No dynamic derivatives ({dynamic.error}): the linear models have no "
                  "alpha-dot or beta-dot terms.")
@@ -611,7 +633,9 @@ def _dynamic_section(rep: Report, study: StudyResult) -> None:
     words = (f"the {dynamic.fidelity} method's frequency-domain solve of small pitch, plunge, "
              f"roll, yaw and sideslip oscillations ({_elements_of(dynamic)})")
     rep.text(f"Alpha-dot and beta-dot derivatives by {words} at reduced frequency k = w c / 2V "
-             f"= {DYNAMIC_K:g} (the paper's short periods are k 0.02 to 0.07); the quasi-steady "
+             f"= {cfg.dynamic.k:g}" + (" (the paper's short periods are k 0.02 to 0.07)"
+                                       if shows_paper(cfg, study.aircraft) else "") +
+             f"; the quasi-steady "
              f"derivatives of the linear models stay the study's ({fid} method). Pitch gives "
              "Cm_q + Cm_alphadot, plunge Cm_alphadot alone; 'Cm_q dynamic' is their difference, "
              f"beside the {fid} method's steady Cm_q.")
@@ -621,7 +645,7 @@ def _dynamic_section(rep: Report, study: StudyResult) -> None:
                                           for c in sets])
     rows.append(["Cm_q dynamic"] + [sets[c].notes["dynamic"]["q"]["Cm"] for c in sets])
     rows.append([f"Cm_q steady ({fid})"] + [study.derivative_sets[c]["Cm_q"] for c in sets])
-    rep.table("dynamic_derivatives", f"Dynamic derivatives at k = {DYNAMIC_K:g} (stability "
+    rep.table("dynamic_derivatives", f"Dynamic derivatives at k = {cfg.dynamic.k:g} (stability "
               "axes; per unit alphadot c/2V, betadot b/2V, q c/2V)", ["derivative"] + list(sets),
               rows)
     rows = []
@@ -640,14 +664,17 @@ def _dynamic_section(rep: Report, study: StudyResult) -> None:
     ax.semilogx(ks, [n["q"]["Cm"] for n in notes], "s-", label="Cm_q (pitch - plunge)")
     ax.semilogx(ks, [dynamic.sweep[k]["Cm_alphadot"] for k in ks], "^-",
                 label="Cm_alphadot (plunge)")
-    ax.axhline(study.derivative_sets[CROSS_CHECK]["Cm_q"], color="gray", ls="--",
+    at = cfg.dynamic_sweep_condition
+    ax.axhline(study.derivative_sets[at]["Cm_q"], color="gray", ls="--",
                label=f"Cm_q steady ({fid})")
     ax.set_xlabel("reduced frequency k = w c / 2V")
     ax.set_ylabel("per unit q c/2V or alphadot c/2V")
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=8)
-    rep.figure(fig, "fig_pitch_damping", f"Pitch damping against reduced frequency at the "
-               f"paper's trim (alpha {PAPER_CONDITIONS[CROSS_CHECK][0]} deg, M 0.3), by {words}")
+    alpha = math.degrees(study.analyses[at].condition.alpha)
+    rep.figure(fig, "fig_pitch_damping", f"Pitch damping against reduced frequency at {at} "
+               f"(alpha {alpha:.4g} deg, {_air_words(study.analyses[at].condition)}), by "
+               f"{words}")
 
 
 def _paired(without: list, with_terms: list) -> list[tuple]:
@@ -684,8 +711,8 @@ def _elements_of(dynamic) -> str:
 
 
 def _solves(study: StudyResult) -> dict:
-    """The study's solves by case: the sweep, Table 2 and the effector solves."""
-    return {**{SweepPoint(a): r for a, r in study.sweep.items()}, Table2Point(): study.table2,
+    """The study's solves by case: the sweep, the surface solve and the effector solves."""
+    return {**{SweepPoint(a): r for a, r in study.sweep.items()}, SurfacePoint(): study.surface,
             **{EffectorPoint(e, a): r for (e, a), r in study.effectors.items()}}
 
 
@@ -707,12 +734,13 @@ def _count(settings: dict) -> int:
     return settings["panels"] if "panels" in settings else settings["cells"]
 
 
-def _levels_table(rep: Report, study: StudyResult, effectors: list) -> None:
-    """The study's Table 2 forces and 30-deg effector increments at LEVELS_ALPHA beside every
-    cheaper fidelity's (and the paper's Table 2), with what they say of the spoilers' lift
-    and the all-moving tips' yaw."""
-    levels, fid = study.levels, study.fidelity
-    cheaper = sorted({point.fidelity for point in levels.solves},
+def _levels_table(rep: Report, study: StudyResult) -> None:
+    """The study's forces at the surface alpha and effector increments at the levels alpha
+    beside every cheaper fidelity's (and the paper's Table 2), with what they say of the
+    spoilers' lift and the all-moving tips' yaw."""
+    levels, fid, cfg = study.levels, study.fidelity, study.config
+    effectors, at, deflection = cfg.effectors, cfg.surface_alpha, cfg.effector_deflection_deg
+    cheaper = sorted({point.fidelity for point in levels.solves} - {fid},
                      key=lambda name: get_fidelity(name).level)
     for name, error in levels.errors.items():
         rep.text(f"The {name} method could not run beside the study's: {error}")
@@ -721,38 +749,35 @@ def _levels_table(rep: Report, study: StudyResult, effectors: list) -> None:
     columns = cheaper + [fid]
 
     def solve(level: str, effector: str, alpha: float):
-        if level == fid:
-            if alpha == TABLE2_ALPHA:
-                return study.table2
-            return study.effectors[(effector, alpha)] if effector else study.sweep[alpha]
         return levels.solves[LevelPoint(level, effector, alpha)]
 
-    paper = is_paper_aircraft(study.aircraft)
+    paper = shows_paper(cfg, study.aircraft)
     extra = [f"Park et al. {k}" for k in PAPER["table2"]] if paper else []
-    rows = [[f"{key} at alpha {TABLE2_ALPHA} deg"] +
-            [getattr(solve(level, "", TABLE2_ALPHA).coefficients, key) for level in columns] +
+    rows = [[f"{key} at alpha {at:g} deg"] +
+            [getattr(solve(level, "", at).coefficients, key) for level in columns] +
             ([PAPER["table2"][k][key] for k in PAPER["table2"]] if paper else [])
             for key in ("CN", "CA")]
     increments = {}
     for effector in effectors:
         for key in ("CL", "Cm", "Cl", "Cn"):
-            values = [getattr(solve(level, effector, LEVELS_ALPHA).coefficients, key)
-                      - getattr(solve(level, "", LEVELS_ALPHA).coefficients, key)
+            values = [getattr(solve(level, effector, cfg.levels_alpha).coefficients, key)
+                      - getattr(solve(level, "", cfg.levels_alpha).coefficients, key)
                       for level in columns]
             increments[(effector, key)] = dict(zip(columns, values))
-            rows.append([f"{effector} {EFFECTOR_DEFLECTION_DEG:g} deg: delta {key}"] + values
+            rows.append([f"{effector} {deflection:g} deg: delta {key}"] + values
                         + ["-"] * len(extra))
     rep.heading("Fidelities side by side")
-    rep.table("fidelity_levels", f"The study's {fid} method beside the cheaper ones: Table 2 "
-              f"and the effectors' {EFFECTOR_DEFLECTION_DEG:g}-deg increments at alpha "
-              f"{LEVELS_ALPHA:g} deg (M 0.3, beta 0; each at its study resolution)",
+    rep.table("fidelity_levels", f"The study's {fid} method beside the cheaper ones: forces "
+              f"at alpha {at:g} deg" + (" (Table 2)" if paper else "") + " and the effectors' "
+              f"{deflection:g}-deg increments at alpha {cfg.levels_alpha:g} deg "
+              f"({cfg.air.words()}, beta 0; each at its study resolution)",
               ["quantity"] + columns + extra, rows)
     kinds = {c.name: c.kind for c in study.aircraft.controls}
     said = []
     for effector in effectors:
         if kinds.get(effector) == "spoiler":
             change = increments[(effector, "CL")]
-            said.append(f"{effector} (spoiler) at {EFFECTOR_DEFLECTION_DEG:g} deg " + ", ".join(
+            said.append(f"{effector} (spoiler) at {deflection:g} deg " + ", ".join(
                 f"{'loses' if v < 0 else 'gains'} lift at {level} ({v:+.4f})"
                 for level, v in change.items()))
         if kinds.get(effector) == "all_moving_tip":
@@ -778,11 +803,11 @@ CROSS_CHECK_DERIVATIVES = ("CL_alpha", "Cm_alpha", "CL_q", "Cm_q", "CY_beta", "C
 VORTEX_LIFT_SHARE = 0.10   # vortex lift beyond this share of attached CN: not attached (choice)
 
 
-def _attached_limit(vortex_lift: dict) -> float | None:
-    """The first alpha [deg] of the sweep where the lattice's CN with vortex lift exceeds its
+def _attached_limit(alphas, vortex_lift: dict) -> float | None:
+    """The first of ``alphas`` [deg] where the lattice's CN with vortex lift exceeds its
     attached CN by more than VORTEX_LIFT_SHARE (of a positive attached CN); None where it
     never does (or there is no such sweep)."""
-    for a in SWEEP_DEG:
+    for a in alphas:
         if (False, a) in vortex_lift:
             attached = vortex_lift[False, a].coefficients.CN
             extra = vortex_lift[True, a].coefficients.CN - attached
@@ -795,21 +820,23 @@ NEAR_ZERO = 0.01   # a derivative below this is compared by its absolute differe
 
 
 def _cross_check_table(rep: Report, study: StudyResult) -> None:
-    """The study's flow derivatives at the paper's trim beside the other fidelity's."""
-    fid, check = study.fidelity, study.cross_check
-    other, alpha = check.fidelity, PAPER_CONDITIONS[CROSS_CHECK][0]
+    """The study's flow derivatives at the cross-check condition beside the other
+    fidelity's."""
+    fid, check, at = study.fidelity, study.cross_check, study.config.cross_check_condition
+    other, alpha = check.fidelity, math.degrees(study.analyses[at].condition.alpha)
     if check.derivatives is None:
-        rep.text(f"Fidelity cross-check: the {other} method could not run on this aircraft "
+        rep.text(f"Fidelity cross-check: none ({check.error})." if other is None else
+                 f"Fidelity cross-check: the {other} method could not run on this aircraft "
                  f"({check.error}).")
         return
-    ours, theirs = study.derivative_sets[CROSS_CHECK], check.derivatives
+    ours, theirs = study.derivative_sets[at], check.derivatives
     rows = []
     for n in CROSS_CHECK_DERIVATIVES:
         larger = max(abs(ours[n]), abs(theirs[n]))
         rows.append([n, ours[n], theirs[n], theirs[n] - ours[n],
                      100 * (theirs[n] - ours[n]) / larger if larger >= NEAR_ZERO else "-"])
-    rep.table("fidelity_cross_check", f"Fidelity cross-check at the paper's trim (alpha "
-              f"{alpha} deg): the study's {fid} method beside the {other} method "
+    rep.table("fidelity_cross_check", f"Fidelity cross-check at {at} (alpha "
+              f"{alpha:.4g} deg): the study's {fid} method beside the {other} method "
               f"({check.panels} {_elements(other)}); the difference in % of the larger "
               f"where that is at least {NEAR_ZERO} (per rad or unit rate), else only absolute",
               ["derivative", fid, other, f"{other} - {fid}", "% of the larger"], rows)
@@ -826,8 +853,9 @@ def _cross_check_table(rep: Report, study: StudyResult) -> None:
              "Cm_q shrinks with a finer panel mesh.")
 
 
-def _loading_figure(rep: Report, loading: dict, mesh_words: str) -> None:
-    """Spanwise local cl and c cl / c_ref of the wake strips at the Table 2 condition."""
+def _loading_figure(rep: Report, loading: dict, where: str, mesh_words: str) -> None:
+    """Spanwise local cl and c cl / c_ref of the wake strips at the surface solve (``where``:
+    its alpha and air in words)."""
     order = np.argsort(loading["y"])
     y = np.asarray(loading["y"])[order]
     fig, ax = plt.subplots(figsize=(8, 4))
@@ -836,31 +864,51 @@ def _loading_figure(rep: Report, loading: dict, mesh_words: str) -> None:
     ax.set_xlabel("y [m]")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
-    rep.figure(fig, "fig_loading", f"Spanwise loading at alpha {TABLE2_ALPHA} deg, M 0.3 "
+    rep.figure(fig, "fig_loading", f"Spanwise loading at {where} "
                f"(wake strips, Trefftz plane), {mesh_words}: where the local cl peaks, a wing "
                "stalls first")
 
 
-def _effector_figure(rep: Report, study: StudyResult, effectors: list, mesh_words: str) -> None:
-    """Change of CL, Cm, Cl, Cn for the 30-deg effector deflections against alpha."""
+def _derivative_sweep_figure(rep: Report, study: StudyResult, words: str) -> None:
+    """Six flow derivatives against alpha along the derivative sweep."""
+    alphas = study.config.derivative_sweep_deg
+    sweep_der = [study.derivative_sweep[a] for a in alphas]
+    fig, axes = plt.subplots(2, 3, figsize=(14, 7))
+    for ax, name in zip(axes.ravel(), ("CL_alpha", "Cm_alpha", "Cm_q", "Cl_beta", "Cn_beta",
+                                       "Cl_p")):
+        ax.plot(alphas, [d[name] for d in sweep_der], "o-", ms=3)
+        ax.set_title(name)
+        ax.set_xlabel("alpha [deg]")
+        ax.set_ylabel(f"{name} [per rad or unit rate]")
+        ax.grid(alpha=0.3)
+    fig.tight_layout()
+    rep.figure(fig, "fig_derivatives", "Derivatives against alpha (" + (
+        "exact linear sensitivities" if sweep_der[0].method == "linear" else
+        "central differences") + f"), {words}")
+
+
+def _effector_figure(rep: Report, study: StudyResult, words: str) -> None:
+    """Change of CL, Cm, Cl, Cn for the effector deflections against alpha."""
+    cfg = study.config
     fig, axes = plt.subplots(1, 4, figsize=(16, 4))
-    for effector in effectors:
+    for effector in cfg.effectors:
         deltas = []
-        for a in DERIVATIVE_SWEEP_DEG:
+        for a in cfg.derivative_sweep_deg:
             on = study.effectors[(effector, a)].coefficients
-            off = study.sweep[a].coefficients
+            off = study.effectors[("", a)].coefficients
             deltas.append({k: getattr(on, k) - getattr(off, k) for k in ("CL", "Cm", "Cl",
                                                                          "Cn")})
         for ax, key in zip(axes, ("CL", "Cm", "Cl", "Cn")):
-            ax.plot(DERIVATIVE_SWEEP_DEG, [d[key] for d in deltas], "o-", ms=3, label=effector)
+            ax.plot(cfg.derivative_sweep_deg, [d[key] for d in deltas], "o-", ms=3,
+                    label=effector)
             ax.set_title(f"delta {key}")
             ax.set_xlabel("alpha [deg]")
             ax.grid(alpha=0.3)
     axes[0].legend(fontsize=8)
     fig.tight_layout()
     rep.figure(fig, "fig_controls", f"Control effectiveness: change of CL, Cm, Cl, Cn for a "
-               f"{EFFECTOR_DEFLECTION_DEG:g}-deg deflection of the right AMT, DLEF and SSD, "
-               f"{mesh_words} (potential flow: see the caveats under the control derivatives)")
+               f"{cfg.effector_deflection_deg:g}-deg deflection of {', '.join(cfg.effectors)}, "
+               f"{words} (potential flow: see the caveats under the control derivatives)")
 
 
 MODE_MARKERS = {"short period": "o", "phugoid": "s", "Dutch roll": "D", "roll subsidence": "v",
