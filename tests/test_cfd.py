@@ -1,5 +1,6 @@
 """The Euler and RANS fidelities through OpenFOAM (aero/cfd/): their dictionaries, coarse
-end-to-end cases of a flat delta against Polhamus' data, a derivative set on one mesh (its
+end-to-end cases of a flat delta against Polhamus' data, the lattice fused with a few Euler
+points against an Euler sweep, a derivative set on one mesh (its
 rotary derivatives in a rotating frame), a finished case read back, failures
 reported with their folder, reason and log, and bad settings refused. The engine's tests skip,
 with the reason, where OpenFOAM is not installed (.ci/run installs it)."""
@@ -89,6 +90,34 @@ def test_a_coarse_rans_delta_beside_polhamus(tmp_path):
     assert result.CD > 1.05 * result.CL * math.tan(fc.alpha)
     assert result.settings["layers"] > 1.0 and result.fidelity == "rans"
     assert "Spalart-Allmaras" in result.settings["engine"]
+
+
+@needs_engine
+def test_four_euler_points_fuse_the_lattice_to_the_euler_sweep(tmp_path):
+    # issue 21 point 3: CN(alpha) of the sharp delta to 20 deg, the lattice with the Polhamus
+    # vortex lift everywhere (16 alphas, 0 to 22.5 deg) fused with 4 Euler points (a quarter;
+    # chosen: 0, 12, 22.5, then 19.5 deg), against the Euler sweep at all 16 (coarse mesh):
+    # measured within 4.47 % at every alpha from 1.5 to 19.5 deg, where the lattice alone
+    # is 11.5 % off (and the attached lattice, fused the same way, 4.45 % from 45.8 %).
+    # Measured here: the sweep 139 s (one call, each case from the last one's mesh and flow),
+    # the fusion 52 s
+    from tailless.study.fused_database import fused_database
+    fc = tl.FlightCondition(mach=0.3, alpha=0.0, altitude=0.0)
+    alphas = np.radians(np.arange(0.0, 22.6, 1.5))
+    euler = tl.solve(delta(), [fc.replace(alpha=float(a)) for a in alphas], "euler",
+                     mesh_level="coarse", cases=str(tmp_path / "sweep"))
+    expensive = np.array([-r.coefficients.CZ for r in euler])
+    cheap = tl.database(delta(), fc, "vlm", alpha=alphas, beta=[0.0], controls={},
+                        vortex_lift=True)
+    fused = fused_database(cheap, delta(), fc, tmp_path / "fused", "euler", 4,
+                           show_progress=False, mesh_level="coarse",
+                           cases=str(tmp_path / "fusion"))
+    assert len(fused.notes["fusion"]["points_deg"]) == 4 == len(alphas) // 4
+    to_20 = (alphas > 0) & (alphas <= math.radians(20.0))
+    lattice = -cheap.static["CZ"][:, 0]
+    fused_cn = -fused.static["CZ"][:, 0]
+    assert np.max(np.abs(fused_cn - expensive)[to_20] / expensive[to_20]) < 0.05
+    assert np.max(np.abs(lattice - expensive)[to_20] / expensive[to_20]) > 0.10
 
 
 @needs_engine

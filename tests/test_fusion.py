@@ -26,8 +26,8 @@ def test_a_quarter_of_the_expensive_points_give_the_expensive_function():
     # (measured 1.5e-4 of 21.8) and inside three standard deviations everywhere
     candidates = np.linspace(0.0, 1.0, 21)
     calls = []
-    model, chosen = fuse_adaptively(candidates, lambda x: cheap(x[:, 0]),
-                                    lambda x: calls.append(x[0]) or expensive(x[0]), 5)
+    (model,), chosen = fuse_adaptively(candidates, lambda x: cheap(x[:, 0]),
+                                       lambda x: calls.append(x[0]) or expensive(x[0]), 5)
     assert len(chosen) == len(calls) == 5 and chosen[:3] == [0, 10, 20]
     x = np.linspace(0.0, 1.0, 201)
     mean, std = model.predict(x)
@@ -54,3 +54,31 @@ def test_fusion_refuses_too_few_points():
         fuse(x, cheap(x), x[:2], expensive(x[:2]))
     with pytest.raises(tl.InputError, match="budget"):
         fuse_adaptively(x, cheap, expensive, 2)
+
+
+def test_several_outputs_share_the_expensive_points_and_a_time_budget_stops_them():
+    # two outputs (Forrester's, and a straight line the cheap level has exactly): the choices
+    # follow the output the model is least certain of, and ``spent`` ends the choice early
+    candidates = np.linspace(0.0, 1.0, 21)
+    both = lambda x: np.column_stack([cheap(x[:, 0]), 2 * x[:, 0]])   # noqa: E731
+    models, chosen = fuse_adaptively(candidates, both,
+                                     lambda x: [expensive(x[0]), 2 * x[0]], 6)
+    alone, first = fuse_adaptively(candidates, lambda x: cheap(x[:, 0]),
+                                   lambda x: expensive(x[0]), 6)
+    assert len(models) == 2 and chosen == first
+    mean, _ = models[1].predict(candidates)
+    assert np.allclose(mean, 2 * candidates, atol=1e-6)
+    calls = []
+    _, stopped = fuse_adaptively(candidates, lambda x: cheap(x[:, 0]),
+                                 lambda x: calls.append(1) or expensive(x[0]), 10,
+                                 spent=lambda: len(calls) >= 4)
+    assert len(stopped) == len(calls) == 4
+
+
+def test_a_cheap_level_that_says_nothing_leaves_the_expensive_points_to_kriging():
+    # CY of a flat lattice is zero everywhere: the fused model is the kriging of the
+    # expensive points alone, through them
+    x = np.linspace(0.0, 1.0, 9)
+    model = fuse(x, np.zeros(9), x[[0, 4, 8]], [0.1, -0.2, 0.3])
+    mean, std = model.predict(x[[0, 4, 8]])
+    assert np.allclose(mean, [0.1, -0.2, 0.3], atol=1e-6) and np.all(std < 1e-3)

@@ -739,13 +739,32 @@ def database(aircraft: AircraftOption = "ice101", mass: MassOption = None,
              workers: Annotated[int, typer.Option(help="Local processes.")] = 1,
              scheduler: Annotated[Optional[str], typer.Option(
                  help="A Dask scheduler's address to run the cases on.")] = None,
+             fuse_with: Annotated[Optional[FidelityName], typer.Option(
+                 help="A dearer fidelity whose solves at a few alpha-beta points correct the "
+                      "static table (co-kriging); its solver options go to it.")] = None,
+             budget: Annotated[int, typer.Option(
+                 min=3, help="The most points of --fuse-with (at least 3).")] = 6,
+             max_hours: Annotated[Optional[float], typer.Option(
+                 help="Stop adding points of --fuse-with once they took this many CPU "
+                      "hours.")] = None,
+             hold_out: Annotated[list[str], typer.Option(
+                 help="ALPHA or ALPHA,BETA [deg]: a point of --fuse-with left out of the fit "
+                      "to measure it; repeat for several.")] = [],
              **settings):
     """The aerodynamic database of the aircraft at the fidelity: coefficients over the alpha
     and beta grids, every control's increments, rate and Mach slopes, each solve a stored case
-    (an interrupted build resumes), written as database.json and CSV tables."""
+    (an interrupted build resumes), written as database.json and CSV tables; with
+    --fuse-with, its static table fused with a dearer fidelity's points (static_std.csv: the
+    fused table's standard deviations)."""
     def body():
         from .study.aero_database import stored_database
         ac = _with_mass(aircraft, mass) if trim_first else load(aircraft, mass)
+        given = _given(settings)
+        dear = get_fidelity(fuse_with) if fuse_with else None
+        dear_settings = {k: v for k, v in given.items()
+                         if dear is not None and k in {f.name for f in dear.Options.fields()}}
+        given = {k: v for k, v in given.items() if k not in dear_settings}
+        held = [_held_out_point(text) for text in hold_out]
         cond = condition_from_options(mach, speed, 0.0, 0.0, 0.0, 0.0, 0.0, altitude,
                                       density, temperature, parse_deflections(deflect))
         if trim_first:
@@ -755,7 +774,12 @@ def database(aircraft: AircraftOption = "ice101", mass: MassOption = None,
                              np.radians(_grid(betas, "--beta")),
                              pitch=_pitch(ac, pitch) if pitch else None,
                              dynamic=tuple(dynamic), workers=workers,
-                             scheduler=scheduler, **_given(settings))
+                             scheduler=scheduler, **given)
+        if dear is not None:
+            from .study.fused_database import fused_database
+            db = fused_database(db, ac, cond, out, dear.name, budget, max_hours, held,
+                                **dear_settings)
+            _print_fusion(db.notes["fusion"])
         db.save(out / "database.json")
         files = db.to_csv(out)
         print(f"{ac.name}: {len(db.alpha)} x {len(db.beta)} alpha-beta points, "
@@ -763,6 +787,28 @@ def database(aircraft: AircraftOption = "ice101", mass: MassOption = None,
               f"({db.notes['reused']} from the store) -> {out / 'database.json'}, "
               f"{len(files)} CSV tables")
     _run(body)
+
+
+def _held_out_point(text: str) -> tuple[float, float]:
+    """A --hold-out point, 'ALPHA' or 'ALPHA,BETA' [deg], as (alpha, beta) [rad]."""
+    try:
+        values = [float(v) for v in text.split(",")]
+        if len(values) not in (1, 2) or not all(map(math.isfinite, values)):
+            raise ValueError
+    except ValueError:
+        raise typer.BadParameter(f"got '{text[:80]}'; expected ALPHA or ALPHA,BETA in "
+                                 "degrees", param_hint="--hold-out") from None
+    return math.radians(values[0]), math.radians(values[1] if len(values) > 1 else 0.0)
+
+
+def _print_fusion(fusion: dict) -> None:
+    """The fused table's points, cost and held-out errors, a line each."""
+    points = ", ".join(f"({a:.4g}, {b:.4g})" for a, b in fusion["points_deg"])
+    print(f"fused with {fusion['expensive']} at {len(fusion['points_deg'])} alpha-beta points "
+          f"[deg]: {points}; {fusion['cpu_hours'] * 3600:.1f} CPU s")
+    for k, check in fusion["held_out"].items():
+        print(f"  held out ({len(check['expensive'])} points): {k} largest error "
+              f"{check['max_abs_error']:.4g}")
 
 
 def _complex(name: str, value: complex) -> dict:

@@ -145,18 +145,24 @@ class AeroDatabase:
 
     def to_csv(self, folder: str | Path) -> list[Path]:
         """Write the tables as CSV under ``folder`` (created), angles in degrees: static.csv
-        (a row an (alpha, beta), a column a coefficient), rates.csv (a row an alpha, columns
+        (a row an (alpha, beta), a column a coefficient; a fused database's standard deviations
+        beside it as static_std.csv), rates.csv (a row an alpha, columns
         <coefficient>_<p|q|r|mach>) and control_<name>.csv (a row an (alpha, deflection), the
         increments). Returns the files."""
         folder = Path(folder)
         deg = np.degrees
-        out = [write_csv(folder / "static.csv", ("alpha_deg", "beta_deg") + COEFFICIENTS,
-                         [(deg(a), deg(b), *(self.static[k][i, j] for k in COEFFICIENTS))
-                          for i, a in enumerate(self.alpha) for j, b in enumerate(self.beta)]),
-               write_csv(folder / "rates.csv", ("alpha_deg",) + tuple(
-                   f"{k}_{n}" for n in RATES for k in COEFFICIENTS),
-                   [(deg(a), *(self.rates[n][k][i] for n in RATES for k in COEFFICIENTS))
-                    for i, a in enumerate(self.alpha)])]
+        tables = {"static.csv": self.static}
+        if "fusion" in self.notes:
+            tables["static_std.csv"] = {k: np.asarray(v)
+                                        for k, v in self.notes["fusion"]["std"].items()}
+        out = [write_csv(folder / name, ("alpha_deg", "beta_deg") + COEFFICIENTS,
+                         [(deg(a), deg(b), *(table[k][i, j] for k in COEFFICIENTS))
+                          for i, a in enumerate(self.alpha) for j, b in enumerate(self.beta)])
+               for name, table in tables.items()]
+        out.append(write_csv(folder / "rates.csv", ("alpha_deg",) + tuple(
+            f"{k}_{n}" for n in RATES for k in COEFFICIENTS),
+            [(deg(a), *(self.rates[n][k][i] for n in RATES for k in COEFFICIENTS))
+             for i, a in enumerate(self.alpha)]))
         if self.dynamic:
             out.append(write_csv(folder / "dynamic.csv", ("alpha_deg", "k") + tuple(
                 f"{c}_{n}" for n in DYNAMIC for c in COEFFICIENTS),

@@ -299,7 +299,7 @@ def write_study_report(study: StudyResult, out: str | Path) -> Path:
                for name, trim in study.trims.items()])
     if paper:
         _paper_tables(rep, study)
-    rep.table("static", "Static criteria (Sec. II.C) and neutral point",
+    rep.table("static", "Static criteria and neutral point",
               ["condition", "criterion", "value", "requirement", "verdict"],
               [[n, c.name, c.value, c.requirement, c.verdict]
                for n, d in dyn.items() for c in d.static.criteria] +
@@ -903,6 +903,7 @@ def _effector_figure(rep: Report, study: StudyResult, words: str) -> None:
                     label=effector)
             ax.set_title(f"delta {key}")
             ax.set_xlabel("alpha [deg]")
+            ax.set_ylabel(f"delta {key} (deflected - clean)")
             ax.grid(alpha=0.3)
     axes[0].legend(fontsize=8)
     fig.tight_layout()

@@ -21,7 +21,6 @@ import numpy as np
 from ...conditions import FlightCondition
 from ...frames import vector_geometry_to_body
 from ...geometry.aircraft import Reference
-from ..base import FLOW_VARIABLES
 from ..motion import flight_direction_derivative
 
 

@@ -1,0 +1,132 @@
+"""An aerodynamic database at two fidelities in one (issue 21): the cheap database everywhere,
+its static table (body-axis CX..Cn over alpha and beta) corrected by a few solves of an
+expensive fidelity (panel or lattice by Euler or RANS) through the co-kriging of
+:mod:`tailless.derivatives.fusion`, the expensive points chosen where the fused table is
+least certain, under a budget of cases or of CPU hours. Each expensive solve is a case of the
+results store (resumable; a second build with a larger budget runs only the new points);
+points held out of the fit are solved too and compared with the fused prediction, per
+coefficient. The rate, Mach and control tables stay the cheap level's (the notes say so).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+import numpy as np
+
+from ..aero.registry import get_fidelity
+from ..conditions import FlightCondition
+from ..derivatives.database import AeroDatabase
+from ..derivatives.fusion import fuse_adaptively
+from ..derivatives.table import COEFFICIENTS
+from ..errors import InputError
+from ..geometry.aircraft import Aircraft
+from .cases import Case, CaseId
+from .executor import run_cases
+from .records import SolveRecord
+from .store import ResultsStore
+
+
+@dataclass(frozen=True)
+class FusionPoint(CaseId):
+    """An expensive solve of a fused database at (``alpha_deg``, ``beta_deg``)."""
+
+    alpha_deg: float
+    beta_deg: float
+    LABEL = "fusion point alpha {alpha_deg:.6g} beta {beta_deg:.6g}"
+
+
+def fused_database(cheap: AeroDatabase, aircraft: Aircraft, condition: FlightCondition,
+                   out: str | Path, expensive: str = "euler", budget: int = 6,
+                   max_hours: float | None = None, held_out=(), show_progress: bool = True,
+                   **settings) -> AeroDatabase:
+    """``cheap`` (built for ``aircraft`` at ``condition``'s air and deflections) with its
+    static table fused with solves by ``expensive`` (its solver ``settings``): at most
+    ``budget`` expensive points (at least 3) among the table's nodes, fewer where their CPU
+    time (the cases' own wall times times their ranks, stored ones counted) passes
+    ``max_hours``; ``held_out``:
+    (alpha, beta) points [rad] solved by the expensive fidelity and left out of the fit, to
+    measure it. The result's ``notes["fusion"]`` hold the points, each coefficient's standard
+    deviation table (same shape as the static table), the held-out errors and the cost."""
+    fid = get_fidelity(expensive)
+    if fid.level <= get_fidelity(cheap.fidelity).level:
+        raise InputError("expensive", expensive, f"a fidelity dearer than the cheap "
+                         f"database's {cheap.fidelity}")
+    if not math.isclose(condition.M, cheap.mach, rel_tol=1e-9, abs_tol=1e-12):
+        raise InputError("condition.mach", condition.M, f"the cheap database's {cheap.mach:g}")
+    if max_hours is not None and not max_hours > 0:
+        raise InputError("max_hours", max_hours, "a positive number of CPU hours")
+    flat = condition.replace(beta=0.0, p=0.0, q=0.0, r=0.0,
+                             deflections=dict(cheap.base_deflections))
+    nodes = np.array([(a, b) for a in cheap.alpha for b in cheap.beta])
+    dims = [0] + ([1] if len(cheap.beta) > 1 else [])           # a one-beta table: alpha only
+    x = np.degrees(nodes[:, dims])
+    cheap_y = np.column_stack([cheap.static[k].ravel() for k in COEFFICIENTS])
+    store = ResultsStore(Path(out) / "results.sqlite")
+    data, cost = aircraft.to_file_dict(), [0.0]
+
+    def solved(points) -> list[dict]:
+        cases = [Case.make(FusionPoint(math.degrees(a), math.degrees(b)), "solve",
+                           flat.replace(alpha=float(a), beta=float(b)), fid.name, settings)
+                 for a, b in points]
+        records = run_cases(data, cases, store, 1, None, show_progress)
+        values = []
+        for case in cases:
+            record = SolveRecord.from_dict(records[case.id])
+            cost[0] += _cpu_seconds(record)
+            values.append({k: getattr(record.coefficients, k) for k in COEFFICIENTS})
+        return values
+
+    try:
+        t0 = time.perf_counter()
+        models, chosen = fuse_adaptively(
+            x, lambda _: cheap_y, lambda p: list(solved([_node(cheap, dims, p)])[0].values()),
+            budget, spent=None if max_hours is None else lambda: cost[0] > 3600 * max_hours)
+        held = list(held_out)
+        truth = solved(held) if held else []
+        elapsed = time.perf_counter() - t0
+        reused = store.hits
+    finally:
+        store.close()
+    shape = cheap.static[COEFFICIENTS[0]].shape
+    static, std = {}, {}
+    for k, model in zip(COEFFICIENTS, models):
+        mean, sigma = model.predict(x)
+        static[k], std[k] = mean.reshape(shape), sigma.reshape(shape)
+    checks = {}
+    if held:
+        at = np.degrees(np.asarray(held, dtype=float)[:, dims])
+        for k, model in zip(COEFFICIENTS, models):
+            mean, sigma = model.predict(at)
+            exact = np.array([t[k] for t in truth])
+            checks[k] = {"max_abs_error": float(np.max(np.abs(mean - exact))),
+                         "expensive": exact.tolist(), "fused": mean.tolist(),
+                         "std": sigma.tolist()}
+    notes = {**cheap.notes, "fusion": {
+        "model": "co-kriging y_e = rho y_c + delta (smt MFK), per coefficient",
+        "cheap": cheap.fidelity, "expensive": fid.name, "settings": dict(settings),
+        "points_deg": [[float(v) for v in np.degrees(nodes[k])] for k in chosen],
+        "budget": budget, "max_hours": max_hours, "cpu_hours": cost[0] / 3600,
+        "elapsed_s": elapsed, "reused": reused,
+        "std": {k: v.tolist() for k, v in std.items()},
+        "held_out_deg": [[float(v) for v in np.degrees(p)] for p in held],
+        "held_out": checks,
+        "cheap_only": "rates, Mach and control increments"}}
+    return replace(cheap, static=static, fidelity=f"{cheap.fidelity}+{fid.name}", notes=notes)
+
+
+def _cpu_seconds(record: SolveRecord) -> float:
+    """A solve's CPU time [s]: its wall time (an engine's total, else its steps') times the
+    MPI ranks it ran on."""
+    wall = record.timings.get("total", sum(record.timings.values()))
+    return wall * (record.settings.get("ranks") or 1)
+
+
+def _node(cheap: AeroDatabase, dims: list[int], point) -> tuple[float, float]:
+    """The (alpha, beta) [rad] of a candidate ``point`` (degrees, in the fit's dimensions)."""
+    alpha = math.radians(point[0])
+    beta = math.radians(point[1]) if len(dims) > 1 else float(cheap.beta[0])
+    return alpha, beta

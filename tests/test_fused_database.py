@@ -1,0 +1,113 @@
+"""A fused aerodynamic database (study/fused_database.py, issue 21 points 2 and 3): the vortex
+lattice's static table corrected by a few panel-method solves on a thick delta (NACA 0012,
+A = 1.5), the panel points chosen where the fused table is least certain, measured at points
+held out of the fit; stored and resumable; from the command line. (The Euler case, CN(alpha)
+of a sharp delta against its Euler sweep, is in test_cfd.py.)"""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+import tailless as tl
+from tailless.cli import app
+from tailless.study.fused_database import fused_database
+from tests.validation.wings import delta_wing
+
+HELD = [(math.radians(a), math.radians(b)) for a, b in ((5, 2), (11, -2), (15, 0))]
+
+
+def thick_delta() -> tl.Aircraft:
+    return delta_wing(1.5, n_chord=10, n_span=10, airfoil="0012")
+
+
+@pytest.fixture(scope="module")
+def fused(tmp_path_factory):
+    """(cheap, fused, folder): the lattice's 9 x 3 table and its fusion with six panel
+    points, three more held out."""
+    folder = tmp_path_factory.mktemp("fused")
+    fc = tl.FlightCondition(mach=0.2, alpha=0.0, altitude=0.0)
+    cheap = tl.database(thick_delta(), fc, "vlm", alpha=np.radians(np.arange(0, 16.1, 2.0)),
+                        beta=np.radians([-4.0, 0.0, 4.0]), controls={})
+    return cheap, fused_database(cheap, thick_delta(), fc, folder, "panel", 6, held_out=HELD,
+                                 show_progress=False), folder
+
+
+def test_six_panel_points_correct_the_lattice_where_it_was_held_out(fused):
+    # at the three held-out points the fused table's CX, CZ and Cm are far nearer the panel
+    # method than the lattice is (measured largest errors: CZ 7.3e-4 fused, 0.0247 lattice;
+    # Cm 8.8e-4 and 0.0305; CX 1.1e-4 and 7.4e-4): the thickness the lattice lacks
+    cheap, db, _ = fused
+    fusion = db.notes["fusion"]
+    assert db.fidelity == "vlm+panel" and len(fusion["points_deg"]) == 6
+    for k in ("CX", "CZ", "Cm"):
+        check = fusion["held_out"][k]
+        lattice = [cheap.coefficients(a, b)[k] for a, b in HELD]
+        cheap_error = np.max(np.abs(np.array(lattice) - check["expensive"]))
+        assert check["max_abs_error"] < 0.2 * cheap_error, k
+        assert check["max_abs_error"] < 2e-3, k
+    # the lateral coefficients (the lattice's CY is zero on a flat sheet) are what six points
+    # in alpha and beta cannot pin down: their standard deviation says so (Cl measured
+    # error 1.7e-3 against 4.7e-3 of standard deviation)
+    cl = fusion["held_out"]["Cl"]
+    assert cl["max_abs_error"] < 2 * max(cl["std"])
+
+
+def test_the_fused_table_passes_through_its_expensive_points(fused):
+    _, db, _ = fused
+    fusion = db.notes["fusion"]
+    std = np.asarray(fusion["std"]["CZ"])
+    for alpha, beta in fusion["points_deg"]:
+        i = int(np.argmin(np.abs(np.degrees(db.alpha) - alpha)))
+        j = int(np.argmin(np.abs(np.degrees(db.beta) - beta)))
+        panel = tl.solve(thick_delta(), tl.FlightCondition(
+            mach=0.2, alpha=math.radians(alpha), beta=math.radians(beta), altitude=0.0),
+            "panel").coefficients
+        assert db.static["CZ"][i, j] == pytest.approx(panel.CZ, abs=1e-5)
+        assert std[i, j] < 1e-4 * np.ptp(db.static["CZ"])
+    assert std.max() > 10 * std.min()     # certain at its points, less so between them
+    assert fusion["cpu_hours"] > 0 and "rates" in fusion["cheap_only"]
+
+
+def test_a_larger_budget_runs_only_the_new_points(fused):
+    cheap, db, folder = fused
+    fc = tl.FlightCondition(mach=0.2, alpha=0.0, altitude=0.0)
+    more = fused_database(cheap, thick_delta(), fc, folder, "panel", 7, held_out=HELD,
+                          show_progress=False)
+    fusion = more.notes["fusion"]
+    assert fusion["points_deg"][:6] == db.notes["fusion"]["points_deg"]
+    assert fusion["reused"] == 6 + len(HELD)   # one new solve
+
+
+def test_bad_fusions_are_refused(fused):
+    cheap, _, folder = fused
+    fc = tl.FlightCondition(mach=0.2, alpha=0.0, altitude=0.0)
+    with pytest.raises(tl.InputError, match="expensive: got 'vlm'; expected a fidelity "
+                                            "dearer than the cheap database's vlm"):
+        fused_database(cheap, thick_delta(), fc, folder, "vlm", 4)
+    with pytest.raises(tl.InputError, match="condition.mach: got 0.3"):
+        fused_database(cheap, thick_delta(), fc.replace(mach=0.3), folder, "panel", 4)
+    with pytest.raises(tl.InputError, match="budget: got 2"):
+        fused_database(cheap, thick_delta(), fc, folder, "panel", 2)
+
+
+def test_the_database_command_fuses_and_writes_the_uncertainty(tmp_path):
+    runner = CliRunner()
+    aircraft = tmp_path / "delta.yaml"
+    tl.save_aircraft(thick_delta(), aircraft)
+    done = runner.invoke(app, ["database", "-a", str(aircraft), "--mach", "0.2", "--alpha",
+                               "0:12:4", "--beta", "0:0:1", "--fuse-with", "panel",
+                               "--budget", "3", "--hold-out", "6", "--out", str(tmp_path / "db")])
+    assert done.exit_code == 0, done.output
+    assert "fused with panel at 3 alpha-beta points [deg]: (0, 0), (8, 0), (12, 0)" in \
+        done.output and "held out (1 points): CZ largest error" in done.output
+    data = json.loads((tmp_path / "db" / "database.json").read_text())
+    assert data["fidelity"] == "vlm+panel"
+    rows = (tmp_path / "db" / "static_std.csv").read_text().splitlines()
+    assert rows[0].startswith("alpha_deg,beta_deg,CX") and len(rows) == 1 + 4
+    bad = runner.invoke(app, ["database", "--fuse-with", "panel", "--hold-out", "six"])
+    assert bad.exit_code == 2 and "expected ALPHA or ALPHA,BETA in degrees" in bad.output
