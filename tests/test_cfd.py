@@ -96,11 +96,11 @@ def test_a_coarse_rans_delta_beside_polhamus(tmp_path):
 def test_four_euler_points_fuse_the_lattice_to_the_euler_sweep(tmp_path):
     # issue 21 point 3: CN(alpha) of the sharp delta to 20 deg, the lattice with the Polhamus
     # vortex lift everywhere (16 alphas, 0 to 22.5 deg) fused with 4 Euler points (a quarter;
-    # chosen: 0, 12, 22.5, then 19.5 deg), against the Euler sweep at all 16 (coarse mesh):
-    # measured within 4.47 % at every alpha from 1.5 to 19.5 deg, where the lattice alone
-    # is 11.5 % off (and the attached lattice, fused the same way, 4.45 % from 45.8 %).
-    # Measured here: the sweep 139 s (one call, each case from the last one's mesh and flow),
-    # the fusion 52 s
+    # chosen: 0, 12, 22.5, then 4.5 deg), against the Euler sweep at all 16 (coarse mesh):
+    # measured within 2.8 % at every alpha from 1.5 to 19.5 deg, where the lattice alone
+    # is 11.5 % off (the attached lattice, fused the same way, comes to 7.7 % from 45.8 %: it
+    # lacks the vortex lift's curvature that 4 points cannot restore). Measured here: the
+    # sweep 139 s (one call, each case from the last one's mesh and flow), the fusion 52 s
     from tailless.study.fused_database import fused_database
     fc = tl.FlightCondition(mach=0.3, alpha=0.0, altitude=0.0)
     alphas = np.radians(np.arange(0.0, 22.6, 1.5))

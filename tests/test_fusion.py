@@ -67,7 +67,7 @@ def test_several_outputs_share_the_expensive_points_and_a_time_budget_stops_them
                                    lambda x: expensive(x[0]), 6)
     assert len(models) == 2 and chosen == first
     mean, _ = models[1].predict(candidates)
-    assert np.allclose(mean, 2 * candidates, atol=1e-6)
+    assert np.allclose(mean, 2 * candidates, atol=1e-4)   # measured 1.4e-5: the NUGGET
     calls = []
     _, stopped = fuse_adaptively(candidates, lambda x: cheap(x[:, 0]),
                                  lambda x: calls.append(1) or expensive(x[0]), 10,
@@ -75,10 +75,9 @@ def test_several_outputs_share_the_expensive_points_and_a_time_budget_stops_them
     assert len(stopped) == len(calls) == 4
 
 
-def test_a_cheap_level_that_says_nothing_leaves_the_expensive_points_to_kriging():
-    # CY of a flat lattice is zero everywhere: the fused model is the kriging of the
-    # expensive points alone, through them
+def test_a_cheap_level_that_does_not_vary_is_refused():
+    # CY of a flat lattice is zero everywhere: nothing to fuse (the database keeps it)
     x = np.linspace(0.0, 1.0, 9)
-    model = fuse(x, np.zeros(9), x[[0, 4, 8]], [0.1, -0.2, 0.3])
-    mean, std = model.predict(x[[0, 4, 8]])
-    assert np.allclose(mean, [0.1, -0.2, 0.3], atol=1e-6) and np.all(std < 1e-3)
+    with pytest.raises(tl.InputError, match="cheap_y: got 'values from 0 to 0'; expected "
+                                            "values that vary"):
+        fuse(x, np.zeros(9), x[[0, 4, 8]], [0.1, -0.2, 0.3])

@@ -428,6 +428,21 @@ def test_report_sets_the_cheaper_levels_beside_the_study(report, tmp_path):
     word = "loses" if ssd[0] < ssd[1] else "gains"
     assert f"ssd_right (spoiler) at 30 deg {word} lift at" in text
     assert "amt_right (all-moving tip) yaws the nose" in text
+    # issue 21 point 4: each level's derivative set at the paper's trim, its wall time, the
+    # modes it gives with the study's mass there and its deviation from the study's level
+    import csv
+    with (tmp_path / "fidelity_tradeoff.csv").open() as f:
+        trade = {row["quantity"]: row for row in csv.DictReader(f)}
+    assert list(next(iter(trade.values())))[1:] == ["panel", "panel off %", "vlm"]
+    ours = result.analyses["trim"]
+    assert float(trade["Cm_q"]["vlm"]) == pytest.approx(ours.derivatives["Cm_q"], rel=1e-9)
+    sp = next(m for m in ours.modes if m.name == "short period")
+    assert float(trade["short period omega_n rad/s"]["vlm"]) == pytest.approx(
+        sp.natural_frequency, rel=1e-9)
+    panel_cm_q = levels.derivatives["panel"]["Cm_q"]
+    assert float(trade["Cm_q"]["panel off %"]) == pytest.approx(
+        100 * (panel_cm_q - ours.derivatives["Cm_q"]) / abs(ours.derivatives["Cm_q"]))
+    assert float(trade["wall time s"]["panel"]) > 0
 
 
 def test_report_augments_our_trim(report):
@@ -564,3 +579,26 @@ def test_study_of_a_users_aircraft(tmp_path):
     no_mass = parse_avl(SAMPLE)
     with pytest.raises(tl.InputError, match="mass"):
         run_study(no_mass, tmp_path / "x", "vlm", workers=1, quick=True, show_progress=False)
+
+
+def test_report_fuses_the_lattice_with_a_quarter_of_the_study_sweep(report, tmp_path):
+    # issue 21 point 4's forces: the lattice's sweeps (attached, with vortex lift) alone and
+    # fused with a quarter of the study's points (to 20 deg: 13 alphas, 3 points), beside the
+    # study's sweep. Set up so that the answer is known: a "panel" study whose sweep is the
+    # lattice's own with vortex lift, so that lattice deviates by nothing, and the attached one,
+    # which lacks the vortex lift (24 % of CN short at 20 deg), comes within a fifth of that
+    # once fused
+    import csv
+    from tailless.report.study_report import Report, _fused_sweep_table
+    _, result = report
+    sweep = {a: result.vortex_lift[True, a] for a in result.config.alpha_sweep_deg}
+    _fused_sweep_table(Report(tmp_path, "fusion"), dataclasses.replace(
+        result, fidelity="panel", sweep=sweep))
+    with (tmp_path / "fidelity_fusion.csv").open() as f:
+        rows = list(csv.DictReader(f))
+    deviation = {r["model"].split(" fused")[0] + (" fused" if "fused" in r["model"] else ""):
+                 float(r["CN largest deviation %"]) for r in rows}
+    assert deviation["vlm + vortex lift"] == pytest.approx(0.0, abs=1e-9)
+    assert deviation["vlm + vortex lift fused"] < 1.0
+    assert deviation["vlm (attached) fused"] < 0.2 * deviation["vlm (attached)"]
+    assert [int(r["panel points"]) for r in rows] == [0, 3, 0, 3, 13]

@@ -36,6 +36,7 @@ perturbed flows and deflections, as a quasi-steady derivative should have it.
 from __future__ import annotations
 
 import math
+import time
 from collections.abc import Callable
 
 import numpy as np
@@ -127,6 +128,7 @@ def derivatives(aircraft: Aircraft, condition: FlightCondition, fidelity: str | 
     (:class:`~tailless.errors.CaseFailed`) is left out: reported missing, its reason in
     ``notes["failed"]``, never averaged in. ``options`` and ``settings``: the fidelity's
     solver options, as :func:`tailless.solve` takes them."""
+    t0 = time.perf_counter()
     fid = get_fidelity(fidelity)
     method = choose_method(fid, method)
     if dynamic is not None:
@@ -220,7 +222,7 @@ def derivatives(aircraft: Aircraft, condition: FlightCondition, fidelity: str | 
                "n_span": getattr(prepared, "n_span", None),
                "panels": solver.n_panels, "elements": fid.elements, "steps": steps_used,
                "trailing_legs": getattr(prepared, "trailing_legs", None),
-               "mach": condition.M, **dynamic_notes,
+               "mach": condition.M, "elapsed_s": time.perf_counter() - t0, **dynamic_notes,
                **({"pair_offsets": pair_offsets} if pair_offsets else {}),
                **({"failed": failed} if failed else {})})
     lost = [f"C*_{name}" for name in controls if name not in table]

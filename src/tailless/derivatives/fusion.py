@@ -17,10 +17,23 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import InputError
+from ..errors import InputError, TaillessError
 
 START = 3      # expensive points before the adaptive choice (MFK's trend + rho need > 2)
 TINY = 1e-12   # a spread of values below this is none (a coefficient zero by symmetry)
+NUGGETS = (1e-10, 1e-6, 1e-3)   # the kriging's diagonal regularization, of the fit's values
+                # of order 1, tried in turn: smt's 2.2e-14 leaves its likelihood optimizer
+                # failing on smooth sweeps of 13 points, whose fit then misses its own points
+                # by 1 %; noise (a coefficient zero by symmetry, the CFD's 1e-4) needs more
+                # (a choice)
+THETA_BOUNDS = [0.01, 10.0]   # correlation parameters on the [0, 1] box: lengths from about
+                # a third of it to 7 times it, so that 3 or 4 expensive points cannot make
+                # the correction a spike or a wiggle (smt's default reaches 1e-6 to 20; a
+                # choice, measured on the sharp delta's CN below)
+
+
+class FusionFailed(TaillessError):
+    """The co-kriging could not be fitted to the points (its likelihood has no optimum)."""
 
 
 @dataclass(frozen=True)
@@ -35,9 +48,11 @@ class FusedModel:
     _model: object
     _centre: float = 0.0     # the fit's values are (y - centre) / scale: all the points'
     _scale: float = 1.0      # mean and standard deviation (a coefficient of 1e-3 is fitted
+    _low: np.ndarray | float = 0.0     # as one of order 1); its points (x - low) / span:
+    _span: np.ndarray | float = 1.0    # the cheap points' box as [0, 1]
 
-    def predict(self, x) -> tuple[np.ndarray, np.ndarray]:      # as one of order 1)
-        x = _points("x", x, self.cheap_x.shape[1])
+    def predict(self, x) -> tuple[np.ndarray, np.ndarray]:
+        x = (_points("x", x, self.cheap_x.shape[1]) - self._low) / self._span
         mean = self._model.predict_values(x)[:, 0]
         var = self._model.predict_variances(x)[:, 0]
         return self._centre + self._scale * mean, self._scale * np.sqrt(np.maximum(var, 0.0))
@@ -54,10 +69,9 @@ def _points(name: str, x, dims: int | None = None) -> np.ndarray:
 
 def fuse(cheap_x, cheap_y, expensive_x, expensive_y) -> FusedModel:
     """The co-kriging model (module docstring) of the cheap points and the expensive ones
-    (at least START; the expensive points among the cheap ones or not); where the cheap
-    values do not vary, the kriging of the expensive ones alone."""
+    (at least START; the expensive points among the cheap ones or not); the cheap values must
+    vary."""
     from smt.applications import MFK
-    from smt.surrogate_models import KRG
     xc, xe = _points("cheap_x", cheap_x), _points("expensive_x", expensive_x)
     yc, ye = np.asarray(cheap_y, dtype=float), np.asarray(expensive_y, dtype=float)
     if len(yc) != len(xc) or len(ye) != len(xe) or xe.shape[1] != xc.shape[1]:
@@ -68,14 +82,24 @@ def fuse(cheap_x, cheap_y, expensive_x, expensive_y) -> FusedModel:
     every = np.concatenate([yc, ye])
     centre, scale = float(np.mean(every)), float(np.std(every))
     scale = scale if scale > TINY else 1.0
-    if np.ptp(yc) > TINY * scale:
-        model = MFK(theta0=[1.0] * xc.shape[1], print_global=False)
-        model.set_training_values(xc, ((yc - centre) / scale)[:, None], name=0)
-    else:   # the cheap level says nothing here (CY of a flat lattice): krige the dear points
-        model = KRG(theta0=[1.0] * xc.shape[1], print_global=False)
-    model.set_training_values(xe, ((ye - centre) / scale)[:, None])
-    model.train()
-    return FusedModel(xc, yc, xe, ye, model, centre, scale)
+    low, span = xc.min(axis=0), np.ptp(xc, axis=0)
+    span = np.where(span > 0, span, 1.0)
+    if not np.ptp(yc) > TINY * scale:
+        raise InputError("cheap_y", f"values from {yc.min():.4g} to {yc.max():.4g}",
+                         "values that vary (a cheap level that does not vary, such as a "
+                         "coefficient zero by symmetry, has nothing to fuse)")
+    for nugget in NUGGETS:    # a larger one where the likelihood's optimizer finds nothing
+        model = MFK(theta0=[1.0] * xc.shape[1], theta_bounds=THETA_BOUNDS, nugget=nugget,
+                    print_global=False)
+        model.set_training_values((xc - low) / span, ((yc - centre) / scale)[:, None], name=0)
+        model.set_training_values((xe - low) / span, ((ye - centre) / scale)[:, None])
+        try:
+            model.train()
+            return FusedModel(xc, yc, xe, ye, model, centre, scale, low, span)
+        except ValueError:
+            continue
+    raise FusionFailed(f"the co-kriging's likelihood has no optimum with nuggets {NUGGETS} "
+                       f"({len(xe)} expensive values from {ye.min():.4g} to {ye.max():.4g})")
 
 
 def fuse_adaptively(candidates, cheap: Callable, expensive: Callable, budget: int,

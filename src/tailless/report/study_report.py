@@ -9,6 +9,7 @@ import io
 import json
 import math
 import sys
+import warnings
 from datetime import datetime, timezone
 from pathlib import Path
 
@@ -21,9 +22,12 @@ import numpy as np  # noqa: E402
 from ..aero.potential.lift_check import LIFT_GAP  # noqa: E402
 from ..aero.registry import get_fidelity  # noqa: E402
 from ..derivatives.compute import control_caveats  # noqa: E402
+from ..derivatives.fusion import START, fuse_adaptively  # noqa: E402
 from ..dynamics.handling import DUTCH_ROLL, DUTCH_ROLL_L2, DUTCH_ROLL_L3, SP_ZETA  # noqa: E402
+from ..dynamics.analysis import analyse  # noqa: E402
 from ..dynamics.modes import mode_shape  # noqa: E402
 from ..atomic import json_safe, write_atomic  # noqa: E402
+from ..geometry.aircraft import symmetric_pitch_controls  # noqa: E402
 from ..io.mesh_files import write_mesh  # noqa: E402
 from ..study.paper import PAPER, is_paper_aircraft, shows_paper  # noqa: E402
 from ..study.plan import (DerivativeSet, DerivativeSweepPoint, EffectorPoint,  # noqa: E402
@@ -148,8 +152,8 @@ def _solver_warnings(rep: Report, warnings_by_case: dict[str, tuple]) -> None:
     in a wake plane), each once with the cases that carried it; not the lift gaps (the mesh
     check) nor the control caveats (written with the control derivatives)."""
     seen: dict[str, list[str]] = {}
-    for label, warnings in warnings_by_case.items():
-        said = [w.message for w in warnings if w.code not in ("lift_gap", "control_caveat")]
+    for label, found in warnings_by_case.items():
+        said = [w.message for w in found if w.code not in ("lift_gap", "control_caveat")]
         for text in dict.fromkeys(said):
             seen.setdefault(text, []).append(label)
     for text, labels in seen.items():
@@ -789,6 +793,120 @@ def _levels_table(rep: Report, study: StudyResult) -> None:
         rep.text("; ".join(said) + ". Potential flow has no separated wake behind a deflected "
                  "spoiler or tip; where the levels disagree in sign, the CFD level is the one "
                  "that models it.")
+    _tradeoff_table(rep, study, columns)
+    _fused_sweep_table(rep, study)
+
+
+TRADEOFF_DERIVATIVES = ("CL_alpha", "Cm_alpha", "CL_q", "Cm_q", "Cn_beta", "Cl_beta", "Cl_p",
+                        "Cn_r")
+TRADEOFF_MODES = ("short period", "Dutch roll", "roll subsidence")
+
+
+def _tradeoff_table(rep: Report, study: StudyResult, columns: list[str]) -> None:
+    """The paper's trade-off, measured: each level's wall time and its derivatives, modes and
+    handling-quality levels at the cross-check condition (the study's mass there) beside the
+    study's, with their deviation from the study's level (the dearest run)."""
+    sets, fid, at = study.levels.derivatives, study.fidelity, study.config.cross_check_condition
+    if fid not in sets or len(sets) < 2:
+        return
+    mine = study.analyses[at]
+    with warnings.catch_warnings():   # a cheaper level's lift does not balance that mass:
+        warnings.simplefilter("ignore", UserWarning)       # the caption says so
+        analyses = {level: analyse(sets[level], mine.mass, mine.condition,
+                                   category=study.category, cg_x=mine.mass.cg[0])
+                    for level in columns if level in sets}
+    levels = list(analyses)
+
+    def row(name: str, values: dict) -> list:
+        ours = values[fid]
+        out = [name]
+        for level in levels:
+            out.append(values[level])
+            if level != fid:
+                out.append(_deviation(values[level], ours))
+        return out
+    rows = [row("wall time s", {lv: sets[lv].notes.get("elapsed_s", math.nan)
+                                for lv in levels}),
+            row(f"mesh ({'/'.join(_elements(lv) for lv in levels)})",
+                {lv: float(sets[lv].notes["panels"]) for lv in levels})]
+    rows += [row(n, {lv: sets[lv][n] for lv in levels}) for n in TRADEOFF_DERIVATIVES]
+    pitch = symmetric_pitch_controls(study.aircraft) or {}
+    if pitch:
+        rows.append(row("Cm per rad of the pitch controls together", {
+            lv: sum(g * sets[lv][f"Cm_{c}"] for c, g in pitch.items()) for lv in levels}))
+    for mode in TRADEOFF_MODES:
+        found = {lv: next((m for m in analyses[lv].modes if m.name == mode), None)
+                 for lv in levels}
+        if all(m is not None for m in found.values()):
+            rows.append(row(f"{mode} omega_n rad/s",
+                            {lv: m.natural_frequency for lv, m in found.items()}))
+            rows.append(row(f"{mode} zeta", {lv: m.damping_ratio for lv, m in found.items()}))
+    study_levels = {v.item: v.level_text for v in analyses[fid].handling}
+    rows.append(["handling-quality items at another level than the study's"] + [
+        v for lv in levels for v in ([sum(x.level_text != study_levels.get(x.item)
+                                          for x in analyses[lv].handling)] +
+                                     ([] if lv == fid else ["-"]))])
+    header = ["quantity"] + [h for lv in levels
+                             for h in ([lv] + ([f"{lv} off %"] if lv != fid else []))]
+    rep.table("fidelity_tradeoff", f"The trade-off between the levels, measured at {at} "
+              f"(alpha {math.degrees(mine.condition.alpha):.4g} deg, the study's mass there): "
+              "each level's full derivative set (wall time on this machine), the modes and "
+              "handling-quality levels it gives (the modes of its derivatives, as the paper "
+              "compares them, though its lift need not balance that mass), and its deviation "
+              f"in % of the study's {fid} method (the dearest level run)", header, rows)
+
+
+FUSED_TO_DEG = 20.0   # the fused sweep is judged up to this alpha (issue 21's test)
+
+
+def _fused_sweep_table(rep: Report, study: StudyResult) -> None:
+    """CN and Cm along the alpha sweep (to FUSED_TO_DEG) by the lattice (attached, and with
+    the Polhamus vortex lift), each alone and fused with a quarter of the study's own sweep
+    points (co-kriging, the points chosen where it was least certain), beside the study's
+    whole sweep: each one's largest deviation from it and its CPU time."""
+    fid, lattice = study.fidelity, study.vortex_lift
+    alphas = [a for a in study.config.alpha_sweep_deg if a <= FUSED_TO_DEG]
+    budget = len(alphas) // 4
+    if fid == "vlm" or not lattice or budget < START:
+        return
+    ours = {k: np.array([getattr(study.sweep[a].coefficients, k) for a in alphas])
+            for k in ("CN", "Cm")}
+    levels = {"vlm (attached)": False, "vlm + vortex lift": True}
+    rows = []
+    for name, vortex in levels.items():
+        cheap = np.column_stack([[getattr(lattice[vortex, a].coefficients, k) for a in alphas]
+                                 for k in ours])
+        cost = sum(lattice[vortex, a].cpu_seconds for a in alphas)
+        rows.append([name, 0, cost] + [_largest_deviation(cheap[:, j], ours[k])
+                                       for j, k in enumerate(ours)])
+        models, chosen = fuse_adaptively(np.array(alphas), lambda _: cheap,
+                                         lambda x: [ours[k][alphas.index(x[0])] for k in ours],
+                                         budget)
+        rows.append([f"{name} fused with {fid} at "
+                     + ", ".join(f"{alphas[j]:g}" for j in chosen) + " deg", len(chosen),
+                     cost + sum(study.sweep[alphas[j]].cpu_seconds for j in chosen)] +
+                    [_largest_deviation(m.predict(np.array(alphas))[0], ours[k])
+                     for m, k in zip(models, ours)])
+    rows.append([f"{fid} (the study's sweep)", len(alphas),
+                 sum(study.sweep[a].cpu_seconds for a in alphas), 0.0, 0.0])
+    rep.table("fidelity_fusion", f"CN and Cm along alpha {alphas[0]:g} to {alphas[-1]:g} deg "
+              f"by each level, and by the lattice fused with a quarter of the {fid} points "
+              f"(smt's co-kriging): the {fid} points each used, CPU seconds, and the largest "
+              f"deviation from the {fid} sweep in % of its largest |value|",
+              ["model", f"{fid} points", "CPU s", "CN largest deviation %",
+               "Cm largest deviation %"], rows)
+
+
+def _largest_deviation(values: np.ndarray, reference: np.ndarray) -> float:
+    """The largest |values - reference| in % of the largest |reference|."""
+    return float(100 * np.max(np.abs(values - reference)) / np.max(np.abs(reference)))
+
+
+def _deviation(value: float, reference: float):
+    """100 (value - reference) / |reference|, or "-" where the reference is near zero."""
+    if abs(reference) < NEAR_ZERO or not math.isfinite(value):
+        return "-"
+    return 100.0 * (value - reference) / abs(reference)
 
 
 def _elements(fidelity: str) -> str:

@@ -5,7 +5,8 @@ expensive fidelity (panel or lattice by Euler or RANS) through the co-kriging of
 least certain, under a budget of cases or of CPU hours. Each expensive solve is a case of the
 results store (resumable; a second build with a larger budget runs only the new points);
 points held out of the fit are solved too and compared with the fused prediction, per
-coefficient. The rate, Mach and control tables stay the cheap level's (the notes say so).
+coefficient. The rate, Mach and control tables stay the cheap level's, and so does a
+coefficient constant in its static table (zero by symmetry; the notes say which).
 """
 
 from __future__ import annotations
@@ -20,7 +21,7 @@ import numpy as np
 from ..aero.registry import get_fidelity
 from ..conditions import FlightCondition
 from ..derivatives.database import AeroDatabase
-from ..derivatives.fusion import fuse_adaptively
+from ..derivatives.fusion import TINY, fuse_adaptively
 from ..derivatives.table import COEFFICIENTS
 from ..errors import InputError
 from ..geometry.aircraft import Aircraft
@@ -64,7 +65,8 @@ def fused_database(cheap: AeroDatabase, aircraft: Aircraft, condition: FlightCon
     nodes = np.array([(a, b) for a in cheap.alpha for b in cheap.beta])
     dims = [0] + ([1] if len(cheap.beta) > 1 else [])           # a one-beta table: alpha only
     x = np.degrees(nodes[:, dims])
-    cheap_y = np.column_stack([cheap.static[k].ravel() for k in COEFFICIENTS])
+    fused = [k for k in COEFFICIENTS if np.ptp(cheap.static[k]) > TINY]   # the others: zero
+    cheap_y = np.column_stack([cheap.static[k].ravel() for k in fused])     # by symmetry
     store = ResultsStore(Path(out) / "results.sqlite")
     data, cost = aircraft.to_file_dict(), [0.0]
 
@@ -76,14 +78,14 @@ def fused_database(cheap: AeroDatabase, aircraft: Aircraft, condition: FlightCon
         values = []
         for case in cases:
             record = SolveRecord.from_dict(records[case.id])
-            cost[0] += _cpu_seconds(record)
+            cost[0] += record.cpu_seconds
             values.append({k: getattr(record.coefficients, k) for k in COEFFICIENTS})
         return values
 
     try:
         t0 = time.perf_counter()
         models, chosen = fuse_adaptively(
-            x, lambda _: cheap_y, lambda p: list(solved([_node(cheap, dims, p)])[0].values()),
+            x, lambda _: cheap_y, lambda p: _pick(solved([_node(cheap, dims, p)])[0], fused),
             budget, spent=None if max_hours is None else lambda: cost[0] > 3600 * max_hours)
         held = list(held_out)
         truth = solved(held) if held else []
@@ -92,14 +94,15 @@ def fused_database(cheap: AeroDatabase, aircraft: Aircraft, condition: FlightCon
     finally:
         store.close()
     shape = cheap.static[COEFFICIENTS[0]].shape
-    static, std = {}, {}
-    for k, model in zip(COEFFICIENTS, models):
+    static = dict(cheap.static)
+    std = {k: np.zeros(shape) for k in COEFFICIENTS}
+    for k, model in zip(fused, models):
         mean, sigma = model.predict(x)
         static[k], std[k] = mean.reshape(shape), sigma.reshape(shape)
     checks = {}
     if held:
         at = np.degrees(np.asarray(held, dtype=float)[:, dims])
-        for k, model in zip(COEFFICIENTS, models):
+        for k, model in zip(fused, models):
             mean, sigma = model.predict(at)
             exact = np.array([t[k] for t in truth])
             checks[k] = {"max_abs_error": float(np.max(np.abs(mean - exact))),
@@ -114,15 +117,13 @@ def fused_database(cheap: AeroDatabase, aircraft: Aircraft, condition: FlightCon
         "std": {k: v.tolist() for k, v in std.items()},
         "held_out_deg": [[float(v) for v in np.degrees(p)] for p in held],
         "held_out": checks,
-        "cheap_only": "rates, Mach and control increments"}}
+        "fused": fused, "cheap_only": "rates, Mach and control increments" + "".join(
+            f", {k}" for k in COEFFICIENTS if k not in fused)}}
     return replace(cheap, static=static, fidelity=f"{cheap.fidelity}+{fid.name}", notes=notes)
 
 
-def _cpu_seconds(record: SolveRecord) -> float:
-    """A solve's CPU time [s]: its wall time (an engine's total, else its steps') times the
-    MPI ranks it ran on."""
-    wall = record.timings.get("total", sum(record.timings.values()))
-    return wall * (record.settings.get("ranks") or 1)
+def _pick(values: dict, names: list[str]) -> list[float]:
+    return [values[k] for k in names]
 
 
 def _node(cheap: AeroDatabase, dims: list[int], point) -> tuple[float, float]:

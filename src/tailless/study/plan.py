@@ -113,6 +113,16 @@ class LevelPoint(CaseId):
 
 
 @dataclass(frozen=True)
+class LevelDerivatives(CaseId):
+    """The full derivative set at the cross-check condition by a ``fidelity`` cheaper than the
+    study's (or the study's own: its derivative set there, from the store), for the
+    trade-off between the levels."""
+
+    fidelity: str
+    LABEL = "{fidelity} derivatives for the trade-off"
+
+
+@dataclass(frozen=True)
 class VortexLiftPoint(CaseId):
     """The lattice's solve at ``alpha_deg`` of the sweep with the Polhamus leading-edge
     suction analogy (``vortex_lift``) or attached, where attached flow stops being credible."""
@@ -127,9 +137,13 @@ def _deflected(config: StudyConfig, effector: str) -> dict:
 
 
 def level_cases(config: StudyConfig, levels: dict[str, dict]) -> list[Case]:
-    """The solves of the cheaper ``levels`` (fidelity name -> its options) beside the study's:
-    at the surface alpha, and at the levels alpha clean and with each effector deflected."""
-    cases = []
+    """The cases of the cheaper ``levels`` (fidelity name -> its options) beside the study's:
+    the full derivative set at the cross-check condition, and solves at the surface alpha and
+    at the levels alpha clean and with each effector deflected."""
+    p = config.conditions[config.cross_check_condition]
+    cases = [Case.make(LevelDerivatives(fidelity), "derivatives",
+                       config.flight_condition(p.alpha_deg, p.beta_deg, p), fidelity, options)
+             for fidelity, options in levels.items()]
     for fidelity, options in levels.items():
         cases.append(Case.make(LevelPoint(fidelity, "", config.surface_alpha), "solve",
                                config.flight_condition(config.surface_alpha), fidelity,

@@ -52,6 +52,13 @@ class SolveRecord:
                    _plain(result.settings), result.diagnostics, dict(result.timings), loading,
                    cp, mesh, lattice, delta_cp)
 
+    @property
+    def cpu_seconds(self) -> float:
+        """[s] The solve's CPU time: its wall time (an engine's total, else its steps')
+        times the MPI ranks it ran on."""
+        wall = self.timings.get("total", sum(self.timings.values()))
+        return wall * (self.settings.get("ranks") or 1)
+
     def to_dict(self, with_mesh: bool = True) -> dict:
         """Plain data; ``with_mesh`` False leaves the mesh out (it is in surface_cp.vtp)."""
         out = {"coefficients": self.coefficients.to_dict(), "CL_trefftz": self.CL_trefftz,
