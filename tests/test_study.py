@@ -436,9 +436,11 @@ def test_report_sets_the_cheaper_levels_beside_the_study(report, tmp_path):
     assert list(next(iter(trade.values())))[1:] == ["panel", "panel off %", "vlm"]
     ours = result.analyses["trim"]
     assert float(trade["Cm_q"]["vlm"]) == pytest.approx(ours.derivatives["Cm_q"], rel=1e-9)
-    sp = next(m for m in ours.modes if m.name == "short period")
-    assert float(trade["short period omega_n rad/s"]["vlm"]) == pytest.approx(
-        sp.natural_frequency, rel=1e-9)
+    roll = next(m for m in ours.modes if m.name == "roll subsidence")
+    assert float(trade["roll subsidence omega_n rad/s"]["vlm"]) == pytest.approx(
+        roll.natural_frequency, rel=1e-9)
+    sp = next(m for m in ours.modes if m.name == "short period")   # split into real roots
+    assert sp.partner is None or trade["short period zeta"]["vlm"].startswith("split: ")
     panel_cm_q = levels.derivatives["panel"]["Cm_q"]
     assert float(trade["Cm_q"]["panel off %"]) == pytest.approx(
         100 * (panel_cm_q - ours.derivatives["Cm_q"]) / abs(ours.derivatives["Cm_q"]))

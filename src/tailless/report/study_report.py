@@ -837,10 +837,11 @@ def _tradeoff_table(rep: Report, study: StudyResult, columns: list[str]) -> None
     for mode in TRADEOFF_MODES:
         found = {lv: next((m for m in analyses[lv].modes if m.name == mode), None)
                  for lv in levels}
-        if all(m is not None for m in found.values()):
-            rows.append(row(f"{mode} omega_n rad/s",
-                            {lv: m.natural_frequency for lv, m in found.items()}))
-            rows.append(row(f"{mode} zeta", {lv: m.damping_ratio for lv, m in found.items()}))
+        if all(m is not None for m in found.values()):   # a split pair: its roots, not compared
+            rows.append(row(f"{mode} omega_n rad/s", {lv: _split_or(m, m.natural_frequency)
+                                                      for lv, m in found.items()}))
+            rows.append(row(f"{mode} zeta", {lv: _split_or(m, m.damping_ratio)
+                                             for lv, m in found.items()}))
     study_levels = {v.item: v.level_text for v in analyses[fid].handling}
     rows.append(["handling-quality items at another level than the study's"] + [
         v for lv in levels for v in ([sum(x.level_text != study_levels.get(x.item)
@@ -902,9 +903,18 @@ def _largest_deviation(values: np.ndarray, reference: np.ndarray) -> float:
     return float(100 * np.max(np.abs(values - reference)) / np.max(np.abs(reference)))
 
 
-def _deviation(value: float, reference: float):
-    """100 (value - reference) / |reference|, or "-" where the reference is near zero."""
-    if abs(reference) < NEAR_ZERO or not math.isfinite(value):
+def _split_or(mode, value: float):
+    """``value``, or for a mode split into two real roots the roots in words."""
+    if mode.partner is None:
+        return value
+    return f"split: {mode.eigenvalue.real:+.4g}, {complex(mode.partner).real:+.4g}"
+
+
+def _deviation(value, reference):
+    """100 (value - reference) / |reference|, or "-" where the reference is near zero or
+    either is not a number (a split mode's roots)."""
+    if isinstance(value, str) or isinstance(reference, str) or abs(reference) < NEAR_ZERO \
+            or not math.isfinite(value):
         return "-"
     return 100.0 * (value - reference) / abs(reference)
 
