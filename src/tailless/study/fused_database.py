@@ -50,7 +50,8 @@ def fused_database(cheap: AeroDatabase, aircraft: Aircraft, condition: FlightCon
     time (the cases' own wall times times their ranks, stored ones counted) passes
     ``max_hours``; ``held_out``:
     (alpha, beta) points [rad] solved by the expensive fidelity and left out of the fit, to
-    measure it. The result's ``notes["fusion"]`` hold the points, each coefficient's standard
+    measure it; an external engine's case folders go under ``out/cfd-cases`` unless the
+    settings name a ``cases`` folder. The result's ``notes["fusion"]`` hold the points, each coefficient's standard
     deviation table (same shape as the static table), the held-out errors and the cost."""
     fid = get_fidelity(expensive)
     if fid.level <= get_fidelity(cheap.fidelity).level:
@@ -60,6 +61,8 @@ def fused_database(cheap: AeroDatabase, aircraft: Aircraft, condition: FlightCon
         raise InputError("condition.mach", condition.M, f"the cheap database's {cheap.mach:g}")
     if max_hours is not None and not max_hours > 0:
         raise InputError("max_hours", max_hours, "a positive number of CPU hours")
+    if fid.capabilities.external:   # an engine's case folders beside the store, as a study's
+        settings.setdefault("cases", str((Path(out) / "cfd-cases").resolve()))
     flat = condition.replace(beta=0.0, p=0.0, q=0.0, r=0.0,
                              deflections=dict(cheap.base_deflections))
     nodes = np.array([(a, b) for a in cheap.alpha for b in cheap.beta])
