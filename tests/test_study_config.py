@@ -164,3 +164,15 @@ def test_the_command_line_refuses_a_study_file_it_cannot_use(tmp_path):
     (tmp_path / "t.yaml").write_text(WING_STUDY.replace("aircraft: wing.avl", ""))
     nameless = runner.invoke(app, ["study", "--config", str(tmp_path / "t.yaml")])
     assert nameless.exit_code == 2 and "the study file names no aircraft" in nameless.output
+
+
+def test_the_documented_study_file_is_a_valid_one(tmp_path):
+    # docs/study-files.md's example, as a user copies it
+    import re
+    from pathlib import Path
+    text = (Path(__file__).parents[1] / "docs" / "study-files.md").read_text()
+    (tmp_path / "mine.yaml").write_text(re.search(r"```yaml\n(.*?)```", text, re.S).group(1))
+    config = load_study(tmp_path / "mine.yaml")
+    assert list(config.trims) == ["light", "loaded"] and config.dynamic.at == "cruise"
+    assert config.mass_cases["payload"].of(tl.MassProperties(
+        mass=2.0, Ixx=0.2, Iyy=0.05, Izz=0.24, cg=(0.17, 0, 0))).Izz == pytest.approx(0.288)
