@@ -445,6 +445,17 @@ def test_report_sets_the_cheaper_levels_beside_the_study(report, tmp_path):
     assert float(trade["Cm_q"]["panel off %"]) == pytest.approx(
         100 * (panel_cm_q - ours.derivatives["Cm_q"]) / abs(ours.derivatives["Cm_q"]))
     assert float(trade["wall time s"]["panel"]) > 0
+    # and the other level's derivative sweep (8 alphas, 0-28 deg) fused with three of the
+    # study's sets along alpha: at the paper's trim, 1.63 deg, measured CL_alpha 0.031 % off
+    # the study's set (5.3 % alone), Cm_q 0.23 % (14.6 %), Cl_p 0.049 % (4.1 %), Cl_beta
+    # 0.41 % (3.9 %)
+    with (tmp_path / "fidelity_fused_derivatives.csv").open() as f:
+        fused = {row["derivative"]: row for row in csv.DictReader(f)}
+    for name in ("CL_alpha", "Cm_q", "Cl_p", "Cl_beta"):
+        alone, joined = (abs(float(fused[name][f"panel {k} off %"])) for k in ("alone",
+                                                                               "fused"))
+        assert joined < 1.0 and joined < 0.25 * alone, name
+    assert float(fused["Cm_q"]["vlm"]) == ours.derivatives["Cm_q"]
 
 
 def test_report_augments_our_trim(report):

@@ -794,6 +794,7 @@ def _levels_table(rep: Report, study: StudyResult) -> None:
                  "spoiler or tip; where the levels disagree in sign, the CFD level is the one "
                  "that models it.")
     _tradeoff_table(rep, study, columns)
+    _fused_derivatives_table(rep, study)
     _fused_sweep_table(rep, study)
 
 
@@ -855,6 +856,44 @@ def _tradeoff_table(rep: Report, study: StudyResult, columns: list[str]) -> None
               "handling-quality levels it gives (the modes of its derivatives, as the paper "
               "compares them, though its lift need not balance that mass), and its deviation "
               f"in % of the study's {fid} method (the dearest level run)", header, rows)
+
+
+def _fused_derivatives_table(rep: Report, study: StudyResult) -> None:
+    """The flow derivatives at the cross-check condition by the cheapest level alone and
+    fused (co-kriging along alpha) with a few of the study's derivative sweep's sets (a
+    quarter, at least START), beside the study's own set there: values, deviations, cost."""
+    sweeps, fid, cfg = study.levels.sweeps, study.fidelity, study.config
+    cheap = next((lv for lv in sweeps if lv != fid), None)
+    alphas = list(cfg.derivative_sweep_deg)
+    if cheap is None or len(alphas) < START + 1 or fid not in study.levels.derivatives:
+        return
+    at = cfg.cross_check_condition
+    alpha = math.degrees(study.analyses[at].condition.alpha)
+    ours, alone = study.derivative_sets[at], study.levels.derivatives[cheap]
+    names = list(TRADEOFF_DERIVATIVES)
+    low = np.array([[sweeps[cheap][a][n] for n in names] for a in alphas])
+    dear = np.array([[study.derivative_sweep[a][n] for n in names] for a in alphas])
+    models, chosen = fuse_adaptively(np.array(alphas), lambda _: low,
+                                     lambda x: dear[alphas.index(x[0])],
+                                     max(START, len(alphas) // 4))
+    fused = {n: float(m.predict([alpha])[0][0]) for n, m in zip(names, models)}
+    cost_cheap = sum(sweeps[cheap][a].notes.get("elapsed_s", 0.0) for a in alphas)
+    cost_dear = sum(study.derivative_sweep[alphas[j]].notes.get("elapsed_s", 0.0)
+                    for j in chosen)
+    rows = [[n, alone[n], fused[n], ours[n], _deviation(alone[n], ours[n]),
+             _deviation(fused[n], ours[n])] for n in names]
+    rows.append([f"wall time s ({cheap} sweep + {len(chosen)} {fid} sets)",
+                 alone.notes.get("elapsed_s", math.nan), cost_cheap + cost_dear,
+                 ours.notes.get("elapsed_s", math.nan), "-", "-"])
+    points = ", ".join(f"{alphas[j]:g}" for j in chosen)
+    rep.table("fidelity_fused_derivatives", f"Flow derivatives at {at} (alpha {alpha:.4g} "
+              f"deg): the {cheap} method alone, its derivative sweep ({len(alphas)} alphas) "
+              f"fused with the {fid} method's sets at alpha {points} deg (co-kriging along "
+              f"alpha, between the sweep's points: the fused model holds the whole sweep's "
+              f"range), and the {fid} method's own set there; deviations in % of the {fid} "
+              "method's",
+              ["derivative", f"{cheap} alone", f"{cheap} fused", fid, f"{cheap} alone off %",
+               f"{cheap} fused off %"], rows)
 
 
 FUSED_TO_DEG = 20.0   # the fused sweep is judged up to this alpha (issue 21's test)

@@ -48,11 +48,11 @@ def fused_database(cheap: AeroDatabase, aircraft: Aircraft, condition: FlightCon
     static table fused with solves by ``expensive`` (its solver ``settings``): at most
     ``budget`` expensive points (at least 3) among the table's nodes, fewer where their CPU
     time (the cases' own wall times times their ranks, stored ones counted) passes
-    ``max_hours``; ``held_out``:
-    (alpha, beta) points [rad] solved by the expensive fidelity and left out of the fit, to
-    measure it; an external engine's case folders go under ``out/cfd-cases`` unless the
-    settings name a ``cases`` folder. The result's ``notes["fusion"]`` hold the points, each coefficient's standard
-    deviation table (same shape as the static table), the held-out errors and the cost."""
+    ``max_hours``; ``held_out``: (alpha, beta) points [rad] solved by the expensive fidelity
+    and left out of the fit, to measure it; an external engine's case folders go under
+    ``out/cfd-cases`` unless the settings name a ``cases`` folder. The result's
+    ``notes["fusion"]`` hold the points, each coefficient's standard deviation table (same
+    shape as the static table), the held-out errors and the cost."""
     fid = get_fidelity(expensive)
     if fid.level <= get_fidelity(cheap.fidelity).level:
         raise InputError("expensive", expensive, f"a fidelity dearer than the cheap "

@@ -123,6 +123,16 @@ class LevelDerivatives(CaseId):
 
 
 @dataclass(frozen=True)
+class LevelSweepPoint(CaseId):
+    """Flow derivatives (no controls) by a cheaper ``fidelity`` at ``alpha_deg`` of the
+    derivative sweep: the cheap level of the fused derivatives beside the study's sweep."""
+
+    fidelity: str
+    alpha_deg: float
+    LABEL = "{fidelity} derivative sweep alpha {alpha_deg:g}"
+
+
+@dataclass(frozen=True)
 class VortexLiftPoint(CaseId):
     """The lattice's solve at ``alpha_deg`` of the sweep with the Polhamus leading-edge
     suction analogy (``vortex_lift``) or attached, where attached flow stops being credible."""
@@ -138,12 +148,16 @@ def _deflected(config: StudyConfig, effector: str) -> dict:
 
 def level_cases(config: StudyConfig, levels: dict[str, dict]) -> list[Case]:
     """The cases of the cheaper ``levels`` (fidelity name -> its options) beside the study's:
-    the full derivative set at the cross-check condition, and solves at the surface alpha and
-    at the levels alpha clean and with each effector deflected."""
+    the full derivative set at the cross-check condition, flow derivatives along the
+    derivative sweep, and solves at the surface alpha and at the levels alpha clean and with
+    each effector deflected."""
     p = config.conditions[config.cross_check_condition]
     cases = [Case.make(LevelDerivatives(fidelity), "derivatives",
                        config.flight_condition(p.alpha_deg, p.beta_deg, p), fidelity, options)
              for fidelity, options in levels.items()]
+    cases += [Case.make(LevelSweepPoint(fidelity, a), "derivatives", config.flight_condition(a),
+                        fidelity, options, controls=())
+              for fidelity, options in levels.items() for a in config.derivative_sweep_deg]
     for fidelity, options in levels.items():
         cases.append(Case.make(LevelPoint(fidelity, "", config.surface_alpha), "solve",
                                config.flight_condition(config.surface_alpha), fidelity,

@@ -25,10 +25,10 @@ from .cases import CaseId
 from .config import StudyConfig, paper_study
 from .executor import check_executor, run_cases
 from .plan import (DerivativeSet, DerivativeSweepPoint, DynamicSet, DynamicSweepPoint,
-                   EffectorPoint, LevelDerivatives, LevelPoint, SurfacePoint, SweepPoint,
-                   TrimCase, condition_cases, cross_check_case, derivative_conditions,
-                   dynamic_cases, level_cases, sweep_cases, trim_cases, trimmed_case,
-                   vortex_lift_cases)
+                   EffectorPoint, LevelDerivatives, LevelPoint, LevelSweepPoint,
+                   SurfacePoint, SweepPoint, TrimCase, condition_cases, cross_check_case,
+                   derivative_conditions, dynamic_cases, level_cases, sweep_cases,
+                   trim_cases, trimmed_case, vortex_lift_cases)
 from .records import SolveRecord, TrimRecord
 from .store import ResultsStore
 
@@ -64,13 +64,15 @@ class DynamicResult:
 @dataclass(frozen=True)
 class LevelsResult:
     """The cheaper fidelities' cases beside the study's (:func:`~.plan.level_cases`): the
-    ``solves`` by case, the ``derivatives`` by fidelity (at the cross-check condition), and
-    for each fidelity that could not run, the ``errors`` saying why (the study goes on
+    ``solves`` by case, the ``derivatives`` by fidelity (at the cross-check condition), the
+    flow derivatives along the derivative sweep, ``sweeps`` {fidelity: {alpha [deg]: set}},
+    and for each fidelity that could not run, the ``errors`` saying why (the study goes on
     without it)."""
 
     solves: dict[LevelPoint, SolveRecord]
     errors: dict[str, str]
     derivatives: dict[str, StabilityDerivatives] = field(default_factory=dict)
+    sweeps: dict[str, dict[float, StabilityDerivatives]] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -236,7 +238,7 @@ def _levels(config: StudyConfig, data: dict, fidelity: str, options: dict, quick
     where the study has solved the same condition); none where there is no cheaper one."""
     study_level = get_fidelity(fidelity).level
     cheaper = [f.name for f in fidelities() if f.level < study_level and config.levels]
-    solves, errors, sets = {}, {}, {}
+    solves, errors, sets, sweeps = {}, {}, {}, {}
     for other in cheaper + [fidelity] * bool(cheaper):
         chosen = options if other == fidelity else _resolution(other, quick)
         cases = level_cases(config, {other: chosen})
@@ -246,9 +248,11 @@ def _levels(config: StudyConfig, data: dict, fidelity: str, options: dict, quick
             errors[other] = str(exc)
             continue
         sets[other] = StabilityDerivatives.from_record(records[LevelDerivatives(other)])
+        sweeps[other] = {a: StabilityDerivatives.from_record(records[LevelSweepPoint(other, a)])
+                         for a in config.derivative_sweep_deg}
         solves.update({case.id: SolveRecord.from_dict(records[case.id]) for case in cases
                        if isinstance(case.id, LevelPoint)})
-    return LevelsResult(solves, errors, sets)
+    return LevelsResult(solves, errors, sets, sweeps)
 
 
 def _vortex_lift(config: StudyConfig, data: dict, quick: bool, run: _Run) -> dict:
