@@ -31,6 +31,7 @@ from pathlib import Path
 import meshio
 import numpy as np
 
+from ...atomic import write_atomic
 from ...errors import CaseFailed, InputError
 from .case import SOLVER, TOOLS
 from .convergence import write_convergence_plot
@@ -175,8 +176,11 @@ class SettledForces:
             self._stop_at("endTime")
 
     def _stop_at(self, when: str) -> None:
+        """Through a temporary file and a rename: the solver, rereading the file while it
+        is written in place, found it empty now and then and stopped with a FATAL IO ERROR
+        (seen once in three CI runs, in the 13-case derivative set)."""
         control = self.folder / "system" / "controlDict"
-        control.write_text(re.sub(r"stopAt\s+\w+;", f"stopAt {when};", control.read_text()))
+        write_atomic(control, re.sub(r"stopAt\s+\w+;", f"stopAt {when};", control.read_text()))
 
 
 def _tool(folder: Path, command: list[str], deadline: float, log: str | None = None,
