@@ -216,6 +216,11 @@ class StudyConfig(FrozenModel):
         given = air.over(self.air) if air is not None else self.air.given()
         return FlightCondition(alpha_deg=alpha_deg, beta_deg=beta_deg, **given, **changes)
 
+    def point_condition(self, name: str) -> FlightCondition:
+        """The named condition ``name`` (its alpha, beta and air over the study's)."""
+        p = self.conditions[name]
+        return self.flight_condition(p.alpha_deg, p.beta_deg, p)
+
     def mass_of(self, name: str, own: MassProperties) -> MassProperties:
         """The mass case ``name`` ("aircraft": ``own``)."""
         return own if name == "aircraft" else self.mass_cases[name].of(own)

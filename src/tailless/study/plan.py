@@ -146,18 +146,18 @@ def _deflected(config: StudyConfig, effector: str) -> dict:
     return {effector: math.radians(config.effector_deflection_deg)} if effector else {}
 
 
-def level_cases(config: StudyConfig, levels: dict[str, dict]) -> list[Case]:
+def level_cases(config: StudyConfig, levels: dict[str, dict], swept: bool) -> list[Case]:
     """The cases of the cheaper ``levels`` (fidelity name -> its options) beside the study's:
     the full derivative set at the cross-check condition, flow derivatives along the
-    derivative sweep, and solves at the surface alpha and at the levels alpha clean and with
-    each effector deflected."""
-    p = config.conditions[config.cross_check_condition]
-    cases = [Case.make(LevelDerivatives(fidelity), "derivatives",
-                       config.flight_condition(p.alpha_deg, p.beta_deg, p), fidelity, options)
+    derivative sweep where ``swept``, and solves at the surface alpha and at the levels alpha
+    clean and with each effector deflected."""
+    at = config.point_condition(config.cross_check_condition)
+    cases = [Case.make(LevelDerivatives(fidelity), "derivatives", at, fidelity, options)
              for fidelity, options in levels.items()]
     cases += [Case.make(LevelSweepPoint(fidelity, a), "derivatives", config.flight_condition(a),
                         fidelity, options, controls=())
-              for fidelity, options in levels.items() for a in config.derivative_sweep_deg]
+              for fidelity, options in levels.items() if swept
+              for a in config.derivative_sweep_deg]
     for fidelity, options in levels.items():
         cases.append(Case.make(LevelPoint(fidelity, "", config.surface_alpha), "solve",
                                config.flight_condition(config.surface_alpha), fidelity,
@@ -182,8 +182,7 @@ def derivative_conditions(config: StudyConfig, trims: dict[str, TrimRecord]
                           ) -> dict[str, FlightCondition]:
     """The conditions of the study's derivative sets: the named conditions, and each trim
     that is feasible (at its alpha and deflections)."""
-    out = {name: config.flight_condition(p.alpha_deg, p.beta_deg, p)
-           for name, p in config.conditions.items()}
+    out = {name: config.point_condition(name) for name in config.conditions}
     for name, trim in trims.items():
         if trim.feasible:
             out[name] = config.flight_condition(math.degrees(trim.alpha), 0.0,
@@ -203,9 +202,8 @@ def trim_cases(config: StudyConfig, names, fidelity: str, options: dict,
 def cross_check_case(config: StudyConfig, fidelity: str, options: dict) -> Case:
     """Flow derivatives (no controls) at the cross-check condition by ``fidelity``, the
     method the study does not use, to set beside the study's own there."""
-    p = config.conditions[config.cross_check_condition]
     return Case.make(CrossCheck(fidelity), "derivatives",
-                     config.flight_condition(p.alpha_deg, p.beta_deg, p), fidelity, options,
+                     config.point_condition(config.cross_check_condition), fidelity, options,
                      controls=())
 
 
@@ -223,9 +221,8 @@ def dynamic_cases(config: StudyConfig, fidelity: str, options: dict,
 
 def condition_cases(config: StudyConfig, names, fidelity: str, options: dict) -> list[Case]:
     """The derivative sets at the named conditions ``names``."""
-    return [Case.make(DerivativeSet(name), "derivatives",
-                      derivative_conditions(config, {})[name], fidelity, options)
-            for name in names]
+    return [Case.make(DerivativeSet(name), "derivatives", config.point_condition(name),
+                      fidelity, options) for name in names]
 
 
 def trimmed_case(config: StudyConfig, name: str, trim: TrimRecord, fidelity: str,

@@ -241,15 +241,17 @@ def _levels(config: StudyConfig, data: dict, fidelity: str, options: dict, quick
     solves, errors, sets, sweeps = {}, {}, {}, {}
     for other in cheaper + [fidelity] * bool(cheaper):
         chosen = options if other == fidelity else _resolution(other, quick)
-        cases = level_cases(config, {other: chosen})
+        swept = other in (cheaper[0], fidelity)
+        cases = level_cases(config, {other: chosen}, swept)
         try:
             records = run.cases(data, cases, 1)
         except TaillessError as exc:
             errors[other] = str(exc)
             continue
         sets[other] = StabilityDerivatives.from_record(records[LevelDerivatives(other)])
-        sweeps[other] = {a: StabilityDerivatives.from_record(records[LevelSweepPoint(other, a)])
-                         for a in config.derivative_sweep_deg}
+        if swept:
+            sweeps[other] = {a: StabilityDerivatives.from_record(
+                records[LevelSweepPoint(other, a)]) for a in config.derivative_sweep_deg}
         solves.update({case.id: SolveRecord.from_dict(records[case.id]) for case in cases
                        if isinstance(case.id, LevelPoint)})
     return LevelsResult(solves, errors, sets, sweeps)
