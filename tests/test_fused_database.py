@@ -105,11 +105,59 @@ def test_the_database_command_fuses_and_writes_the_uncertainty(tmp_path):
                                "0:12:4", "--beta", "0:0:1", "--fuse-with", "panel",
                                "--budget", "3", "--hold-out", "6", "--out", str(tmp_path / "db")])
     assert done.exit_code == 0, done.output
-    assert "fused with panel at 3 alpha-beta points [deg]: (0, 0), (8, 0), (12, 0)" in \
-        done.output and "held out (1 points): CZ largest error" in done.output
+    assert "fused with panel at 3 alpha-beta points [deg] chosen by uncertainty: (0, 0), " \
+        "(8, 0), (12, 0)" in done.output and "held out (1 points): CZ largest error" in done.output
     data = json.loads((tmp_path / "db" / "database.json").read_text())
     assert data["fidelity"] == "vlm+panel"
     rows = (tmp_path / "db" / "static_std.csv").read_text().splitlines()
     assert rows[0].startswith("alpha_deg,beta_deg,CX") and len(rows) == 1 + 4
     bad = runner.invoke(app, ["database", "--fuse-with", "panel", "--hold-out", "six"])
     assert bad.exit_code == 2 and "expected ALPHA or ALPHA,BETA in degrees" in bad.output
+    massless = runner.invoke(app, ["database", "-a", str(aircraft), "--fuse-with", "panel",
+                                   "--modes-at", "7"])
+    assert massless.exit_code == 2 and "the aircraft has no mass properties" in massless.output
+
+
+def test_points_chosen_for_the_modes_pin_the_short_period_down(tmp_path):
+    # a thick delta about x = 0.55 m (ahead of its neutral point) with a mass: the modes at
+    # alpha 7 deg come from the table's cell 6-8 deg; chosen for the modes, the fourth panel
+    # point is (6, 0) deg (the start has (8, 0)), and the fused table's short period equals
+    # that of the lattice's table with the panel method's coefficients at those two nodes
+    # (the rates stay the lattice's) to 1e-8; chosen by the largest uncertainty instead, the
+    # fourth point is (0, 4) deg and the short period is off it by 5.6 % (the lattice alone
+    # 10.9 %; measured)
+    import dataclasses
+    wing = thick_delta()
+    ac = wing.model_copy(update={"reference": wing.reference.model_copy(
+        update={"point": (0.55, 0.0, 0.0)})})
+    fc = tl.FlightCondition(mach=0.2, alpha=0.0, altitude=0.0)
+    cheap = tl.database(ac, fc, "vlm", alpha=np.radians(np.arange(0, 16.1, 2.0)),
+                        beta=np.radians([-4.0, 0.0, 4.0]), controls={})
+    at = fc.replace(alpha=math.radians(7.0))
+    mass = tl.MassProperties(mass=23.4, Ixx=2.0, Iyy=4.0, Izz=5.5, cg=(0.55, 0.0, 0.0))
+    static = {k: v.copy() for k, v in cheap.static.items()}
+    for i, alpha in ((3, 6.0), (4, 8.0)):
+        panel = tl.solve(ac, fc.replace(alpha=math.radians(alpha)), "panel").coefficients
+        for k in static:
+            static[k][i, 1] = getattr(panel, k)
+
+    def short_period(db):
+        found = tl.analyse(db.derivatives_at(at.alpha), mass, at).modes
+        return found.by_name("short period").eigenvalue
+
+    exact = short_period(dataclasses.replace(cheap, static=static))
+    off = {}
+    for chosen_by, modes_at in (("uncertainty", ()), ("mode effect", (at,))):
+        db = fused_database(cheap, ac, fc, tmp_path, "panel", 4, modes_at=modes_at, mass=mass,
+                            show_progress=False)
+        fusion = db.notes["fusion"]
+        assert fusion["chosen_by"] == chosen_by
+        off[chosen_by] = abs(short_period(db) - exact) / abs(exact)
+    assert fusion["points_deg"][3] == pytest.approx([6.0, 0.0])
+    assert off["mode effect"] < 1e-8 and off["uncertainty"] > 0.02
+    assert abs(short_period(cheap) - exact) / abs(exact) > 0.05
+    (mode_notes,) = fusion["modes"]
+    assert [m[0] for m in mode_notes["fused"]][0] == "short period"
+    assert complex(*mode_notes["fused"][0][1:]) == pytest.approx(short_period(db))
+    with pytest.raises(tl.InputError, match="mass: got None"):
+        fused_database(cheap, ac, fc, tmp_path, "panel", 4, modes_at=(at,))

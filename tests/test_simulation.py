@@ -15,6 +15,8 @@ import pytest
 import tailless as tl
 from tailless.conditions import G0
 
+TABLED = 1e-3   # the secants of 1-deg cells against tangents: measured <= 8e-5 (a choice)
+
 WING_AVL = """Swept flying wing with winglets
 0.0                      ! Mach
 0  0  0.0                ! iYsym iZsym Zsym
@@ -449,3 +451,20 @@ def test_the_database_tabulates_the_dynamic_derivatives_over_frequency(wing_at_t
     assert "dynamic.csv" in [f.name for f in stored.to_csv(tmp_path / "csv")]
     with pytest.raises(tl.InputError, match="dynamic"):
         tl.database(ac, trim.condition, "vlm", dynamic=(20.0,))
+
+
+def test_the_database_linear_model_is_the_derivative_set_s(wing_at_trim):
+    # the tables' own derivatives at the trim (mid-cell: secants over 1 deg) against the
+    # derivative set there (measured within 8e-5), and the modes of the two linear models
+    # (within 1e-4 but the phugoid, 1.4e-3: its damping, the drag's, interpolated)
+    ac, trim, lin, db = wing_at_trim
+    tabled = db.derivatives_at(trim.condition.alpha, 0.0, trim.deflections)
+    exact = lin.derivatives
+    for name in ("CL_alpha", "Cm_alpha", "CD_alpha", "CY_beta", "Cl_beta", "Cn_beta", "Cm_q",
+                 "CL_q", "Cl_p", "Cn_p", "Cl_r", "Cn_r", "Cm_elevon", "Cl_aileron"):
+        assert tabled[name] == pytest.approx(exact[name], rel=TABLED, abs=1e-6), name
+    assert tabled.base["CL"] == pytest.approx(exact.base["CL"], rel=1e-4)   # 1.7e-5
+    modes = tl.analyse(tabled, ac.mass, trim.condition).modes
+    for mode in ("short period", "Dutch roll", "roll subsidence", "phugoid"):
+        assert modes.by_name(mode).eigenvalue == pytest.approx(    # phugoid: 1.4e-3
+            lin.modes().by_name(mode).eigenvalue, rel=2 * TABLED), mode

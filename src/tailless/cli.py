@@ -750,23 +750,30 @@ def database(aircraft: AircraftOption = "ice101", mass: MassOption = None,
              hold_out: Annotated[list[str], typer.Option(
                  help="ALPHA or ALPHA,BETA [deg]: a point of --fuse-with left out of the fit "
                       "to measure it; repeat for several.")] = [],
+             modes_at: Annotated[list[str], typer.Option(
+                 help="ALPHA or ALPHA,BETA [deg]: put the points of --fuse-with where the "
+                      "table's uncertainty moves the modes there most (needs the mass); "
+                      "repeat for several.")] = [],
              **settings):
     """The aerodynamic database of the aircraft at the fidelity: coefficients over the alpha
     and beta grids, every control's increments, rate and Mach slopes, each solve a stored case
     (an interrupted build resumes), written as database.json and CSV tables; with
     --fuse-with, its static table fused with a dearer fidelity's points (static_std.csv: the
-    fused table's standard deviations)."""
+    fused table's standard deviations; --modes-at: the modes there, of the cheap table and the
+    fused)."""
     def body():
         from .study.aero_database import stored_database
-        ac = _with_mass(aircraft, mass) if trim_first else load(aircraft, mass)
+        ac = _with_mass(aircraft, mass) if trim_first or modes_at else load(aircraft, mass)
         given = _given(settings)
         dear = get_fidelity(fuse_with) if fuse_with else None
         dear_settings = {k: v for k, v in given.items()
                          if dear is not None and k in {f.name for f in dear.Options.fields()}}
         given = {k: v for k, v in given.items() if k not in dear_settings}
-        held = [_held_out_point(text) for text in hold_out]
+        held = [_angles_deg(text, "--hold-out") for text in hold_out]
         cond = condition_from_options(mach, speed, 0.0, 0.0, 0.0, 0.0, 0.0, altitude,
                                       density, temperature, parse_deflections(deflect))
+        modal = [cond.replace(alpha=a, beta=b) for a, b in
+                 (_angles_deg(text, "--modes-at") for text in modes_at)]
         if trim_first:
             trimmed = _trimmed_flight(ac, cond, fidelity, pitch, 0.0, settings)
             cond = trimmed.condition
@@ -778,7 +785,7 @@ def database(aircraft: AircraftOption = "ice101", mass: MassOption = None,
         if dear is not None:
             from .study.fused_database import fused_database
             db = fused_database(db, ac, cond, out, dear.name, budget, max_hours, held,
-                                **dear_settings)
+                                modes_at=modal, mass=ac.mass, **dear_settings)
             _print_fusion(db.notes["fusion"])
         db.save(out / "database.json")
         files = db.to_csv(out)
@@ -789,26 +796,34 @@ def database(aircraft: AircraftOption = "ice101", mass: MassOption = None,
     _run(body)
 
 
-def _held_out_point(text: str) -> tuple[float, float]:
-    """A --hold-out point, 'ALPHA' or 'ALPHA,BETA' [deg], as (alpha, beta) [rad]."""
+def _angles_deg(text: str, option: str) -> tuple[float, float]:
+    """A point of the ``option``, 'ALPHA' or 'ALPHA,BETA' [deg], as (alpha, beta) [rad]."""
     try:
         values = [float(v) for v in text.split(",")]
         if len(values) not in (1, 2) or not all(map(math.isfinite, values)):
             raise ValueError
     except ValueError:
         raise typer.BadParameter(f"got '{text[:80]}'; expected ALPHA or ALPHA,BETA in "
-                                 "degrees", param_hint="--hold-out") from None
+                                 "degrees", param_hint=option) from None
     return math.radians(values[0]), math.radians(values[1] if len(values) > 1 else 0.0)
 
 
 def _print_fusion(fusion: dict) -> None:
-    """The fused table's points, cost and held-out errors, a line each."""
+    """The fused table's points, cost, held-out errors and modes, a line each."""
     points = ", ".join(f"({a:.4g}, {b:.4g})" for a, b in fusion["points_deg"])
     print(f"fused with {fusion['expensive']} at {len(fusion['points_deg'])} alpha-beta points "
-          f"[deg]: {points}; {fusion['cpu_hours'] * 3600:.1f} CPU s")
+          f"[deg] chosen by {fusion['chosen_by']}: {points}; "
+          f"{fusion['cpu_hours'] * 3600:.1f} CPU s")
     for k, check in fusion["held_out"].items():
         print(f"  held out ({len(check['expensive'])} points): {k} largest error "
               f"{check['max_abs_error']:.4g}")
+    for at in fusion["modes"]:
+        print(f"  modes at alpha {at['condition']['alpha_deg']:.4g} deg, beta "
+              f"{at['condition']['beta_deg']:.4g} deg, cheap -> fused [1/s]:")
+        fused = {name: (re, im) for name, re, im in at["fused"]}
+        for name, re0, im0 in at["cheap"]:
+            re1, im1 = fused.get(name, (math.nan, math.nan))
+            print(f"    {name:<18} {re0:+.4f} {im0:+.4f}j -> {re1:+.4f} {im1:+.4f}j")
 
 
 def _complex(name: str, value: complex) -> dict:

@@ -36,7 +36,7 @@ from ..errors import InputError, TaillessError
 from ..geometry.aircraft import Aircraft, Reference, symmetric_pitch_controls
 from ..tables import write_csv
 from .compute import check_dynamic, derivatives
-from .table import COEFFICIENTS
+from .table import COEFFICIENTS, StabilityDerivatives
 
 RATES = ("p", "q", "r", "mach")
 DYNAMIC = ("alphadot", "betadot")
@@ -44,6 +44,7 @@ DEFAULT_ALPHA_DEG = tuple(range(-4, 17, 2))        # [deg]
 DEFAULT_BETA_DEG = (-6.0, -3.0, 0.0, 3.0, 6.0)      # [deg]
 DEFAULT_DEFLECTION_OFFSETS_DEG = (-10.0, -5.0, -1.0, 0.0, 1.0, 5.0, 10.0)  # about the base
 FORMAT = "tailless-aero-database-1"
+STEP = 1e-4   # [rad] the central differences of AeroDatabase.derivatives_at (a choice)
 
 
 class OutsideDatabase(TaillessError):
@@ -101,6 +102,41 @@ class AeroDatabase:
             for k in COEFFICIENTS:
                 out[k] += _bilinear(table[k], ca, cd)
         return out
+
+    def derivatives_at(self, alpha: float, beta: float = 0.0,
+                       deflections: dict | None = None) -> StabilityDerivatives:
+        """The linear model the tables imply at (``alpha``, ``beta``) [rad] and
+        ``deflections`` {control: angle [rad]} (those not given at their base): the flow
+        angles' and controls' slopes by central differences of ``STEP`` (the cell's
+        secant; at a node the mean of the cells beside it; one-sided at a table's edge), the
+        rates' and Mach's from their tables, the speed's M C_M; no beta slope on a one-beta
+        table; quasi-steady (no alpha-dot terms, as the simulation flies)."""
+        at = {**self.base_deflections, **(deflections or {})}
+
+        def slope(name: str, grid: np.ndarray, value: float, coefficients: Callable) -> dict:
+            value = _check(name, value, grid)
+            lo, hi = max(value - STEP, float(grid[0])), min(value + STEP, float(grid[-1]))
+            minus, plus = coefficients(lo), coefficients(hi)
+            return {k: (plus[k] - minus[k]) / (hi - lo) for k in COEFFICIENTS}
+
+        base = self.coefficients(alpha, beta, deflections=at)
+        table = {"alpha": slope("alpha", self.alpha, alpha,
+                                lambda a: self.coefficients(a, beta, deflections=at))}
+        if len(self.beta) > 1:
+            table["beta"] = slope("beta", self.beta, beta,
+                                  lambda b: self.coefficients(alpha, b, deflections=at))
+        cell = _cell(self.alpha, _check("alpha", alpha, self.alpha))
+        for name in RATES:
+            table[name] = {k: _linear(self.rates[name][k], cell) for k in COEFFICIENTS}
+        table["u"] = {k: self.mach * v for k, v in table["mach"].items()}
+        for name, (grid, _) in self.controls.items():
+            table[name] = slope(f"deflection of {name}", grid, at.get(name, 0.0),
+                                lambda d: self.coefficients(alpha, beta,
+                                                            deflections={**at, name: d}))
+        c, s = math.cos(alpha), math.sin(alpha)
+        base.update(CL=base["CX"] * s - base["CZ"] * c, CD=-base["CX"] * c - base["CZ"] * s)
+        return StabilityDerivatives.from_body(table, base, self.reference, alpha,
+                                              method="database", fidelity=self.fidelity)
 
     def to_dict(self) -> dict:
         """Plain data (angles in rad), as :meth:`from_dict` reads it."""

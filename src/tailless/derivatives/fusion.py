@@ -5,9 +5,10 @@ The model is the autoregressive co-kriging of Kennedy & O'Hagan (Biometrika 87, 
 y_expensive(x) = rho y_cheap(x) + delta(x), each level a Gaussian process, as the Surrogate
 Modeling Toolbox's multi-fidelity kriging (smt, ``MFK``; Le Gratiet's recursive form) fits it
 by maximum likelihood. :func:`fuse` fits it to given points; :func:`fuse_adaptively` spends a
-budget of expensive points one at a time where the fused prediction is least certain (its
-largest standard deviation among the candidates, of any of several outputs over that output's
-range), from a start of three (the model's trend and rho need them).
+budget of expensive points one at a time where a score of the fused models is largest, by
+default where the prediction is least certain (:func:`uncertainty`: its largest standard
+deviation among the candidates, of any of several outputs over that output's range), from a
+start of three (the model's trend and rho need them).
 """
 
 from __future__ import annotations
@@ -104,14 +105,15 @@ def fuse(cheap_x, cheap_y, expensive_x, expensive_y) -> FusedModel:
 
 def fuse_adaptively(candidates, cheap: Callable, expensive: Callable, budget: int,
                     start: list[int] | None = None,
-                    spent: Callable[[], bool] | None = None) -> tuple[list[FusedModel], list[int]]:
+                    spent: Callable[[], bool] | None = None,
+                    score: Callable[[list[FusedModel]], np.ndarray] | None = None
+                    ) -> tuple[list[FusedModel], list[int]]:
     """(a model per output, the candidates chosen for the expensive level, in order): the
     cheap level at every candidate (``cheap(x)`` for x (n, d): (n,) or (n, m) outputs), the
     expensive (``expensive(x)`` for one point x (d,): a value or (m,)) at ``start`` (default:
     the first, middle and last candidates) and then, one at a time up to ``budget`` points
-    or until ``spent()`` (a time budget, say) is true, at the candidate where the largest
-    predicted standard deviation of an output, over the range of that output's values so far
-    (an output that does not vary does not count), is largest."""
+    or until ``spent()`` (a time budget, say) is true, at the candidate where ``score(models)``
+    (n,) is largest, by default :func:`uncertainty`."""
     x = _points("candidates", candidates)
     if not START <= budget <= len(x):
         raise InputError("budget", budget, f"from {START} to the {len(x)} candidates")
@@ -124,10 +126,17 @@ def fuse_adaptively(candidates, cheap: Callable, expensive: Callable, budget: in
         if len(chosen) >= budget or (spent is not None and spent()):
             return models, chosen
         every = np.vstack([cheap_y] + [values[k] for k in chosen])
-        spread = np.ptp(every, axis=0)
-        score = np.max([m.predict(x)[1] / s for m, s in zip(models, spread) if s > TINY]
-                       or [np.zeros(len(x))], axis=0)
-        score[chosen] = -np.inf
-        pick = int(np.argmax(score))
+        marks = (uncertainty(models, x, every) if score is None else
+                 np.array(score(models), dtype=float))
+        marks[chosen] = -np.inf
+        pick = int(np.argmax(marks))
         values[pick] = np.atleast_1d(np.asarray(expensive(x[pick]), dtype=float))
         chosen.append(pick)
+
+
+def uncertainty(models: list[FusedModel], x: np.ndarray, values: np.ndarray) -> np.ndarray:
+    """At each of the points ``x`` the largest predicted standard deviation of an output over
+    the range of that output's ``values`` (an output that does not vary does not count)."""
+    spread = np.ptp(values, axis=0)
+    return np.max([m.predict(x)[1] / s for m, s in zip(models, spread) if s > TINY]
+                  or [np.zeros(len(x))], axis=0)

@@ -2,7 +2,8 @@
 its static table (body-axis CX..Cn over alpha and beta) corrected by a few solves of an
 expensive fidelity (panel or lattice by Euler or RANS) through the co-kriging of
 :mod:`tailless.derivatives.fusion`, the expensive points chosen where the fused table is
-least certain, under a budget of cases or of CPU hours. Each expensive solve is a case of the
+least certain or, given a mass and flight conditions, where an error of the table's size would
+move the modes there most, under a budget of cases or of CPU hours. Each expensive solve is a case of the
 results store (resumable; a second build with a larger budget runs only the new points);
 points held out of the fit are solved too and compared with the fused prediction, per
 coefficient. The rate, Mach and control tables stay the cheap level's, and so does a
@@ -13,22 +14,31 @@ from __future__ import annotations
 
 import math
 import time
+import warnings
 from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
+from scipy.optimize import linear_sum_assignment
 
 from ..aero.registry import get_fidelity
 from ..conditions import FlightCondition
 from ..derivatives.database import AeroDatabase
-from ..derivatives.fusion import TINY, fuse_adaptively
+from ..derivatives.fusion import TINY, fuse_adaptively, uncertainty
 from ..derivatives.table import COEFFICIENTS
+from ..dynamics.analysis import analyse
+from ..dynamics.linear import linearize
 from ..errors import InputError
-from ..geometry.aircraft import Aircraft
+from ..geometry.aircraft import Aircraft, MassProperties
 from .cases import Case, CaseId
 from .executor import run_cases
 from .records import SolveRecord
 from .store import ResultsStore
+
+
+SETTLED = 1e-4   # a change of the modes (relative, mode_effect) below which the table's
+                 # uncertainty no longer moves them: the next point goes where it is largest
+                 # (a choice)
 
 
 @dataclass(frozen=True)
@@ -43,6 +53,7 @@ class FusionPoint(CaseId):
 def fused_database(cheap: AeroDatabase, aircraft: Aircraft, condition: FlightCondition,
                    out: str | Path, expensive: str = "euler", budget: int = 6,
                    max_hours: float | None = None, held_out=(), show_progress: bool = True,
+                   modes_at=(), mass: MassProperties | None = None,
                    **settings) -> AeroDatabase:
     """``cheap`` (built for ``aircraft`` at ``condition``'s air and deflections) with its
     static table fused with solves by ``expensive`` (its solver ``settings``): at most
@@ -50,9 +61,13 @@ def fused_database(cheap: AeroDatabase, aircraft: Aircraft, condition: FlightCon
     time (the cases' own wall times times their ranks, stored ones counted) passes
     ``max_hours``; ``held_out``: (alpha, beta) points [rad] solved by the expensive fidelity
     and left out of the fit, to measure it; an external engine's case folders go under
-    ``out/cfd-cases`` unless the settings name a ``cases`` folder. The result's
+    ``out/cfd-cases`` unless the settings name a ``cases`` folder. With ``modes_at``
+    (conditions: alpha, beta, speed, air) and the aircraft's ``mass``, each point goes where
+    the table's uncertainty moves the modes of the tables' linear models there most
+    (:func:`mode_effect`); without, where the table is least certain. The result's
     ``notes["fusion"]`` hold the points, each coefficient's standard deviation table (same
-    shape as the static table), the held-out errors and the cost."""
+    shape as the static table), the held-out errors, the cost and, with ``modes_at``, the
+    modes of the cheap and of the fused tables there."""
     fid = get_fidelity(expensive)
     if fid.level <= get_fidelity(cheap.fidelity).level:
         raise InputError("expensive", expensive, f"a fidelity dearer than the cheap "
@@ -61,6 +76,10 @@ def fused_database(cheap: AeroDatabase, aircraft: Aircraft, condition: FlightCon
         raise InputError("condition.mach", condition.M, f"the cheap database's {cheap.mach:g}")
     if max_hours is not None and not max_hours > 0:
         raise InputError("max_hours", max_hours, "a positive number of CPU hours")
+    modes_at = list(modes_at)
+    if modes_at and mass is None:
+        raise InputError("mass", mass, "the aircraft's mass properties, for the modes at "
+                         "modes_at")
     if fid.capabilities.external:   # an engine's case folders beside the store, as a study's
         settings.setdefault("cases", str((Path(out) / "cfd-cases").resolve()))
     flat = condition.replace(beta=0.0, p=0.0, q=0.0, r=0.0,
@@ -70,6 +89,7 @@ def fused_database(cheap: AeroDatabase, aircraft: Aircraft, condition: FlightCon
     x = np.degrees(nodes[:, dims])
     fused = [k for k in COEFFICIENTS if np.ptp(cheap.static[k]) > TINY]   # the others: zero
     cheap_y = np.column_stack([cheap.static[k].ravel() for k in fused])     # by symmetry
+    score = mode_effect(cheap, fused, x, mass, modes_at) if modes_at else None
     store = ResultsStore(Path(out) / "results.sqlite")
     data, cost = aircraft.to_file_dict(), [0.0]
 
@@ -89,7 +109,8 @@ def fused_database(cheap: AeroDatabase, aircraft: Aircraft, condition: FlightCon
         t0 = time.perf_counter()
         models, chosen = fuse_adaptively(
             x, lambda _: cheap_y, lambda p: _pick(solved([_node(cheap, dims, p)])[0], fused),
-            budget, spent=None if max_hours is None else lambda: cost[0] > 3600 * max_hours)
+            budget, spent=None if max_hours is None else lambda: cost[0] > 3600 * max_hours,
+            score=score)
         held = list(held_out)
         truth = solved(held) if held else []
         elapsed = time.perf_counter() - t0
@@ -111,6 +132,7 @@ def fused_database(cheap: AeroDatabase, aircraft: Aircraft, condition: FlightCon
             checks[k] = {"max_abs_error": float(np.max(np.abs(mean - exact))),
                          "expensive": exact.tolist(), "fused": mean.tolist(),
                          "std": sigma.tolist()}
+    result = replace(cheap, static=static, fidelity=f"{cheap.fidelity}+{fid.name}")
     notes = {**cheap.notes, "fusion": {
         "model": "co-kriging y_e = rho y_c + delta (smt MFK), per coefficient",
         "cheap": cheap.fidelity, "expensive": fid.name, "settings": dict(settings),
@@ -121,8 +143,64 @@ def fused_database(cheap: AeroDatabase, aircraft: Aircraft, condition: FlightCon
         "held_out_deg": [[float(v) for v in np.degrees(p)] for p in held],
         "held_out": checks,
         "fused": fused, "cheap_only": "rates, Mach and control increments" + "".join(
-            f", {k}" for k in COEFFICIENTS if k not in fused)}}
-    return replace(cheap, static=static, fidelity=f"{cheap.fidelity}+{fid.name}", notes=notes)
+            f", {k}" for k in COEFFICIENTS if k not in fused),
+        "chosen_by": "mode effect" if modes_at else "uncertainty",
+        "modes": [{"condition": c.to_file_dict(), **{
+            name: [[m.name, m.eigenvalue.real, m.eigenvalue.imag] for m in
+                   analyse(db.derivatives_at(c.alpha, c.beta), mass, c).modes]
+            for name, db in (("cheap", cheap), ("fused", result))}} for c in modes_at]}}
+    return replace(result, notes=notes)
+
+
+def mode_effect(cheap: AeroDatabase, fused: list[str], x: np.ndarray, mass: MassProperties,
+                conditions: list[FlightCondition]):
+    """The score of :func:`~tailless.derivatives.fusion.fuse_adaptively` at the nodes ``x``
+    (the static table's, in order) for models of the coefficients ``fused``: at each node the
+    change of the linear models' eigenvalues at the ``conditions`` (the tables' own
+    derivatives there, :meth:`AeroDatabase.derivatives_at`, with ``mass``) when one fused
+    coefficient at that node moves by its standard deviation, summed in |.| over the
+    eigenvalues (matched) and over the ``conditions`` relative to the sum of their |lambda|,
+    root-sum-square over the coefficients. A bilinear table's slopes at a condition depend on
+    the nodes of its cells alone: once those are solved, where no node moves the modes by
+    ``SETTLED`` any more, the score is the uncertainty's."""
+    shape = cheap.static[COEFFICIENTS[0]].shape
+
+    def roots(db: AeroDatabase) -> list[np.ndarray]:
+        out = []
+        with warnings.catch_warnings():   # the lift need not balance the mass: no matter
+            warnings.simplefilter("ignore")
+            for c in conditions:
+                lin = linearize(db.derivatives_at(c.alpha, c.beta), mass, c)
+                out.append(np.concatenate([np.linalg.eigvals(lin.longitudinal.A),
+                                           np.linalg.eigvals(lin.lateral.A)]))
+        return out
+
+    def moved(before: list[np.ndarray], after: list[np.ndarray]) -> float:
+        total = 0.0
+        for lam0, lam in zip(before, after):
+            gap = np.abs(lam0[:, None] - lam[None, :])
+            rows, cols = linear_sum_assignment(gap)
+            total += gap[rows, cols].sum() / max(np.abs(lam0).sum(), TINY)
+        return total
+
+    def score(models) -> np.ndarray:
+        predicted = [m.predict(x) for m in models]
+        tables = {k: mean.reshape(shape) for k, (mean, _) in zip(fused, predicted)}
+        here = replace(cheap, static={**cheap.static, **tables})
+        base = roots(here)
+        effect = np.zeros(len(x))
+        for k, (_, sigma) in zip(fused, predicted):
+            for n in np.flatnonzero(sigma > 0):
+                table = tables[k].copy()
+                table.flat[n] += sigma[n]
+                effect[n] += moved(base, roots(replace(here, static={**here.static,
+                                                                     k: table}))) ** 2
+        if np.sqrt(effect.max()) > SETTLED:
+            return np.sqrt(effect)
+        return uncertainty(models, x, np.column_stack([cheap.static[k].ravel()
+                                                       for k in fused]))
+
+    return score
 
 
 def _pick(values: dict, names: list[str]) -> list[float]:
