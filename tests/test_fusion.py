@@ -81,3 +81,39 @@ def test_a_cheap_level_that_does_not_vary_is_refused():
     with pytest.raises(tl.InputError, match="cheap_y: got 'values from 0 to 0'; expected "
                                             "values that vary"):
         fuse(x, np.zeros(9), x[[0, 4, 8]], [0.1, -0.2, 0.3])
+
+
+def test_derivative_sweeps_fuse_into_one_set():
+    # a cheap sweep of derivative sets over alpha 0-14 deg and an expensive one that is a
+    # linear bridge of it (y_e = 1.2 y_c - 0.1, as a thickness correction might be): three
+    # expensive sets give every derivative and base coefficient at 7 deg (between the
+    # points) within 1e-4 of the expensive level's; a derivative zero by symmetry stays zero,
+    # and the controls are the given set's
+    from tailless.derivatives.fusion import fuse_sweeps
+    ref = tl.Reference(area=1.0, chord=1.0, span=2.0)
+
+    def sweep_set(alpha, bridge, controls=()):
+        a = np.radians(alpha)
+        raw = {("CZ", "alpha"): -(3.0 + 2.0 * a * a), ("Cm", "q"): -(1.0 + 0.5 * np.sin(a)),
+               ("Cl", "p"): -0.3 - 0.2 * a, ("CY", "alpha"): 0.0}
+        base = {"CL": 3.0 * a + a ** 3, "Cm": 0.01 - 0.2 * a}
+        values = {k: v if k[1] == "alpha" and k[0] == "CY" else bridge(v)
+                  for k, v in raw.items()}
+        values.update({("Cm", c): -0.4 for c in controls})
+        return tl.StabilityDerivatives(values, {k: bridge(v) for k, v in base.items()}, ref,
+                                       a, tuple(controls), (), "given", "table")
+
+    alphas = [0.0, 2.0, 4.0, 6.0, 8.0, 10.0, 12.0, 14.0]
+    cheap = {a: sweep_set(a, lambda v: v) for a in alphas}
+    dear = {a: sweep_set(a, lambda v: 1.2 * v - 0.1) for a in alphas}
+    fused, points = fuse_sweeps(cheap, dear, 7.0, 3,
+                                controls=sweep_set(7.0, lambda v: v, ("elevon",)))
+    truth = sweep_set(7.0, lambda v: 1.2 * v - 0.1)
+    assert points == [0.0, 8.0, 14.0]
+    for key in (("CZ", "alpha"), ("Cm", "q"), ("Cl", "p")):
+        assert fused.values[key] == pytest.approx(truth.values[key], abs=1e-4), key
+    for key in ("CL", "Cm"):
+        assert fused.base[key] == pytest.approx(truth.base[key], abs=1e-4), key
+    assert fused.values[("CY", "alpha")] == 0.0
+    assert fused.controls == ("elevon",) and fused["Cm_elevon"] == -0.4
+    assert fused.alpha0 == pytest.approx(np.radians(7.0)) and fused.fidelity == "table+table"

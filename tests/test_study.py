@@ -433,7 +433,8 @@ def test_report_sets_the_cheaper_levels_beside_the_study(report, tmp_path):
     import csv
     with (tmp_path / "fidelity_tradeoff.csv").open() as f:
         trade = {row["quantity"]: row for row in csv.DictReader(f)}
-    assert list(next(iter(trade.values())))[1:] == ["panel", "panel off %", "vlm"]
+    assert list(next(iter(trade.values())))[1:] == ["panel", "panel off %", "vlm",
+                                                    "panel fused", "panel fused off %"]
     ours = result.analyses["trim"]
     assert float(trade["Cm_q"]["vlm"]) == pytest.approx(ours.derivatives["Cm_q"], rel=1e-9)
     roll = next(m for m in ours.modes if m.name == "roll subsidence")
@@ -445,6 +446,14 @@ def test_report_sets_the_cheaper_levels_beside_the_study(report, tmp_path):
     assert float(trade["Cm_q"]["panel off %"]) == pytest.approx(
         100 * (panel_cm_q - ours.derivatives["Cm_q"]) / abs(ours.derivatives["Cm_q"]))
     assert float(trade["wall time s"]["panel"]) > 0
+    # the fused set (below) as a level of its own: its modes and handling-quality levels
+    # (measured: roll subsidence 0.055 % off the study's, the panel method alone 4.9 %; no
+    # handling-quality item at another level, the panel method alone 2)
+    roll_off = {lv: abs(float(trade["roll subsidence omega_n rad/s"][f"{lv} off %"]))
+                for lv in ("panel", "panel fused")}
+    assert roll_off["panel fused"] < 0.5 and roll_off["panel fused"] < 0.1 * roll_off["panel"]
+    items = trade["handling-quality items at another level than the study's"]
+    assert int(items["panel fused"]) <= int(items["panel"])
     # and the other level's derivative sweep (8 alphas, 0-28 deg) fused with three of the
     # study's sets along alpha: at the paper's trim, 1.63 deg, measured CL_alpha 0.031 % off
     # the study's set (5.3 % alone), Cm_q 0.23 % (14.6 %), Cl_p 0.049 % (4.1 %), Cl_beta

@@ -13,12 +13,14 @@ start of three (the model's trend and rho need them).
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 
 from ..errors import InputError, TaillessError
+from .table import StabilityDerivatives
 
 START = 3      # expensive points before the adaptive choice (MFK's trend + rho need > 2)
 TINY = 1e-12   # a spread of values below this is none (a coefficient zero by symmetry)
@@ -140,3 +142,38 @@ def uncertainty(models: list[FusedModel], x: np.ndarray, values: np.ndarray) -> 
     spread = np.ptp(values, axis=0)
     return np.max([m.predict(x)[1] / s for m, s in zip(models, spread) if s > TINY]
                   or [np.zeros(len(x))], axis=0)
+
+
+def fuse_sweeps(cheap: dict[float, StabilityDerivatives],
+                expensive: dict[float, StabilityDerivatives], alpha_deg: float, budget: int,
+                controls: StabilityDerivatives | None = None
+                ) -> tuple[StabilityDerivatives, list[float]]:
+    """(the derivative set at ``alpha_deg``, the expensive sweep's alphas used): the
+    ``cheap`` sweep of derivative sets {alpha [deg]: set} fused along alpha with
+    ``budget`` of the ``expensive`` sweep's sets at the same alphas (chosen by
+    :func:`fuse_adaptively`): every derivative and base coefficient both hold (one the cheap
+    sweep holds constant, zero by symmetry: the cheap value); the control derivatives of
+    ``controls`` (a set at that alpha: the sweeps need none) as they are."""
+    alphas = sorted(set(cheap) & set(expensive))
+    low, high = cheap[alphas[0]], expensive[alphas[0]]
+    keys = [k for k in low.values if k in high.values and k[1] not in low.controls]
+    bases = [k for k in low.base if k in high.base]
+
+    def row(d: StabilityDerivatives) -> list[float]:
+        return [d.values[k] for k in keys] + [d.base[k] for k in bases]
+    y = np.array([row(cheap[a]) for a in alphas])
+    varying = np.flatnonzero(np.ptp(y, axis=0) > TINY * np.maximum(1.0, np.abs(y).max(0)))
+    dear = {a: np.array(row(expensive[a]))[varying] for a in alphas}
+    models, chosen = fuse_adaptively(np.array(alphas), lambda _: y[:, varying],
+                                     lambda x: dear[float(x[0])], budget)
+    at = y[int(np.argmin(np.abs(np.array(alphas) - alpha_deg)))].copy()   # the constant ones
+    at[varying] = [float(m.predict([alpha_deg])[0][0]) for m in models]
+    values = dict(zip(keys, at[:len(keys)]))
+    extra = controls.controls if controls is not None else ()
+    values.update({k: v for k, v in (controls.values.items() if controls else ())
+                   if k[1] in extra})
+    fused = StabilityDerivatives(
+        values, dict(zip(bases, at[len(keys):])), high.reference, math.radians(alpha_deg),
+        extra, tuple(sorted(set(low.missing) | set(high.missing))), "fused",
+        f"{low.fidelity}+{high.fidelity}")
+    return fused, [alphas[j] for j in chosen]

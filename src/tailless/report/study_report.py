@@ -4,12 +4,14 @@ results.json, a CSV per table, the figures as PNG and the Table 2 surface as VTK
 from __future__ import annotations
 
 import base64
+import dataclasses
 import html
 import io
 import json
 import math
 import sys
 import warnings
+from dataclasses import dataclass
 from datetime import datetime, timezone
 from pathlib import Path
 
@@ -22,7 +24,8 @@ import numpy as np  # noqa: E402
 from ..aero.potential.lift_check import LIFT_GAP  # noqa: E402
 from ..aero.registry import get_fidelity  # noqa: E402
 from ..derivatives.compute import control_caveats  # noqa: E402
-from ..derivatives.fusion import START, fuse_adaptively  # noqa: E402
+from ..derivatives.fusion import START, fuse_adaptively, fuse_sweeps  # noqa: E402
+from ..derivatives.table import StabilityDerivatives  # noqa: E402
 from ..dynamics.handling import DUTCH_ROLL, DUTCH_ROLL_L2, DUTCH_ROLL_L3, SP_ZETA  # noqa: E402
 from ..dynamics.analysis import analyse  # noqa: E402
 from ..dynamics.modes import mode_shape  # noqa: E402
@@ -793,8 +796,9 @@ def _levels_table(rep: Report, study: StudyResult) -> None:
         rep.text("; ".join(said) + ". Potential flow has no separated wake behind a deflected "
                  "spoiler or tip; where the levels disagree in sign, the CFD level is the one "
                  "that models it.")
-    _tradeoff_table(rep, study, columns)
-    _fused_derivatives_table(rep, study)
+    fused = _fused_set(study)
+    _tradeoff_table(rep, study, columns, fused)
+    _fused_derivatives_table(rep, study, fused)
     _fused_sweep_table(rep, study)
 
 
@@ -803,13 +807,56 @@ TRADEOFF_DERIVATIVES = ("CL_alpha", "Cm_alpha", "CL_q", "Cm_q", "Cn_beta", "Cl_b
 TRADEOFF_MODES = ("short period", "Dutch roll", "roll subsidence")
 
 
-def _tradeoff_table(rep: Report, study: StudyResult, columns: list[str]) -> None:
+@dataclass(frozen=True)
+class FusedSet:
+    """The cheapest level's derivative sweep fused with a few of the study's sets: the
+    ``derivatives`` at the cross-check condition (its notes: the CPU time, the cheap mesh),
+    the ``cheap`` level's name and the study's ``points`` [deg] it used."""
+
+    derivatives: StabilityDerivatives
+    cheap: str
+    points: list[float]
+
+    @property
+    def label(self) -> str:
+        return f"{self.cheap} fused"
+
+
+def _fused_set(study: StudyResult) -> FusedSet | None:
+    """The cheapest level's sweep fused along alpha with a quarter (at least START) of the
+    study's derivative sweep, at the cross-check condition; the controls are the cheapest
+    level's own set's there (the sweeps have none); its time is what the cheap sweep, that
+    set and the study's sets used took; none without a cheaper level or enough alphas."""
+    sweeps, fid, cfg = study.levels.sweeps, study.fidelity, study.config
+    cheap = next((lv for lv in sweeps if lv != fid), None)
+    alphas = list(cfg.derivative_sweep_deg)
+    if cheap is None or len(alphas) < START + 1 or fid not in study.levels.derivatives:
+        return None
+    alpha = math.degrees(study.analyses[cfg.cross_check_condition].condition.alpha)
+    alone = study.levels.derivatives[cheap]
+    fused, chosen = fuse_sweeps(sweeps[cheap], study.derivative_sweep, alpha,
+                                max(START, len(alphas) // 4), controls=alone)
+    cost = sum(sweeps[cheap][a].notes.get("elapsed_s", 0.0) for a in alphas) + \
+        alone.notes.get("elapsed_s", 0.0) + \
+        sum(study.derivative_sweep[a].notes.get("elapsed_s", 0.0) for a in chosen)
+    notes = {"elapsed_s": cost, "panels": alone.notes["panels"]}
+    return FusedSet(dataclasses.replace(fused, notes=notes), cheap, chosen)
+
+
+def _tradeoff_table(rep: Report, study: StudyResult, columns: list[str],
+                    fused: FusedSet | None) -> None:
     """The paper's trade-off, measured: each level's wall time and its derivatives, modes and
     handling-quality levels at the cross-check condition (the study's mass there) beside the
-    study's, with their deviation from the study's level (the dearest run)."""
+    study's, with their deviation from the study's level (the dearest run), and the same of
+    the ``fused`` set."""
     sets, fid, at = study.levels.derivatives, study.fidelity, study.config.cross_check_condition
     if fid not in sets or len(sets) < 2:
         return
+    sets = {**sets, **({fused.label: fused.derivatives} if fused else {})}
+    columns = columns + ([fused.label] if fused else [])
+    elements = {lv: _elements(lv) for lv in columns if lv in study.levels.derivatives}
+    if fused:
+        elements[fused.label] = elements[fused.cheap]
     mine = study.analyses[at]
     with warnings.catch_warnings():   # a cheaper level's lift does not balance that mass:
         warnings.simplefilter("ignore", UserWarning)       # the caption says so
@@ -828,7 +875,7 @@ def _tradeoff_table(rep: Report, study: StudyResult, columns: list[str]) -> None
         return out
     rows = [row("wall time s", {lv: sets[lv].notes.get("elapsed_s", math.nan)
                                 for lv in levels}),
-            row(f"mesh ({'/'.join(_elements(lv) for lv in levels)})",
+            row(f"mesh ({'/'.join(elements[lv] for lv in levels)})",
                 {lv: float(sets[lv].notes["panels"]) for lv in levels})]
     rows += [row(n, {lv: sets[lv][n] for lv in levels}) for n in TRADEOFF_DERIVATIVES]
     pitch = symmetric_pitch_controls(study.aircraft) or {}
@@ -855,43 +902,36 @@ def _tradeoff_table(rep: Report, study: StudyResult, columns: list[str]) -> None
               "each level's full derivative set (wall time on this machine), the modes and "
               "handling-quality levels it gives (the modes of its derivatives, as the paper "
               "compares them, though its lift need not balance that mass), and its deviation "
-              f"in % of the study's {fid} method (the dearest level run)", header, rows)
+              f"in % of the study's {fid} method (the dearest level run)" + (
+                  f"; {fused.label}: the {fused.cheap} method's derivative sweep fused with "
+                  f"the {fid} method's sets at alpha "
+                  + ", ".join(f"{a:g}" for a in fused.points) + " deg (its controls the "
+                  f"{fused.cheap} method's; its time both sweeps' sets used)"
+                  if fused else ""), header, rows)
 
 
-def _fused_derivatives_table(rep: Report, study: StudyResult) -> None:
+def _fused_derivatives_table(rep: Report, study: StudyResult, fused: FusedSet | None) -> None:
     """The flow derivatives at the cross-check condition by the cheapest level alone and
-    fused (co-kriging along alpha) with a few of the study's derivative sweep's sets (a
-    quarter, at least START), beside the study's own set there: values, deviations, cost."""
-    sweeps, fid, cfg = study.levels.sweeps, study.fidelity, study.config
-    cheap = next((lv for lv in sweeps if lv != fid), None)
-    alphas = list(cfg.derivative_sweep_deg)
-    if cheap is None or len(alphas) < START + 1 or fid not in study.levels.derivatives:
+    ``fused``, beside the study's own set there: values, deviations, cost."""
+    if fused is None:
         return
+    fid, cheap, cfg = study.fidelity, fused.cheap, study.config
     at = cfg.cross_check_condition
     alpha = math.degrees(study.analyses[at].condition.alpha)
-    ours, alone = study.derivative_sets[at], study.levels.derivatives[cheap]
-    names = list(TRADEOFF_DERIVATIVES)
-    low = np.array([[sweeps[cheap][a][n] for n in names] for a in alphas])
-    dear = np.array([[study.derivative_sweep[a][n] for n in names] for a in alphas])
-    models, chosen = fuse_adaptively(np.array(alphas), lambda _: low,
-                                     lambda x: dear[alphas.index(x[0])],
-                                     max(START, len(alphas) // 4))
-    fused = {n: float(m.predict([alpha])[0][0]) for n, m in zip(names, models)}
-    cost_cheap = sum(sweeps[cheap][a].notes.get("elapsed_s", 0.0) for a in alphas)
-    cost_dear = sum(study.derivative_sweep[alphas[j]].notes.get("elapsed_s", 0.0)
-                    for j in chosen)
-    rows = [[n, alone[n], fused[n], ours[n], _deviation(alone[n], ours[n]),
-             _deviation(fused[n], ours[n])] for n in names]
-    rows.append([f"wall time s ({cheap} sweep + {len(chosen)} {fid} sets)",
-                 alone.notes.get("elapsed_s", math.nan), cost_cheap + cost_dear,
+    ours, alone, joined = (study.derivative_sets[at], study.levels.derivatives[cheap],
+                           fused.derivatives)
+    rows = [[n, alone[n], joined[n], ours[n], _deviation(alone[n], ours[n]),
+             _deviation(joined[n], ours[n])] for n in TRADEOFF_DERIVATIVES]
+    rows.append([f"wall time s ({cheap} sweep and set + {len(fused.points)} {fid} sets)",
+                 alone.notes.get("elapsed_s", math.nan), joined.notes["elapsed_s"],
                  ours.notes.get("elapsed_s", math.nan), "-", "-"])
-    points = ", ".join(f"{alphas[j]:g}" for j in chosen)
+    points = ", ".join(f"{a:g}" for a in fused.points)
     rep.table("fidelity_fused_derivatives", f"Flow derivatives at {at} (alpha {alpha:.4g} "
-              f"deg): the {cheap} method alone, its derivative sweep ({len(alphas)} alphas) "
-              f"fused with the {fid} method's sets at alpha {points} deg (co-kriging along "
-              f"alpha, between the sweep's points: the fused model holds the whole sweep's "
-              f"range), and the {fid} method's own set there; deviations in % of the {fid} "
-              "method's",
+              f"deg): the {cheap} method alone, its derivative sweep "
+              f"({len(cfg.derivative_sweep_deg)} alphas) fused with the {fid} method's sets "
+              f"at alpha {points} deg (co-kriging along alpha, between the sweep's points: "
+              f"the fused model holds the whole sweep's range), and the {fid} method's own "
+              f"set there; deviations in % of the {fid} method's",
               ["derivative", f"{cheap} alone", f"{cheap} fused", fid, f"{cheap} alone off %",
                f"{cheap} fused off %"], rows)
 
