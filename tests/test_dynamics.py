@@ -401,3 +401,22 @@ def test_a_static_criterion_within_its_tolerance_is_neutral():
     cm = next(c for c in tl.static_stability(tl.StabilityDerivatives.from_dict(
         d, reference=ref)).criteria if c.name == "Cm_alpha")
     assert cm.verdict == "NOT met"
+
+
+def test_the_linear_model_reads_the_derivatives_it_names():
+    # MODEL_DERIVATIVES (what a fused set must hold to give the modes) is what linearize
+    # reads: moving any one of them moves A; moving any other flow derivative does not
+    import dataclasses
+    from tailless.derivatives.table import COEFFICIENTS, VARIABLES
+    from tailless.dynamics.linear import MODEL_DERIVATIVES
+    der = tl.StabilityDerivatives.from_dict(B747, reference=B747_REF)
+
+    def a_of(key):
+        values = {**der.values, key: der.value(*key) + 0.1}
+        lin = tl.linearize(dataclasses.replace(der, values=values), B747_MASS, B747_COND,
+                           g=9.81, thrust="in_derivatives")
+        return np.concatenate([lin.longitudinal.A.ravel(), lin.lateral.A.ravel()])
+    base = a_of(("CX", "mach"))          # mach: read through u, not itself
+    for key in ((c, v) for c in COEFFICIENTS for v in VARIABLES):
+        moved = np.max(np.abs(a_of(key) - base)) > 1e-9
+        assert moved == (key in MODEL_DERIVATIVES), key

@@ -88,7 +88,7 @@ def test_derivative_sweeps_fuse_into_one_set():
     # linear bridge of it (y_e = 1.2 y_c - 0.1, as a thickness correction might be): three
     # expensive sets give every derivative and base coefficient at 7 deg (between the
     # points) within 1e-4 of the expensive level's; a derivative zero by symmetry stays zero,
-    # and the controls are the given set's
+    # the controls are the given set's, and so is what is not asked for
     from tailless.derivatives.fusion import fuse_sweeps
     ref = tl.Reference(area=1.0, chord=1.0, span=2.0)
 
@@ -107,7 +107,7 @@ def test_derivative_sweeps_fuse_into_one_set():
     cheap = {a: sweep_set(a, lambda v: v) for a in alphas}
     dear = {a: sweep_set(a, lambda v: 1.2 * v - 0.1) for a in alphas}
     fused, points = fuse_sweeps(cheap, dear, 7.0, 3,
-                                controls=sweep_set(7.0, lambda v: v, ("elevon",)))
+                                sweep_set(7.0, lambda v: v, ("elevon",)))
     truth = sweep_set(7.0, lambda v: 1.2 * v - 0.1)
     assert points == [0.0, 8.0, 14.0]
     for key in (("CZ", "alpha"), ("Cm", "q"), ("Cl", "p")):
@@ -117,3 +117,8 @@ def test_derivative_sweeps_fuse_into_one_set():
     assert fused.values[("CY", "alpha")] == 0.0
     assert fused.controls == ("elevon",) and fused["Cm_elevon"] == -0.4
     assert fused.alpha0 == pytest.approx(np.radians(7.0)) and fused.fidelity == "table+table"
+    some, _ = fuse_sweeps(cheap, dear, 7.0, 3, sweep_set(7.0, lambda v: v), [("Cm", "q")],
+                          ["CL"])
+    assert some.values[("Cm", "q")] == pytest.approx(truth.values[("Cm", "q")], abs=1e-4)
+    assert some.values[("CZ", "alpha")] == sweep_set(7.0, lambda v: v).values[("CZ", "alpha")]
+    assert some.base["Cm"] == sweep_set(7.0, lambda v: v).base["Cm"]

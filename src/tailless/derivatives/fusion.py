@@ -29,6 +29,11 @@ NUGGETS = (1e-10, 1e-6, 1e-3)   # the kriging's diagonal regularization, of the 
                 # failing on smooth sweeps of 13 points, whose fit then misses its own points
                 # by 1 %; noise (a coefficient zero by symmetry, the CFD's 1e-4) needs more
                 # (a choice)
+STARTS = 10   # the likelihood's optimizer's starting points (smt's default): one alone misses
+              # (the ICE 101's fused Cm_alpha 74 % off the fit from ten)
+SWEEP_STARTS = 3   # those of a derivative sweep's one-dimensional fits: within 1.1e-7 of ten's
+                   # on the ICE 101's (lattice by panel method, 20 derivatives), a third of
+                   # the time (a choice)
 THETA_BOUNDS = [0.01, 10.0]   # correlation parameters on the [0, 1] box: lengths from about
                 # a third of it to 7 times it, so that 3 or 4 expensive points cannot make
                 # the correction a spike or a wiggle (smt's default reaches 1e-6 to 20; a
@@ -70,10 +75,10 @@ def _points(name: str, x, dims: int | None = None) -> np.ndarray:
     return x
 
 
-def fuse(cheap_x, cheap_y, expensive_x, expensive_y) -> FusedModel:
+def fuse(cheap_x, cheap_y, expensive_x, expensive_y, starts: int = STARTS) -> FusedModel:
     """The co-kriging model (module docstring) of the cheap points and the expensive ones
-    (at least START; the expensive points among the cheap ones or not); the cheap values must
-    vary."""
+    (at least START; the expensive points among the cheap ones or not), its likelihood
+    maximized from ``starts`` points; the cheap values must vary."""
     from smt.applications import MFK
     xc, xe = _points("cheap_x", cheap_x), _points("expensive_x", expensive_x)
     yc, ye = np.asarray(cheap_y, dtype=float), np.asarray(expensive_y, dtype=float)
@@ -93,7 +98,7 @@ def fuse(cheap_x, cheap_y, expensive_x, expensive_y) -> FusedModel:
                          "coefficient zero by symmetry, has nothing to fuse)")
     for nugget in NUGGETS:    # a larger one where the likelihood's optimizer finds nothing
         model = MFK(theta0=[1.0] * xc.shape[1], theta_bounds=THETA_BOUNDS, nugget=nugget,
-                    print_global=False)
+                    n_start=starts, print_global=False)
         model.set_training_values((xc - low) / span, ((yc - centre) / scale)[:, None], name=0)
         model.set_training_values((xe - low) / span, ((ye - centre) / scale)[:, None])
         try:
@@ -108,14 +113,14 @@ def fuse(cheap_x, cheap_y, expensive_x, expensive_y) -> FusedModel:
 def fuse_adaptively(candidates, cheap: Callable, expensive: Callable, budget: int,
                     start: list[int] | None = None,
                     spent: Callable[[], bool] | None = None,
-                    score: Callable[[list[FusedModel]], np.ndarray] | None = None
-                    ) -> tuple[list[FusedModel], list[int]]:
+                    score: Callable[[list[FusedModel]], np.ndarray] | None = None,
+                    starts: int = STARTS) -> tuple[list[FusedModel], list[int]]:
     """(a model per output, the candidates chosen for the expensive level, in order): the
     cheap level at every candidate (``cheap(x)`` for x (n, d): (n,) or (n, m) outputs), the
     expensive (``expensive(x)`` for one point x (d,): a value or (m,)) at ``start`` (default:
     the first, middle and last candidates) and then, one at a time up to ``budget`` points
     or until ``spent()`` (a time budget, say) is true, at the candidate where ``score(models)``
-    (n,) is largest, by default :func:`uncertainty`."""
+    (n,) is largest, by default :func:`uncertainty`; each fit from ``starts`` points."""
     x = _points("candidates", candidates)
     if not START <= budget <= len(x):
         raise InputError("budget", budget, f"from {START} to the {len(x)} candidates")
@@ -123,7 +128,7 @@ def fuse_adaptively(candidates, cheap: Callable, expensive: Callable, budget: in
     cheap_y = np.asarray(cheap(x), dtype=float).reshape(len(x), -1)
     values = {k: np.atleast_1d(np.asarray(expensive(x[k]), dtype=float)) for k in chosen}
     while True:
-        models = [fuse(x, cheap_y[:, j], x[chosen], [values[k][j] for k in chosen])
+        models = [fuse(x, cheap_y[:, j], x[chosen], [values[k][j] for k in chosen], starts)
                   for j in range(cheap_y.shape[1])]
         if len(chosen) >= budget or (spent is not None and spent()):
             return models, chosen
@@ -146,18 +151,21 @@ def uncertainty(models: list[FusedModel], x: np.ndarray, values: np.ndarray) -> 
 
 def fuse_sweeps(cheap: dict[float, StabilityDerivatives],
                 expensive: dict[float, StabilityDerivatives], alpha_deg: float, budget: int,
-                controls: StabilityDerivatives | None = None
+                rest: StabilityDerivatives, keys=None, bases=None
                 ) -> tuple[StabilityDerivatives, list[float]]:
     """(the derivative set at ``alpha_deg``, the expensive sweep's alphas used): the
     ``cheap`` sweep of derivative sets {alpha [deg]: set} fused along alpha with
     ``budget`` of the ``expensive`` sweep's sets at the same alphas (chosen by
-    :func:`fuse_adaptively`): every derivative and base coefficient both hold (one the cheap
-    sweep holds constant, zero by symmetry: the cheap value); the control derivatives of
-    ``controls`` (a set at that alpha: the sweeps need none) as they are."""
+    :func:`fuse_adaptively`): the derivatives ``keys`` ((coefficient, variable); default
+    every one both sweeps hold) and base coefficients ``bases`` (default every one) that the
+    cheap sweep varies; everything else (a value zero by symmetry, the controls: the sweeps
+    need none) is the cheap level's set at that alpha, ``rest``'s. Each fit from
+    ``SWEEP_STARTS`` points."""
     alphas = sorted(set(cheap) & set(expensive))
     low, high = cheap[alphas[0]], expensive[alphas[0]]
-    keys = [k for k in low.values if k in high.values and k[1] not in low.controls]
-    bases = [k for k in low.base if k in high.base]
+    keys = [k for k in (low.values if keys is None else keys)
+            if k in low.values and k in high.values]
+    bases = [k for k in (low.base if bases is None else bases) if k in low.base and k in high.base]
 
     def row(d: StabilityDerivatives) -> list[float]:
         return [d.values[k] for k in keys] + [d.base[k] for k in bases]
@@ -165,15 +173,13 @@ def fuse_sweeps(cheap: dict[float, StabilityDerivatives],
     varying = np.flatnonzero(np.ptp(y, axis=0) > TINY * np.maximum(1.0, np.abs(y).max(0)))
     dear = {a: np.array(row(expensive[a]))[varying] for a in alphas}
     models, chosen = fuse_adaptively(np.array(alphas), lambda _: y[:, varying],
-                                     lambda x: dear[float(x[0])], budget)
-    at = y[int(np.argmin(np.abs(np.array(alphas) - alpha_deg)))].copy()   # the constant ones
-    at[varying] = [float(m.predict([alpha_deg])[0][0]) for m in models]
-    values = dict(zip(keys, at[:len(keys)]))
-    extra = controls.controls if controls is not None else ()
-    values.update({k: v for k, v in (controls.values.items() if controls else ())
-                   if k[1] in extra})
+                                     lambda x: dear[float(x[0])], budget, starts=SWEEP_STARTS)
+    names = [*keys, *bases]
+    at = {names[j]: float(m.predict([alpha_deg])[0][0]) for j, m in zip(varying, models)}
+    values = {**rest.values, **{k: at[k] for k in keys if k in at}}
+    base = {**rest.base, **{k: at[k] for k in bases if k in at}}
     fused = StabilityDerivatives(
-        values, dict(zip(bases, at[len(keys):])), high.reference, math.radians(alpha_deg),
-        extra, tuple(sorted(set(low.missing) | set(high.missing))), "fused",
+        values, base, rest.reference, math.radians(alpha_deg), rest.controls,
+        tuple(sorted(set(rest.missing) | set(high.missing))), "fused",
         f"{low.fidelity}+{high.fidelity}")
     return fused, [alphas[j] for j in chosen]

@@ -83,6 +83,9 @@ class LinearModel:
 
 
 THRUST_MODELS = ("constant", "in_derivatives")
+MODEL_DERIVATIVES = tuple((c, v) for c in ("CX", "CZ", "Cm")      # what linearize reads,
+                          for v in ("u", "alpha", "q", "alphadot")) + tuple(  # the controls'
+    (c, v) for c in ("CY", "Cl", "Cn") for v in ("beta", "p", "r", "betadot"))  # aside
 LIFT_BALANCE = 0.01   # |CL / (C_W cos gamma) - 1| beyond which the reference flight is warned
                       # of as not steady (a threshold chosen here; trim converges to 1e-7)
 

@@ -24,10 +24,12 @@ import numpy as np  # noqa: E402
 from ..aero.potential.lift_check import LIFT_GAP  # noqa: E402
 from ..aero.registry import get_fidelity  # noqa: E402
 from ..derivatives.compute import control_caveats  # noqa: E402
-from ..derivatives.fusion import START, fuse_adaptively, fuse_sweeps  # noqa: E402
+from ..derivatives.fusion import (START, SWEEP_STARTS, fuse_adaptively,  # noqa: E402
+                                  fuse_sweeps)
 from ..derivatives.table import StabilityDerivatives  # noqa: E402
 from ..dynamics.handling import DUTCH_ROLL, DUTCH_ROLL_L2, DUTCH_ROLL_L3, SP_ZETA  # noqa: E402
 from ..dynamics.analysis import analyse  # noqa: E402
+from ..dynamics.linear import MODEL_DERIVATIVES  # noqa: E402
 from ..dynamics.modes import mode_shape  # noqa: E402
 from ..atomic import json_safe, write_atomic  # noqa: E402
 from ..geometry.aircraft import symmetric_pitch_controls  # noqa: E402
@@ -824,8 +826,9 @@ class FusedSet:
 
 def _fused_set(study: StudyResult) -> FusedSet | None:
     """The cheapest level's sweep fused along alpha with a quarter (at least START) of the
-    study's derivative sweep, at the cross-check condition; the controls are the cheapest
-    level's own set's there (the sweeps have none); its time is what the cheap sweep, that
+    study's derivative sweep, at the cross-check condition: the derivatives the linear model
+    reads, CL and CD; the rest (the controls: the sweeps have none) the cheapest level's own
+    set's there; its time is what the cheap sweep, that
     set and the study's sets used took; none without a cheaper level or enough alphas."""
     sweeps, fid, cfg = study.levels.sweeps, study.fidelity, study.config
     cheap = next((lv for lv in sweeps if lv != fid), None)
@@ -835,7 +838,8 @@ def _fused_set(study: StudyResult) -> FusedSet | None:
     alpha = math.degrees(study.analyses[cfg.cross_check_condition].condition.alpha)
     alone = study.levels.derivatives[cheap]
     fused, chosen = fuse_sweeps(sweeps[cheap], study.derivative_sweep, alpha,
-                                max(START, len(alphas) // 4), controls=alone)
+                                max(START, len(alphas) // 4), alone, MODEL_DERIVATIVES,
+                                ("CL", "CD"))
     cost = sum(sweeps[cheap][a].notes.get("elapsed_s", 0.0) for a in alphas) + \
         alone.notes.get("elapsed_s", 0.0) + \
         sum(study.derivative_sweep[a].notes.get("elapsed_s", 0.0) for a in chosen)
@@ -961,7 +965,7 @@ def _fused_sweep_table(rep: Report, study: StudyResult) -> None:
                                        for j, k in enumerate(ours)])
         models, chosen = fuse_adaptively(np.array(alphas), lambda _: cheap,
                                          lambda x: [ours[k][alphas.index(x[0])] for k in ours],
-                                         budget)
+                                         budget, starts=SWEEP_STARTS)
         rows.append([f"{name} fused with {fid} at "
                      + ", ".join(f"{alphas[j]:g}" for j in chosen) + " deg", len(chosen),
                      cost + sum(study.sweep[alphas[j]].cpu_seconds for j in chosen)] +
