@@ -454,6 +454,12 @@ def test_report_sets_the_cheaper_levels_beside_the_study(report, tmp_path):
     assert roll_off["panel fused"] < 0.5 and roll_off["panel fused"] < 0.1 * roll_off["panel"]
     items = trade["handling-quality items at another level than the study's"]
     assert int(items["panel fused"]) <= int(items["panel"])
+    # and each level's dynamic derivatives there (the lattice's the study's own; measured:
+    # the panel method's Cm_alphadot -0.304 against the lattice's -0.170)
+    assert float(trade["Cm_alphadot"]["vlm"]) == pytest.approx(
+        result.dynamic.sets["trim"]["Cm_alphadot"], rel=1e-9)
+    assert float(trade["Cm_alphadot"]["panel"]) == pytest.approx(
+        levels.dynamic["panel"]["Cm_alphadot"]) and trade["Cm_alphadot"]["panel fused"] == "-"
     # and the other level's derivative sweep (8 alphas, 0-28 deg) fused with three of the
     # study's sets along alpha: at the paper's trim, 1.63 deg, measured CL_alpha 0.031 % off
     # the study's set (5.3 % alone), Cm_q 0.23 % (14.6 %), Cl_p 0.049 % (4.1 %), Cl_beta

@@ -807,6 +807,7 @@ def _levels_table(rep: Report, study: StudyResult) -> None:
 TRADEOFF_DERIVATIVES = ("CL_alpha", "Cm_alpha", "CL_q", "Cm_q", "Cn_beta", "Cl_beta", "Cl_p",
                         "Cn_r")
 TRADEOFF_MODES = ("short period", "Dutch roll", "roll subsidence")
+TRADEOFF_DYNAMIC = ("CL_alphadot", "Cm_alphadot", "CY_betadot", "Cl_betadot", "Cn_betadot")
 
 
 @dataclass(frozen=True)
@@ -886,6 +887,13 @@ def _tradeoff_table(rep: Report, study: StudyResult, columns: list[str],
     if pitch:
         rows.append(row("Cm per rad of the pitch controls together", {
             lv: sum(g * sets[lv][f"Cm_{c}"] for c, g in pitch.items()) for lv in levels}))
+    dynamic = study.levels.dynamic
+    if fid in dynamic and len(dynamic) > 1:   # "-": a level without (the fused set's)
+        rows.append(row("dynamic derivatives: wall time s", {
+            lv: dynamic[lv].notes.get("elapsed_s", math.nan) if lv in dynamic else "-"
+            for lv in levels}))
+        rows += [row(n, {lv: dynamic[lv][n] if lv in dynamic else "-" for lv in levels})
+                 for n in TRADEOFF_DYNAMIC]
     for mode in TRADEOFF_MODES:
         found = {lv: next((m for m in analyses[lv].modes if m.name == mode), None)
                  for lv in levels}
@@ -910,8 +918,11 @@ def _tradeoff_table(rep: Report, study: StudyResult, columns: list[str],
                   f"; {fused.label}: the {fused.cheap} method's derivative sweep fused with "
                   f"the {fid} method's sets at alpha "
                   + ", ".join(f"{a:g}" for a in fused.points) + " deg (its controls the "
-                  f"{fused.cheap} method's; its time both sweeps' sets used)"
-                  if fused else ""), header, rows)
+                  f"{fused.cheap} method's, no dynamic derivatives; its time both sweeps' "
+                  "sets used)" if fused else "")
+              + (f"; the dynamic derivatives at k {study.config.dynamic.k:g}, each level's "
+                 "frequency-domain solve" if len(study.levels.dynamic) > 1 else ""),
+              header, rows)
 
 
 def _fused_derivatives_table(rep: Report, study: StudyResult, fused: FusedSet | None) -> None:

@@ -17,6 +17,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from ..aero.registry import get_fidelity
 from ..conditions import FlightCondition
 from .cases import Case, CaseId
 from .config import StudyConfig
@@ -123,6 +124,15 @@ class LevelDerivatives(CaseId):
 
 
 @dataclass(frozen=True)
+class LevelDynamic(CaseId):
+    """The dynamic derivatives (alpha-dot, beta-dot; the file's k) at the cross-check
+    condition by a level with unsteady solutions, for the trade-off."""
+
+    fidelity: str
+    LABEL = "{fidelity} dynamic derivatives for the trade-off"
+
+
+@dataclass(frozen=True)
 class LevelSweepPoint(CaseId):
     """Flow derivatives (no controls) by a cheaper ``fidelity`` at ``alpha_deg`` of the
     derivative sweep: the cheap level of the fused derivatives beside the study's sweep."""
@@ -148,12 +158,18 @@ def _deflected(config: StudyConfig, effector: str) -> dict:
 
 def level_cases(config: StudyConfig, levels: dict[str, dict], swept: bool) -> list[Case]:
     """The cases of the cheaper ``levels`` (fidelity name -> its options) beside the study's:
-    the full derivative set at the cross-check condition, flow derivatives along the
+    the full derivative set at the cross-check condition (and its dynamic derivatives where
+    the file asks for them and the level has unsteady solutions), flow derivatives along the
     derivative sweep where ``swept``, and solves at the surface alpha and at the levels alpha
     clean and with each effector deflected."""
     at = config.point_condition(config.cross_check_condition)
     cases = [Case.make(LevelDerivatives(fidelity), "derivatives", at, fidelity, options)
              for fidelity, options in levels.items()]
+    if config.dynamic is not None:
+        cases += [Case.make(LevelDynamic(fidelity), "derivatives", at, fidelity, options,
+                            controls=(), dynamic=config.dynamic.k)
+                  for fidelity, options in levels.items()
+                  if get_fidelity(fidelity).capabilities.unsteady]
     cases += [Case.make(LevelSweepPoint(fidelity, a), "derivatives", config.flight_condition(a),
                         fidelity, options, controls=())
               for fidelity, options in levels.items() if swept

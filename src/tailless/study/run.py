@@ -25,7 +25,7 @@ from .cases import CaseId
 from .config import StudyConfig, paper_study
 from .executor import check_executor, run_cases
 from .plan import (DerivativeSet, DerivativeSweepPoint, DynamicSet, DynamicSweepPoint,
-                   EffectorPoint, LevelDerivatives, LevelPoint, LevelSweepPoint,
+                   EffectorPoint, LevelDerivatives, LevelDynamic, LevelPoint, LevelSweepPoint,
                    SurfacePoint, SweepPoint, TrimCase, condition_cases, cross_check_case,
                    derivative_conditions, dynamic_cases, level_cases, sweep_cases,
                    trim_cases, trimmed_case, vortex_lift_cases)
@@ -73,6 +73,7 @@ class LevelsResult:
     errors: dict[str, str]
     derivatives: dict[str, StabilityDerivatives] = field(default_factory=dict)
     sweeps: dict[str, dict[float, StabilityDerivatives]] = field(default_factory=dict)
+    dynamic: dict[str, StabilityDerivatives] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -238,7 +239,7 @@ def _levels(config: StudyConfig, data: dict, fidelity: str, options: dict, quick
     where the study has solved the same condition); none where there is no cheaper one."""
     study_level = get_fidelity(fidelity).level
     cheaper = [f.name for f in fidelities() if f.level < study_level and config.levels]
-    solves, errors, sets, sweeps = {}, {}, {}, {}
+    solves, errors, sets, sweeps, dynamic = {}, {}, {}, {}, {}
     for other in cheaper + [fidelity] * bool(cheaper):
         chosen = options if other == fidelity else _resolution(other, quick)
         swept = other in (cheaper[0], fidelity)
@@ -252,9 +253,11 @@ def _levels(config: StudyConfig, data: dict, fidelity: str, options: dict, quick
         if swept:
             sweeps[other] = {a: StabilityDerivatives.from_record(
                 records[LevelSweepPoint(other, a)]) for a in config.derivative_sweep_deg}
+        if LevelDynamic(other) in records:
+            dynamic[other] = StabilityDerivatives.from_record(records[LevelDynamic(other)])
         solves.update({case.id: SolveRecord.from_dict(records[case.id]) for case in cases
                        if isinstance(case.id, LevelPoint)})
-    return LevelsResult(solves, errors, sets, sweeps)
+    return LevelsResult(solves, errors, sets, sweeps, dynamic)
 
 
 def _vortex_lift(config: StudyConfig, data: dict, quick: bool, run: _Run) -> dict:
