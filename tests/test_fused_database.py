@@ -113,6 +113,12 @@ def test_the_database_command_fuses_and_writes_the_uncertainty(tmp_path):
     assert rows[0].startswith("alpha_deg,beta_deg,CX") and len(rows) == 1 + 4
     bad = runner.invoke(app, ["database", "--fuse-with", "panel", "--hold-out", "six"])
     assert bad.exit_code == 2 and "expected ALPHA or ALPHA,BETA in degrees" in bad.output
+    rated = runner.invoke(app, ["database", "-a", str(aircraft), "--mach", "0.2", "--alpha",
+                                "0:12:4", "--beta", "0:0:1", "--fuse-with", "panel",
+                                "--budget", "3", "--rate-budget", "3", "--out",
+                                str(tmp_path / "db")])
+    assert rated.exit_code == 0 and "rates from its derivative sets at alpha 0, 8, 12 deg" in \
+        rated.output, rated.output
     massless = runner.invoke(app, ["database", "-a", str(aircraft), "--fuse-with", "panel",
                                    "--modes-at", "7"])
     assert massless.exit_code == 2 and "the aircraft has no mass properties" in massless.output
@@ -161,3 +167,34 @@ def test_points_chosen_for_the_modes_pin_the_short_period_down(tmp_path):
     assert complex(*mode_notes["fused"][0][1:]) == pytest.approx(short_period(db))
     with pytest.raises(tl.InputError, match="mass: got None"):
         fused_database(cheap, ac, fc, tmp_path, "panel", 4, modes_at=(at,))
+
+
+def test_a_few_panel_derivative_sets_correct_the_rate_tables(tmp_path):
+    # the lattice's rate and Mach tables (9 alphas, body axes) fused with four panel
+    # derivative sets (0, 8, 16, then 6 deg), against the panel method's own sets at 5 and
+    # 11 deg, held out (measured: Cm_q within 5e-5 of the panel's where the lattice is 0.7 %
+    # and 2.5 % off; Cl_p 6e-5 against 4.2 % and 6.0 %; CZ_mach 0.28 % and 0.34 %, the
+    # lattice 0.08 % and 6.8 %): every one within 0.5 %, their sum a fifth of the lattice's
+    wing = thick_delta()
+    fc = tl.FlightCondition(mach=0.2, alpha=0.0, altitude=0.0)
+    cheap = tl.database(wing, fc, "vlm", alpha=np.radians(np.arange(0, 16.1, 2.0)),
+                        beta=np.radians([0.0]), controls={})
+    db = fused_database(cheap, wing, fc, tmp_path, "panel", 3, rate_budget=4,
+                        show_progress=False)
+    fusion = db.notes["fusion"]
+    assert fusion["rate_points_deg"] == pytest.approx([0.0, 8.0, 16.0, 6.0])
+    assert "rates" not in fusion["cheap_only"] and "Cn_r" in fusion["cheap_only"]
+    off = {"fused": 0.0, "alone": 0.0}
+    for alpha in (5.0, 11.0):
+        panel = tl.derivatives(wing, fc.replace(alpha=math.radians(alpha)), "panel",
+                               controls=()).body
+        for rate, k in (("q", "Cm"), ("q", "CZ"), ("p", "Cl"), ("p", "Cn"), ("mach", "CZ")):
+            exact = panel[f"{k}_{rate}"]
+            fused, alone = (np.interp(math.radians(alpha), t.alpha, t.rates[rate][k])
+                            for t in (db, cheap))
+            assert abs(fused - exact) < 0.005 * abs(exact), (alpha, k, rate)
+            off["fused"] += abs(fused - exact) / abs(exact)
+            off["alone"] += abs(alone - exact) / abs(exact)
+    assert off["fused"] < 0.2 * off["alone"]
+    with pytest.raises(tl.InputError, match="rate_budget: got 2"):
+        fused_database(cheap, wing, fc, tmp_path, "panel", 3, rate_budget=2)

@@ -750,6 +750,9 @@ def database(aircraft: AircraftOption = "ice101", mass: MassOption = None,
              hold_out: Annotated[list[str], typer.Option(
                  help="ALPHA or ALPHA,BETA [deg]: a point of --fuse-with left out of the fit "
                       "to measure it; repeat for several.")] = [],
+             rate_budget: Annotated[int, typer.Option(
+                 min=0, help="Derivative sets of --fuse-with (0, or at least 3) that correct "
+                             "the rate and Mach tables too.")] = 0,
              modes_at: Annotated[list[str], typer.Option(
                  help="ALPHA or ALPHA,BETA [deg]: put the points of --fuse-with where the "
                       "table's uncertainty moves the modes there most (needs the mass); "
@@ -785,7 +788,8 @@ def database(aircraft: AircraftOption = "ice101", mass: MassOption = None,
         if dear is not None:
             from .study.fused_database import fused_database
             db = fused_database(db, ac, cond, out, dear.name, budget, max_hours, held,
-                                modes_at=modal, mass=ac.mass, **dear_settings)
+                                modes_at=modal, mass=ac.mass, rate_budget=rate_budget,
+                                **dear_settings)
             _print_fusion(db.notes["fusion"])
         db.save(out / "database.json")
         files = db.to_csv(out)
@@ -811,9 +815,11 @@ def _angles_deg(text: str, option: str) -> tuple[float, float]:
 def _print_fusion(fusion: dict) -> None:
     """The fused table's points, cost, held-out errors and modes, a line each."""
     points = ", ".join(f"({a:.4g}, {b:.4g})" for a, b in fusion["points_deg"])
+    rates = ", ".join(f"{a:.4g}" for a in fusion["rate_points_deg"])
     print(f"fused with {fusion['expensive']} at {len(fusion['points_deg'])} alpha-beta points "
-          f"[deg] chosen by {fusion['chosen_by']}: {points}; "
-          f"{fusion['cpu_hours'] * 3600:.1f} CPU s")
+          f"[deg] chosen by {fusion['chosen_by']}: {points}"
+          + (f"; rates from its derivative sets at alpha {rates} deg" if rates else "")
+          + f"; {fusion['cpu_hours'] * 3600:.1f} CPU s")
     for k, check in fusion["held_out"].items():
         print(f"  held out ({len(check['expensive'])} points): {k} largest error "
               f"{check['max_abs_error']:.4g}")

@@ -2,12 +2,13 @@
 its static table (body-axis CX..Cn over alpha and beta) corrected by a few solves of an
 expensive fidelity (panel or lattice by Euler or RANS) through the co-kriging of
 :mod:`tailless.derivatives.fusion`, the expensive points chosen where the fused table is
-least certain or, given a mass and flight conditions, where an error of the table's size would
-move the modes there most, under a budget of cases or of CPU hours. Each expensive solve is a case of the
-results store (resumable; a second build with a larger budget runs only the new points);
-points held out of the fit are solved too and compared with the fused prediction, per
-coefficient. The rate, Mach and control tables stay the cheap level's, and so does a
-coefficient constant in its static table (zero by symmetry; the notes say which).
+least certain or, given a mass and flight conditions, where an error of the table's size
+would move the modes there most, under a budget of cases or of CPU hours; the rate and Mach
+tables likewise from a few expensive derivative sets where asked. Each expensive solve is a
+case of the results store (resumable; a second build with a larger budget runs only the new
+points); points held out of the fit are solved too and compared with the fused prediction,
+per coefficient. The control tables stay the cheap level's, and so does a coefficient
+constant in the cheap tables (zero by symmetry; the notes say which).
 """
 
 from __future__ import annotations
@@ -23,9 +24,9 @@ from scipy.optimize import linear_sum_assignment
 
 from ..aero.registry import get_fidelity
 from ..conditions import FlightCondition
-from ..derivatives.database import AeroDatabase
-from ..derivatives.fusion import TINY, fuse_adaptively, uncertainty
-from ..derivatives.table import COEFFICIENTS
+from ..derivatives.database import RATES, AeroDatabase
+from ..derivatives.fusion import START, TINY, fuse_adaptively, uncertainty
+from ..derivatives.table import COEFFICIENTS, StabilityDerivatives
 from ..dynamics.analysis import analyse
 from ..dynamics.linear import linearize
 from ..errors import InputError
@@ -42,6 +43,14 @@ SETTLED = 1e-4   # a change of the modes (relative, mode_effect) below which the
 
 
 @dataclass(frozen=True)
+class FusionRates(CaseId):
+    """An expensive derivative set (no controls) of a fused database at ``alpha_deg``."""
+
+    alpha_deg: float
+    LABEL = "fusion rates alpha {alpha_deg:.6g}"
+
+
+@dataclass(frozen=True)
 class FusionPoint(CaseId):
     """An expensive solve of a fused database at (``alpha_deg``, ``beta_deg``)."""
 
@@ -53,7 +62,7 @@ class FusionPoint(CaseId):
 def fused_database(cheap: AeroDatabase, aircraft: Aircraft, condition: FlightCondition,
                    out: str | Path, expensive: str = "euler", budget: int = 6,
                    max_hours: float | None = None, held_out=(), show_progress: bool = True,
-                   modes_at=(), mass: MassProperties | None = None,
+                   modes_at=(), mass: MassProperties | None = None, rate_budget: int = 0,
                    **settings) -> AeroDatabase:
     """``cheap`` (built for ``aircraft`` at ``condition``'s air and deflections) with its
     static table fused with solves by ``expensive`` (its solver ``settings``): at most
@@ -64,10 +73,13 @@ def fused_database(cheap: AeroDatabase, aircraft: Aircraft, condition: FlightCon
     ``out/cfd-cases`` unless the settings name a ``cases`` folder. With ``modes_at``
     (conditions: alpha, beta, speed, air) and the aircraft's ``mass``, each point goes where
     the table's uncertainty moves the modes of the tables' linear models there most
-    (:func:`mode_effect`); without, where the table is least certain. The result's
+    (:func:`mode_effect`); without, where the table is least certain. With ``rate_budget``
+    (0, or at least 3), as many derivative sets (no controls) of the expensive fidelity at
+    the table's alphas (beta 0), chosen along alpha where the rate tables are least certain,
+    correct the rate and Mach tables too (else they stay the cheap's). The result's
     ``notes["fusion"]`` hold the points, each coefficient's standard deviation table (same
-    shape as the static table), the held-out errors, the cost and, with ``modes_at``, the
-    modes of the cheap and of the fused tables there."""
+    shape as the static table; ``rate_std`` the rate tables'), the held-out errors, the cost
+    and, with ``modes_at``, the modes of the cheap and of the fused tables there."""
     fid = get_fidelity(expensive)
     if fid.level <= get_fidelity(cheap.fidelity).level:
         raise InputError("expensive", expensive, f"a fidelity dearer than the cheap "
@@ -77,6 +89,9 @@ def fused_database(cheap: AeroDatabase, aircraft: Aircraft, condition: FlightCon
     if max_hours is not None and not max_hours > 0:
         raise InputError("max_hours", max_hours, "a positive number of CPU hours")
     modes_at = list(modes_at)
+    if rate_budget and not START <= rate_budget <= len(cheap.alpha):
+        raise InputError("rate_budget", rate_budget, f"0, or from {START} to the table's "
+                         f"{len(cheap.alpha)} alphas")
     if modes_at and mass is None:
         raise InputError("mass", mass, "the aircraft's mass properties, for the modes at "
                          "modes_at")
@@ -105,12 +120,29 @@ def fused_database(cheap: AeroDatabase, aircraft: Aircraft, condition: FlightCon
             values.append({k: getattr(record.coefficients, k) for k in COEFFICIENTS})
         return values
 
+    rated = [(n, k) for n in RATES for k in COEFFICIENTS if np.ptp(cheap.rates[n][k]) > TINY]
+
+    def rates_at(alpha_deg: float) -> list[float]:
+        case = Case.make(FusionRates(alpha_deg), "derivatives",
+                         flat.replace(alpha=math.radians(alpha_deg)), fid.name, settings,
+                         controls=())
+        record = run_cases(data, [case], store, 1, None, show_progress)[case.id]
+        der = StabilityDerivatives.from_record(record)
+        cost[0] += der.notes.get("elapsed_s", 0.0) * (settings.get("ranks") or 1)
+        return [der.body[f"{k}_{n}"] for n, k in rated]
+
     try:
         t0 = time.perf_counter()
         models, chosen = fuse_adaptively(
             x, lambda _: cheap_y, lambda p: _pick(solved([_node(cheap, dims, p)])[0], fused),
             budget, spent=None if max_hours is None else lambda: cost[0] > 3600 * max_hours,
             score=score)
+        rate_models, rate_chosen = fuse_adaptively(
+            np.degrees(cheap.alpha), lambda _: np.column_stack([cheap.rates[n][k]
+                                                                for n, k in rated]),
+            lambda p: rates_at(float(p[0])), rate_budget,
+            spent=None if max_hours is None else lambda: cost[0] > 3600 * max_hours) \
+            if rate_budget else ([], [])
         held = list(held_out)
         truth = solved(held) if held else []
         elapsed = time.perf_counter() - t0
@@ -123,6 +155,10 @@ def fused_database(cheap: AeroDatabase, aircraft: Aircraft, condition: FlightCon
     for k, model in zip(fused, models):
         mean, sigma = model.predict(x)
         static[k], std[k] = mean.reshape(shape), sigma.reshape(shape)
+    rates = {n: dict(table) for n, table in cheap.rates.items()}
+    rate_std = {n: {k: np.zeros(len(cheap.alpha)) for k in COEFFICIENTS} for n in RATES}
+    for (n, k), model in zip(rated, rate_models):
+        rates[n][k], rate_std[n][k] = model.predict(np.degrees(cheap.alpha))
     checks = {}
     if held:
         at = np.degrees(np.asarray(held, dtype=float)[:, dims])
@@ -132,7 +168,8 @@ def fused_database(cheap: AeroDatabase, aircraft: Aircraft, condition: FlightCon
             checks[k] = {"max_abs_error": float(np.max(np.abs(mean - exact))),
                          "expensive": exact.tolist(), "fused": mean.tolist(),
                          "std": sigma.tolist()}
-    result = replace(cheap, static=static, fidelity=f"{cheap.fidelity}+{fid.name}")
+    result = replace(cheap, static=static, rates=rates,
+                     fidelity=f"{cheap.fidelity}+{fid.name}")
     notes = {**cheap.notes, "fusion": {
         "model": "co-kriging y_e = rho y_c + delta (smt MFK), per coefficient",
         "cheap": cheap.fidelity, "expensive": fid.name, "settings": dict(settings),
@@ -140,10 +177,15 @@ def fused_database(cheap: AeroDatabase, aircraft: Aircraft, condition: FlightCon
         "budget": budget, "max_hours": max_hours, "cpu_hours": cost[0] / 3600,
         "elapsed_s": elapsed, "reused": reused,
         "std": {k: v.tolist() for k, v in std.items()},
+        "rate_points_deg": [float(math.degrees(cheap.alpha[j])) for j in rate_chosen],
+        "rate_std": {n: {k: v.tolist() for k, v in table.items()}
+                     for n, table in rate_std.items()},
         "held_out_deg": [[float(v) for v in np.degrees(p)] for p in held],
         "held_out": checks,
-        "fused": fused, "cheap_only": "rates, Mach and control increments" + "".join(
-            f", {k}" for k in COEFFICIENTS if k not in fused),
+        "fused": fused, "cheap_only": ("" if rate_budget else "rates, Mach and ")
+        + "control increments" + "".join(f", {k}" for k in COEFFICIENTS if k not in fused)
+        + "".join(f", {k}_{n}" for n in RATES for k in COEFFICIENTS
+                  if rate_budget and (n, k) not in rated),
         "chosen_by": "mode effect" if modes_at else "uncertainty",
         "modes": [{"condition": c.to_file_dict(), **{
             name: [[m.name, m.eigenvalue.real, m.eigenvalue.imag] for m in
