@@ -459,7 +459,11 @@ def test_report_sets_the_cheaper_levels_beside_the_study(report, tmp_path):
     assert float(trade["Cm_alphadot"]["vlm"]) == pytest.approx(
         result.dynamic.sets["trim"]["Cm_alphadot"], rel=1e-9)
     assert float(trade["Cm_alphadot"]["panel"]) == pytest.approx(
-        levels.dynamic["panel"]["Cm_alphadot"]) and trade["Cm_alphadot"]["panel fused"] == "-"
+        levels.dynamic["panel"]["Cm_alphadot"])
+    assert trade["Cm_alphadot"]["panel fused"] == trade["Cm_alphadot"]["panel"]   # its own
+    assert float(trade["CL"]["vlm"]) == pytest.approx(ours.derivatives.base["CL"], rel=1e-9)
+    assert abs(float(trade["CL"]["panel fused off %"])) < 0.25 * abs(
+        float(trade["CL"]["panel off %"]))
     # and the other level's derivative sweep (8 alphas, 0-28 deg) fused with three of the
     # study's sets along alpha: at the paper's trim, 1.63 deg, measured CL_alpha 0.031 % off
     # the study's set (5.3 % alone), Cm_q 0.23 % (14.6 %), Cl_p 0.049 % (4.1 %), Cl_beta

@@ -807,6 +807,7 @@ def _levels_table(rep: Report, study: StudyResult) -> None:
 TRADEOFF_DERIVATIVES = ("CL_alpha", "Cm_alpha", "CL_q", "Cm_q", "Cn_beta", "Cl_beta", "Cl_p",
                         "Cn_r")
 TRADEOFF_MODES = ("short period", "Dutch roll", "roll subsidence")
+TRADEOFF_FORCES = ("CL", "CD", "Cm")
 TRADEOFF_DYNAMIC = ("CL_alphadot", "Cm_alphadot", "CY_betadot", "Cl_betadot", "Cn_betadot")
 
 
@@ -828,8 +829,8 @@ class FusedSet:
 def _fused_set(study: StudyResult) -> FusedSet | None:
     """The cheapest level's sweep fused along alpha with a quarter (at least START) of the
     study's derivative sweep, at the cross-check condition: the derivatives the linear model
-    reads, CL and CD; the rest (the controls: the sweeps have none) the cheapest level's own
-    set's there; its time is what the cheap sweep, that
+    reads, CL, CD and Cm; the rest (the controls: the sweeps have none; the dynamic
+    derivatives) the cheapest level's own set's there; its time is what the cheap sweep, that
     set and the study's sets used took; none without a cheaper level or enough alphas."""
     sweeps, fid, cfg = study.levels.sweeps, study.fidelity, study.config
     cheap = next((lv for lv in sweeps if lv != fid), None)
@@ -840,7 +841,7 @@ def _fused_set(study: StudyResult) -> FusedSet | None:
     alone = study.levels.derivatives[cheap]
     fused, chosen = fuse_sweeps(sweeps[cheap], study.derivative_sweep, alpha,
                                 max(START, len(alphas) // 4), alone, MODEL_DERIVATIVES,
-                                ("CL", "CD"))
+                                ("CL", "CD", "Cm"))
     cost = sum(sweeps[cheap][a].notes.get("elapsed_s", 0.0) for a in alphas) + \
         alone.notes.get("elapsed_s", 0.0) + \
         sum(study.derivative_sweep[a].notes.get("elapsed_s", 0.0) for a in chosen)
@@ -882,13 +883,16 @@ def _tradeoff_table(rep: Report, study: StudyResult, columns: list[str],
                                 for lv in levels}),
             row(f"mesh ({'/'.join(elements[lv] for lv in levels)})",
                 {lv: float(sets[lv].notes["panels"]) for lv in levels})]
-    rows += [row(n, {lv: sets[lv][n] for lv in levels}) for n in TRADEOFF_DERIVATIVES]
+    rows += [row(n, {lv: sets[lv][n] for lv in levels})
+             for n in TRADEOFF_FORCES + TRADEOFF_DERIVATIVES]
     pitch = symmetric_pitch_controls(study.aircraft) or {}
     if pitch:
         rows.append(row("Cm per rad of the pitch controls together", {
             lv: sum(g * sets[lv][f"Cm_{c}"] for c, g in pitch.items()) for lv in levels}))
-    dynamic = study.levels.dynamic
-    if fid in dynamic and len(dynamic) > 1:   # "-": a level without (the fused set's)
+    dynamic = dict(study.levels.dynamic)
+    if fused and fused.cheap in dynamic:      # the fused set's: the cheap level's
+        dynamic[fused.label] = dynamic[fused.cheap]
+    if fid in dynamic and len(dynamic) > 1:   # "-": a level without
         rows.append(row("dynamic derivatives: wall time s", {
             lv: dynamic[lv].notes.get("elapsed_s", math.nan) if lv in dynamic else "-"
             for lv in levels}))
@@ -918,8 +922,8 @@ def _tradeoff_table(rep: Report, study: StudyResult, columns: list[str],
                   f"; {fused.label}: the {fused.cheap} method's derivative sweep fused with "
                   f"the {fid} method's sets at alpha "
                   + ", ".join(f"{a:g}" for a in fused.points) + " deg (its controls the "
-                  f"{fused.cheap} method's, no dynamic derivatives; its time both sweeps' "
-                  "sets used)" if fused else "")
+                  f"{fused.cheap} method's, and so are its dynamic derivatives; its time "
+                  "both sweeps' sets used)" if fused else "")
               + (f"; the dynamic derivatives at k {study.config.dynamic.k:g}, each level's "
                  "frequency-domain solve" if len(study.levels.dynamic) > 1 else ""),
               header, rows)
