@@ -109,7 +109,7 @@ def test_derivative_sweeps_fuse_into_one_set():
     fused, points = fuse_sweeps(cheap, dear, 7.0, 3,
                                 sweep_set(7.0, lambda v: v, ("elevon",)))
     truth = sweep_set(7.0, lambda v: 1.2 * v - 0.1)
-    assert points == [0.0, 8.0, 14.0]
+    assert points == [0.0, 6.0, 14.0]   # the ends and the alpha nearest 7 deg
     for key in (("CZ", "alpha"), ("Cm", "q"), ("Cl", "p")):
         assert fused.values[key] == pytest.approx(truth.values[key], abs=1e-4), key
     for key in ("CL", "Cm"):

@@ -447,7 +447,7 @@ def test_report_sets_the_cheaper_levels_beside_the_study(report, tmp_path):
         100 * (panel_cm_q - ours.derivatives["Cm_q"]) / abs(ours.derivatives["Cm_q"]))
     assert float(trade["wall time s"]["panel"]) > 0
     # the fused set (below) as a level of its own: its modes and handling-quality levels
-    # (measured: roll subsidence 0.055 % off the study's, the panel method alone 4.9 %; no
+    # (measured: roll subsidence 0.009 % off the study's, the panel method alone 4.9 %; no
     # handling-quality item at another level, the panel method alone 2)
     roll_off = {lv: abs(float(trade["roll subsidence omega_n rad/s"][f"{lv} off %"]))
                 for lv in ("panel", "panel fused")}
@@ -465,9 +465,9 @@ def test_report_sets_the_cheaper_levels_beside_the_study(report, tmp_path):
     assert abs(float(trade["CL"]["panel fused off %"])) < 0.25 * abs(
         float(trade["CL"]["panel off %"]))
     # and the other level's derivative sweep (8 alphas, 0-28 deg) fused with three of the
-    # study's sets along alpha: at the paper's trim, 1.63 deg, measured CL_alpha 0.031 % off
-    # the study's set (5.3 % alone), Cm_q 0.23 % (14.6 %), Cl_p 0.049 % (4.1 %), Cl_beta
-    # 0.41 % (3.9 %)
+    # study's sets along alpha (at 0, 4 and 28 deg): at the paper's trim, 1.63 deg, measured
+    # CL_alpha 0.004 % off the study's set (5.3 % alone), Cm_q 0.041 % (14.6 %), Cl_p 0.005 %
+    # (4.1 %), Cl_beta 0.083 % (3.9 %)
     with (tmp_path / "fidelity_fused_derivatives.csv").open() as f:
         fused = {row["derivative"]: row for row in csv.DictReader(f)}
     for name in ("CL_alpha", "Cm_q", "Cl_p", "Cl_beta"):
