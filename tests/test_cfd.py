@@ -215,6 +215,7 @@ def test_a_derivative_set_at_euler_on_one_mesh(tmp_path):
     offsets = der.notes["pair_offsets"]
     assert all(0.0 < offsets[rate] < 0.06 for rate in ("p", "q", "r"))
     assert der.missing == ("C*_alphadot", "C*_betadot") and der.notes["elements"] == "cells"
+    assert der.notes["cpu_s"] > der.notes["elapsed_s"]   # the MPI ranks' CPU counted
     folders = [json.loads(f.read_text()) for f in cases.glob("*/case.json")]
     assert len(folders) == 13 and len({f["mesh"] for f in folders}) == 1
     assert len(list(cases.glob("*/log.snappyHexMesh"))) == 1     # meshed once

@@ -167,6 +167,9 @@ def test_points_chosen_for_the_modes_pin_the_short_period_down(tmp_path):
     assert complex(*mode_notes["fused"][0][1:]) == pytest.approx(short_period(db))
     with pytest.raises(tl.InputError, match="mass: got None"):
         fused_database(cheap, ac, fc, tmp_path, "panel", 4, modes_at=(at,))
+    fused_model, cheap_model = (tl.export_jsbsim(t, mass, at, tmp_path / name).read_text()
+                                for t, name in ((db, "fused"), (cheap, "cheap")))
+    assert "<aerodynamics>" in fused_model and fused_model != cheap_model   # a simulator's
 
 
 def test_a_few_panel_derivative_sets_correct_the_rate_tables(tmp_path):

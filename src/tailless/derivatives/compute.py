@@ -36,6 +36,7 @@ perturbed flows and deflections, as a quasi-steady derivative should have it.
 from __future__ import annotations
 
 import math
+import resource
 import time
 from collections.abc import Callable
 
@@ -66,6 +67,13 @@ POTENTIAL_FLOW_CAVEATS = {
                       "drag-type yaw effector relies; its Cn derivative (even its sign) may not "
                       "be physical at this fidelity",
 }
+
+
+def cpu_now() -> float:
+    """[s] The CPU time of this process (its threads) and of its finished children (an
+    engine's MPI ranks) so far."""
+    children = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return time.process_time() + children.ru_utime + children.ru_stime
 
 
 def control_caveats(aircraft: Aircraft, controls) -> list[SolverWarning]:
@@ -128,7 +136,7 @@ def derivatives(aircraft: Aircraft, condition: FlightCondition, fidelity: str | 
     (:class:`~tailless.errors.CaseFailed`) is left out: reported missing, its reason in
     ``notes["failed"]``, never averaged in. ``options`` and ``settings``: the fidelity's
     solver options, as :func:`tailless.solve` takes them."""
-    t0 = time.perf_counter()
+    t0, cpu0 = time.perf_counter(), cpu_now()
     fid = get_fidelity(fidelity)
     method = choose_method(fid, method)
     if dynamic is not None:
@@ -222,7 +230,8 @@ def derivatives(aircraft: Aircraft, condition: FlightCondition, fidelity: str | 
                "n_span": getattr(prepared, "n_span", None),
                "panels": solver.n_panels, "elements": fid.elements, "steps": steps_used,
                "trailing_legs": getattr(prepared, "trailing_legs", None),
-               "mach": condition.M, "elapsed_s": time.perf_counter() - t0, **dynamic_notes,
+               "mach": condition.M, "elapsed_s": time.perf_counter() - t0,
+               "cpu_s": cpu_now() - cpu0, **dynamic_notes,
                **({"pair_offsets": pair_offsets} if pair_offsets else {}),
                **({"failed": failed} if failed else {})})
     lost = [f"C*_{name}" for name in controls if name not in table]

@@ -842,10 +842,9 @@ def _fused_set(study: StudyResult) -> FusedSet | None:
     fused, chosen = fuse_sweeps(sweeps[cheap], study.derivative_sweep, alpha,
                                 max(START, len(alphas) // 4), alone, MODEL_DERIVATIVES,
                                 ("CL", "CD", "Cm"))
-    cost = sum(sweeps[cheap][a].notes.get("elapsed_s", 0.0) for a in alphas) + \
-        alone.notes.get("elapsed_s", 0.0) + \
-        sum(study.derivative_sweep[a].notes.get("elapsed_s", 0.0) for a in chosen)
-    notes = {"elapsed_s": cost, "panels": alone.notes["panels"]}
+    used = [*sweeps[cheap].values(), alone, *(study.derivative_sweep[a] for a in chosen)]
+    notes = {k: sum(d.notes.get(k, math.nan) for d in used) for k in ("elapsed_s", "cpu_s")}
+    notes["panels"] = alone.notes["panels"]
     return FusedSet(dataclasses.replace(fused, notes=notes), cheap, chosen)
 
 
@@ -879,10 +878,10 @@ def _tradeoff_table(rep: Report, study: StudyResult, columns: list[str],
             if level != fid:
                 out.append(_deviation(values[level], ours))
         return out
-    rows = [row("wall time s", {lv: sets[lv].notes.get("elapsed_s", math.nan)
-                                for lv in levels}),
-            row(f"mesh ({'/'.join(elements[lv] for lv in levels)})",
-                {lv: float(sets[lv].notes["panels"]) for lv in levels})]
+    rows = [row(f"{clock} s", {lv: sets[lv].notes.get(key, math.nan) for lv in levels})
+            for clock, key in (("wall time", "elapsed_s"), ("CPU time", "cpu_s"))]
+    rows.append(row(f"mesh ({'/'.join(elements[lv] for lv in levels)})",
+                    {lv: float(sets[lv].notes["panels"]) for lv in levels}))
     rows += [row(n, {lv: sets[lv][n] for lv in levels})
              for n in TRADEOFF_FORCES + TRADEOFF_DERIVATIVES]
     pitch = symmetric_pitch_controls(study.aircraft) or {}
@@ -915,7 +914,8 @@ def _tradeoff_table(rep: Report, study: StudyResult, columns: list[str],
                              for h in ([lv] + ([f"{lv} off %"] if lv != fid else []))]
     rep.table("fidelity_tradeoff", f"The trade-off between the levels, measured at {at} "
               f"(alpha {math.degrees(mine.condition.alpha):.4g} deg, the study's mass there): "
-              "each level's full derivative set (wall time on this machine), the modes and "
+              "each level's full derivative set (wall and CPU time on this machine, the CPU "
+              "time an engine's ranks' too), the modes and "
               "handling-quality levels it gives (the modes of its derivatives, as the paper "
               "compares them, though its lift need not balance that mass), and its deviation "
               f"in % of the study's {fid} method (the dearest level run)" + (
