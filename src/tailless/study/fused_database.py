@@ -67,8 +67,8 @@ def fused_database(cheap: AeroDatabase, aircraft: Aircraft, condition: FlightCon
     """``cheap`` (built for ``aircraft`` at ``condition``'s air and deflections) with its
     static table fused with solves by ``expensive`` (its solver ``settings``): at most
     ``budget`` expensive points (at least 3) among the table's nodes, fewer where their CPU
-    time (the cases' own wall times times their ranks, stored ones counted) passes
-    ``max_hours``; ``held_out``: (alpha, beta) points [rad] solved by the expensive fidelity
+    time (a solve's wall time times its ranks, a derivative set's CPU time; stored ones
+    counted) passes ``max_hours``; ``held_out``: (alpha, beta) points [rad] solved by the expensive fidelity
     and left out of the fit, to measure it; an external engine's case folders go under
     ``out/cfd-cases`` unless the settings name a ``cases`` folder. With ``modes_at``
     (conditions: alpha, beta, speed, air) and the aircraft's ``mass``, each point goes where
@@ -128,20 +128,19 @@ def fused_database(cheap: AeroDatabase, aircraft: Aircraft, condition: FlightCon
                          controls=())
         record = run_cases(data, [case], store, 1, None, show_progress)[case.id]
         der = StabilityDerivatives.from_record(record)
-        cost[0] += der.notes.get("elapsed_s", 0.0) * (settings.get("ranks") or 1)
+        cost[0] += der.notes["cpu_s"]
         return [der.body[f"{k}_{n}"] for n, k in rated]
 
+    spent = None if max_hours is None else lambda: cost[0] > 3600 * max_hours
     try:
         t0 = time.perf_counter()
         models, chosen = fuse_adaptively(
             x, lambda _: cheap_y, lambda p: _pick(solved([_node(cheap, dims, p)])[0], fused),
-            budget, spent=None if max_hours is None else lambda: cost[0] > 3600 * max_hours,
-            score=score)
+            budget, spent=spent, score=score)
         rate_models, rate_chosen = fuse_adaptively(
             np.degrees(cheap.alpha), lambda _: np.column_stack([cheap.rates[n][k]
                                                                 for n, k in rated]),
-            lambda p: rates_at(float(p[0])), rate_budget,
-            spent=None if max_hours is None else lambda: cost[0] > 3600 * max_hours) \
+            lambda p: rates_at(float(p[0])), rate_budget, spent=spent) \
             if rate_budget else ([], [])
         held = list(held_out)
         truth = solved(held) if held else []
