@@ -159,11 +159,11 @@ def fuse_sweeps(cheap: dict[float, StabilityDerivatives],
     :func:`fuse_adaptively` from the sweep's ends and its alpha nearest ``alpha_deg``: at the
     ICE 101's trim, 1.63 deg, the panel method's CL, Cm_alpha and Cn_beta within 0.34, 2.2
     and 0.7 % from 0, 4 and 28 deg, against 1.7, 14 and 6 % from 0, 16 and 28; the cheap
-    level's set at ``alpha_deg``, ``rest``, among the cheap points): the derivatives ``keys`` ((coefficient, variable); default
-    every one both sweeps hold) and base coefficients ``bases`` (default every one) that the
-    cheap sweep varies; everything else (a value zero by symmetry, the controls: the sweeps
-    need none) is the cheap level's set at that alpha, ``rest``'s. Each fit from
-    ``SWEEP_STARTS`` points."""
+    level's set at ``alpha_deg``, ``rest``, among the cheap points): the derivatives
+    ``keys`` ((coefficient, variable); default every one both sweeps hold) and base
+    coefficients ``bases`` (default every one) that the cheap sweep varies; everything else
+    (a value zero by symmetry, the controls: the sweeps need none) is the cheap level's set
+    at that alpha, ``rest``'s. Each fit from ``SWEEP_STARTS`` points."""
     alphas = sorted(set(cheap) & set(expensive))
     low, high = cheap[alphas[0]], expensive[alphas[0]]
     keys = [k for k in (low.values if keys is None else keys)

@@ -68,18 +68,20 @@ def fused_database(cheap: AeroDatabase, aircraft: Aircraft, condition: FlightCon
     static table fused with solves by ``expensive`` (its solver ``settings``): at most
     ``budget`` expensive points (at least 3) among the table's nodes, fewer where their CPU
     time (a solve's wall time times its ranks, a derivative set's CPU time; stored ones
-    counted) passes ``max_hours``; ``held_out``: (alpha, beta) points [rad] solved by the expensive fidelity
-    and left out of the fit, to measure it; an external engine's case folders go under
-    ``out/cfd-cases`` unless the settings name a ``cases`` folder. With ``modes_at``
-    (conditions: alpha, beta, speed, air) and the aircraft's ``mass``, each point goes where
-    the table's uncertainty moves the modes of the tables' linear models there most
-    (:func:`mode_effect`); without, where the table is least certain. With ``rate_budget``
-    (0, or at least 3), as many derivative sets (no controls) of the expensive fidelity at
-    the table's alphas (beta 0), chosen along alpha where the rate tables are least certain,
-    correct the rate and Mach tables too (else they stay the cheap's). The result's
-    ``notes["fusion"]`` hold the points, each coefficient's standard deviation table (same
-    shape as the static table; ``rate_std`` the rate tables'), the held-out errors, the cost
-    and, with ``modes_at``, the modes of the cheap and of the fused tables there."""
+    counted) passes ``max_hours``; ``held_out``: (alpha, beta) points [rad] solved by the
+    expensive fidelity and left out of the fit, to measure it; an external engine's case
+    folders go under ``out/cfd-cases`` unless the settings name a ``cases`` folder.
+
+    With ``modes_at`` (conditions: alpha, beta, speed, air) and the aircraft's ``mass``,
+    each point goes where the table's uncertainty moves the modes of the tables' linear
+    models there most (:func:`mode_effect`); without, where the table is least certain.
+    With ``rate_budget`` (0, or at least 3), as many derivative sets (no controls) of the
+    expensive fidelity at the table's alphas (beta 0), chosen along alpha where the rate
+    tables are least certain, correct the rate and Mach tables too (else they stay the
+    cheap's). The result's ``notes["fusion"]`` hold the points, each coefficient's standard
+    deviation table (same shape as the static table; ``rate_std`` the rate tables'), the
+    held-out errors, the cost and, with ``modes_at``, the modes of the cheap and of the
+    fused tables there."""
     fid = get_fidelity(expensive)
     if fid.level <= get_fidelity(cheap.fidelity).level:
         raise InputError("expensive", expensive, f"a fidelity dearer than the cheap "
