@@ -53,6 +53,18 @@ def test_dictionaries_are_openfoam_text():
     assert actions == "actions ({ name all; sourceInfo { box (0 0 0); }; });\n"
 
 
+def test_a_force_history_read_while_it_is_written(tmp_path):
+    # the solver appends a line while the watch reads the file: a last line without its
+    # newline, or a line short of its numbers, is not an iteration (yet)
+    from tailless.aero.cfd.engine import _history
+    run = tmp_path / "postProcessing" / "forces" / "0"
+    run.mkdir(parents=True)
+    done = "# Time total pressure\n1 (1 2 3) (1 2 3)\n2 (1.5 2 3) (1.5 2 3)\n"
+    for partial in ("", "3 (1.6 2", "3 (1.6 2 3) (1.6 2", "3\n"):
+        (run / "force.dat").write_text(done + partial)
+        assert _history(tmp_path, "force").tolist() == [[1, 2, 3], [1.5, 2, 3]], partial
+
+
 @needs_engine
 def test_a_coarse_delta_beside_polhamus(tmp_path):
     # Polhamus' measured CL of the A = 1 delta at 10 deg (TN D-3767 Fig. 12: 0.2983 at 9.95

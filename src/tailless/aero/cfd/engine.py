@@ -220,18 +220,23 @@ def _tool(folder: Path, command: list[str], deadline: float, log: str | None = N
 
 
 def _history(folder: Path, name: str) -> np.ndarray:
-    """(iterations, 3) the total force or moment of every iteration (the latest run's)."""
+    """(iterations, 3) the total force or moment of every iteration (the latest run's); a
+    last line the solver is still writing (no newline yet, or short of its numbers) is left
+    out (read mid-write, it failed one CI run of the sweep in test_cfd.py)."""
     runs = sorted((folder / "postProcessing" / "forces").glob(f"*/{name}.dat"),
                   key=lambda p: float(p.parent.name))
     if not runs:
         raise CaseFailed(folder, f"no {name} history written", _tail(folder / f"log.{SOLVER}"))
+    text = runs[-1].read_text()
+    lines = text.splitlines()[:None if text.endswith("\n") else -1]
     rows = []
-    for line in runs[-1].read_text().splitlines():
+    for line in lines:
         if line.startswith("#") or not line.strip():
             continue
         numbers = re.findall(r"[-+0-9.eEnaif]+", line.replace("(", " ").replace(")", " "))
-        rows.append([float(v) for v in numbers[1:4]])
-    return np.array(rows).reshape(-1, 3)
+        if len(numbers) >= 4:
+            rows.append([float(v) for v in numbers[1:4]])
+    return np.array(rows, dtype=float).reshape(-1, 3)
 
 
 def _tail(path: Path) -> str:
