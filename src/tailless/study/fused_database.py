@@ -218,7 +218,9 @@ def mode_effect(cheap: AeroDatabase, fused: list[str], x: np.ndarray, mass: Mass
                                            np.linalg.eigvals(lin.lateral.A)]))
         return out
 
-    def moved(before: list[np.ndarray], after: list[np.ndarray]) -> float:
+    def eigenvalue_change(before: list[np.ndarray], after: list[np.ndarray]) -> float:
+        """Sum over the conditions of |after - before| over eigenvalues matched one to one
+        (least total distance), relative to the sum of |before|."""
         total = 0.0
         for lam0, lam in zip(before, after):
             gap = np.abs(lam0[:, None] - lam[None, :])
@@ -236,8 +238,8 @@ def mode_effect(cheap: AeroDatabase, fused: list[str], x: np.ndarray, mass: Mass
             for n in np.flatnonzero(sigma > 0):
                 table = tables[k].copy()
                 table.flat[n] += sigma[n]
-                effect[n] += moved(base, roots(replace(here, static={**here.static,
-                                                                     k: table}))) ** 2
+                effect[n] += eigenvalue_change(base, roots(replace(
+                    here, static={**here.static, k: table}))) ** 2
         if np.sqrt(effect.max()) > SETTLED:
             return np.sqrt(effect)
         return uncertainty(models, x, np.column_stack([cheap.static[k].ravel()
